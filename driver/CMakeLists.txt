@@ -1,0 +1,4 @@
+# The VN-200 protocol library: every source in vn/protocol is part of it.
+file(GLOB VN_PROTOCOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vn/protocol/*.cc)
+add_library(vn_protocol STATIC ${VN_PROTOCOL_SOURCES})
+target_include_directories(vn_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
