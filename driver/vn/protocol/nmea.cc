@@ -125,8 +125,10 @@ class Writer {
     }
     digits(t->hour, 2);
     digits(t->minute, 2);
+    // Rounding never carries into the minute, nor turns 59.999 into a leap second.
     long long centis = std::llround(t->second * 100.0);
-    if (centis > 6099) centis = 6099;  // never carry into the minute
+    const long long top = t->second < 60.0 ? 5999 : 6099;
+    if (centis > top) centis = top;
     digits(static_cast<unsigned long long>(centis / 100), 2);
     put('.');
     digits(static_cast<unsigned long long>(centis % 100), 2);
@@ -1100,7 +1102,7 @@ Result<std::size_t> formatSentence(const Zda& s, std::span<char> out) {
     w.comma();
     w.digits(s.date->year, 4);
   } else {
-    w.comma();
+    w.put(",,");
   }
   w.comma();
   if (s.zone_hours) {

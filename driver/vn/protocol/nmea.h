@@ -12,8 +12,8 @@
 // ddmm.mmmmmm and longitude dddmm.mmmmmm; headings, courses, DOPs and
 // magnetic variation 2 decimals; speeds, altitude, geoid separation and
 // PASHR accuracies 3 decimals; PASHR roll/pitch/heave signed with 2 decimals.
-// VN-200 sentences can exceed NMEA's 82-character limit (RMC is 86); neither
-// side enforces it.
+// VN-200 sentences can exceed NMEA's 82-character limit (the RMC example is
+// 83 with CR LF); neither side enforces it.
 #pragma once
 
 #include <array>
