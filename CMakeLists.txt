@@ -23,6 +23,16 @@ if(VN_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(VN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VN_FUZZ needs clang (libFuzzer); configure with CC=clang CXX=clang++ (see scripts/fuzz)")
+  endif()
+  # Everything gets coverage instrumentation and ASan/UBSan, so the fuzzers
+  # see inside vn_protocol; only the fuzzer binaries link libFuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -28,13 +28,23 @@ if(VN_BENCHMARKS)
   endforeach()
 endif()
 
-if(VN_FUZZ)
-  file(GLOB fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cc)
-  foreach(fuzz_source ${fuzzers})
-    get_filename_component(name ${fuzz_source} NAME_WE)
+# Fuzzers: tests/fuzz/<name>_fuzz.cc defines LLVMFuzzerTestOneInput and vnFuzzSeeds()
+# (fuzz_runner.h).  Every build makes <name>_run - the target with fuzz_runner.cc's
+# main, feeding the seeds and any files given - and runs it as the ctest
+# <name>_seeds, so the targets never rot.  -DVN_FUZZ=ON (clang) also builds the
+# libFuzzer binary <name>; scripts/fuzz runs those.
+file(GLOB fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cc)
+foreach(fuzz_source ${fuzzers})
+  get_filename_component(name ${fuzz_source} NAME_WE)
+  add_executable(${name}_run ${fuzz_source} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_runner.cc)
+  target_link_libraries(${name}_run PRIVATE vn_protocol)
+  add_test(NAME ${name}_seeds COMMAND ${name}_run)
+  set_tests_properties(${name}_seeds PROPERTIES TIMEOUT 300)
+  if(VN_FUZZ)
     add_executable(${name} ${fuzz_source})
-    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    # The code is instrumented by the global -fsanitize=fuzzer-no-link (top-level
+    # CMakeLists.txt); only the fuzzer binary links libFuzzer and its main.
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${name} PRIVATE vn_protocol)
-  endforeach()
-endif()
+  endif()
+endforeach()

@@ -140,21 +140,23 @@ const Bytes kPadding(binary::kMaxPacketSize, 0);
 
 TEST(StreamParser, FindsTheManualExamples) {
   // 3.5.1 response (8-bit checksum), register 2 reply with a CRC (Crc16.ManualAsciiExamples),
-  // 7.3.2 GGA, 7.3.10 PASHR, 7.3.11 TSS1 with the heave sign restored, 4.3.7 binary example 1.
+  // 7.3.2 GGA, 7.3.10 PASHR, 7.3.6 HDT, 7.3.11 TSS1 with the heave sign restored, 4.3.7 binary example 1.
   const Bytes ypr = toBytes("$VNRRG,08,-114.314,+000.058,-001.773*5F\r\n");
   const Bytes model = toBytes("$VNRRG,02,3*9472\r\n");
   const Bytes gga =
       toBytes("$GPGGA,193144.00,3253.508483,N,09642.202932,W,2,10,0.83,185.976,M,-25.278,M,,0000*6A\r\n");
   const Bytes pashr = toBytes("$PASHR,193144.00,88.01,T,+0.14,-0.49,,0.088,0.088,19.922,1*27\r\n");
+  const Bytes hdt = toBytes("$GPHDT,307.84,T*0D\r\n");  // 7.3.6; its table says "$GPTH"
   const Bytes tss1 = toBytes(":00FFFF  0000F 0014 -0048\r\n");
   const Bytes packet = {0xFA, 0x01, 0x08, 0x00, 0x93, 0x50, 0x2E, 0x42, 0x83,
                         0x3E, 0xF1, 0x3F, 0x48, 0xB5, 0x04, 0xBB, 0x92, 0x88};
   ASSERT_EQ(tss1.size(), 27u);  // "Fixed length of 27 characters"
-  Parsed p = parseChunked(concat({ypr, model, gga, pashr, tss1, packet}), 4096);
+  Parsed p = parseChunked(concat({ypr, model, gga, pashr, hdt, tss1, packet}), 4096);
   std::vector<Expected> want = {{MessageKind::kAsciiVn, Integrity::kChecksum8, ypr},
                                 {MessageKind::kAsciiVn, Integrity::kCrc16, model},
                                 {MessageKind::kNmea, Integrity::kChecksum8, gga},
                                 {MessageKind::kNmea, Integrity::kChecksum8, pashr},
+                                {MessageKind::kNmea, Integrity::kChecksum8, hdt},
                                 {MessageKind::kTss1, Integrity::kNone, tss1},
                                 {MessageKind::kBinary, Integrity::kCrc16, packet}};
   EXPECT_EQ(p.messages, want);
