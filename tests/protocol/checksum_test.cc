@@ -63,6 +63,19 @@ TEST(Crc16, MatchesManualReferenceOnRandomData) {
   }
 }
 
+TEST(Crc16, ContinuesFromAnyStateOnLongData) {
+  // Eight bytes at a time fold the running state into the first two bytes:
+  // check that against the manual's code, which simply continues.
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 500; ++trial) {
+    std::vector<std::uint8_t> data(rng() % 100);
+    for (auto& b : data) b = static_cast<std::uint8_t>(rng());
+    std::size_t split = data.empty() ? 0 : rng() % data.size();
+    std::vector<std::uint8_t> head(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(split));
+    ASSERT_EQ(crc16(std::span(data).subspan(split), manualCrc(head)), manualCrc(data)) << "split " << split;
+  }
+}
+
 TEST(Crc16, ContinuesARunningComputation) {
   std::vector<std::uint8_t> data = {1, 2, 3, 4, 5, 6, 7, 8, 9};
   std::uint16_t head = crc16(std::span(data).first(4));

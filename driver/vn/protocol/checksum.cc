@@ -18,12 +18,26 @@ constexpr std::uint16_t crcStep(std::uint16_t crc, std::uint8_t byte) {
 
 // With crc = (hi << 8 | lo), one step is: swap, xor byte into the low half,
 // then a function of the new low byte alone is xored in.
-constexpr std::array<std::uint16_t, 256> makeTable() {
-  std::array<std::uint16_t, 256> table{};
-  for (unsigned i = 0; i < 256; ++i) table[i] = crcStep(0, static_cast<std::uint8_t>(i));
-  return table;
+//
+// kCrcTables[k][x] is the state after byte x and then k zero bytes, from state
+// 0.  The update is linear and the 16-bit state only ever meets the next two
+// bytes, so eight bytes at once are eight independent lookups
+// (slicing-by-8) instead of a chain of eight dependent ones: the CRC of the
+// binary packets is most of the stream parser's work.
+using CrcTables = std::array<std::array<std::uint16_t, 256>, 8>;
+constexpr CrcTables makeTables() {
+  CrcTables tables{};
+  for (unsigned i = 0; i < 256; ++i) tables[0][i] = crcStep(0, static_cast<std::uint8_t>(i));
+  for (int k = 1; k < 8; ++k) {
+    for (unsigned i = 0; i < 256; ++i) {
+      std::uint16_t prev = tables[k - 1][i];
+      tables[k][i] = static_cast<std::uint16_t>(tables[0][prev >> 8] ^ (prev << 8));
+    }
+  }
+  return tables;
 }
-constexpr auto kCrcTable = makeTable();
+constexpr CrcTables kCrcTables = makeTables();
+constexpr const std::array<std::uint16_t, 256>& kCrcTable = kCrcTables[0];
 
 }  // namespace
 
@@ -40,7 +54,16 @@ std::uint8_t checksum8(std::string_view text) {
 }
 
 std::uint16_t crc16(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
-  for (std::uint8_t b : bytes) {
+  const std::uint8_t* p = bytes.data();
+  std::size_t n = bytes.size();
+  for (; n >= 8; n -= 8, p += 8) {
+    // The state folds into the first two bytes.
+    crc = static_cast<std::uint16_t>(
+        kCrcTables[7][static_cast<std::uint8_t>((crc >> 8) ^ p[0])] ^
+        kCrcTables[6][static_cast<std::uint8_t>(crc ^ p[1])] ^ kCrcTables[5][p[2]] ^ kCrcTables[4][p[3]] ^
+        kCrcTables[3][p[4]] ^ kCrcTables[2][p[5]] ^ kCrcTables[1][p[6]] ^ kCrcTables[0][p[7]]);
+  }
+  for (std::uint8_t b : std::span<const std::uint8_t>(p, n)) {
     // crcStep(crc, b) == crcStep(0, (crc >> 8) ^ b) ^ (crc << 8): the update is
     // linear in the state, and the low byte only ever gets shifted up.
     crc = static_cast<std::uint16_t>(kCrcTable[static_cast<std::uint8_t>((crc >> 8) ^ b)] ^ (crc << 8));
