@@ -24,7 +24,12 @@
 // reported on its own.
 //
 // No allocation after construction: one buffer of 2 * binary::kMaxPacketSize
-// bytes.  Decoding never reads outside the bytes it was given.
+// bytes.  Decoding never reads outside the bytes it was given.  Cost: each
+// byte is looked at once, except after a false start, whose bytes are looked
+// at again from the byte after it - at most binary::kMaxPacketSize bytes per
+// false start (a stray 0xFA whose "header" announces a long packet).
+//
+// A moved-from parser may only be destroyed or assigned to.
 #pragma once
 
 #include <array>
