@@ -183,6 +183,10 @@ LineWriter::LineWriter(std::span<char> out) : out_(out) {}
 
 bool LineWriter::reserve(std::size_t n) {
   if (error_) return false;
+  if (finished_) {
+    fail("field written after finish()");
+    return false;
+  }
   if (!started_) {
     fail("field written before header()");
     return false;
@@ -200,6 +204,7 @@ void LineWriter::fail(const char* what) {
 
 void LineWriter::header(std::string_view header) {
   size_ = 0;
+  finished_ = false;
   error_ = nullptr;
   started_ = true;
   if (header.empty() || !std::ranges::all_of(header, headerChar)) {
@@ -301,13 +306,16 @@ void LineWriter::fieldStatus(std::uint16_t status) {
 }
 
 std::string_view LineWriter::body() const {
-  return size_ == 0 ? std::string_view() : std::string_view(out_.data() + 1, size_ - 1);
+  const std::size_t end = finished_ ? body_end_ : size_;
+  return end == 0 ? std::string_view() : std::string_view(out_.data() + 1, end - 1);
 }
 
 Result<std::string_view> LineWriter::finish(Checksum checksum) {
   if (!started_) fail("finish() before header()");
   if (error_) return Status::Error(error_);
   const std::string_view body_text = body();
+  body_end_ = size_;
+  finished_ = true;
   char tail[8];
   std::size_t n = 0;
   switch (checksum) {
@@ -390,8 +398,9 @@ bool parseHex(std::string_view text, std::uint64_t max, std::uint64_t& value) {
 
 bool parseReal(std::string_view text, double& value) {
   // from_chars takes no '+'; the device prints one on every signed field.
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  if (text.empty()) return false;
+  const bool plus = !text.empty() && text.front() == '+';
+  if (plus) text.remove_prefix(1);
+  if (text.empty() || (plus && text.front() == '-')) return false;
   // Digits or a point must start the number: no "nan", "inf", no second sign.
   const char* first = text.data() + (text.front() == '-' ? 1 : 0);
   if (first == text.data() + text.size() || !((*first >= '0' && *first <= '9') || *first == '.')) return false;

@@ -161,7 +161,7 @@ class LineWriter {
   // the whole line, a view into the buffer.
   Result<std::string_view> finish(Checksum checksum);
 
-  // Body written so far (between '$' and '*').
+  // The body (between '$' and '*'), so far or as finished.
   std::string_view body() const;
 
  private:
@@ -169,7 +169,9 @@ class LineWriter {
   void fail(const char* what);
   std::span<char> out_;
   std::size_t size_ = 0;
+  std::size_t body_end_ = 0;  // size_ when finish() began
   bool started_ = false;
+  bool finished_ = false;
   const char* error_ = nullptr;  // first failure, static text: no allocation while writing
 };
 
