@@ -6,12 +6,20 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <deque>
 #include <random>
 #include <string>
 #include <vector>
 
 namespace vn::protocol::ascii {
 namespace {
+
+// Keeps a built line alive for the rest of the test program, so the views a
+// parse returns stay valid (parsing a temporary std::string does not compile).
+std::string_view hold(std::string s) {
+  static std::deque<std::string> kept;
+  return kept.emplace_back(std::move(s));
+}
 
 unsigned xorOf(std::string_view s) {
   unsigned x = 0;
@@ -184,7 +192,7 @@ TEST(AsciiCommand, ParseErrorsMapToDeviceErrorCodes) {
   // Framing errors come through with their codes.
   EXPECT_EQ(parseCommand("$VNRRG,8*4A").errorCode(), ErrorCode::kInvalidChecksum);
   EXPECT_EQ(parseCommand("VNRRG,8*4B").errorCode(), ErrorCode::kInvalidCommand);
-  EXPECT_EQ(parseCommand(std::string(300, 'A')).errorCode(), ErrorCode::kSerialBufferOverflow);
+  EXPECT_EQ(parseCommand(hold(std::string(300, 'A'))).errorCode(), ErrorCode::kSerialBufferOverflow);
 }
 
 TEST(AsciiCommand, FormatRefusesInvalidCommands) {
@@ -346,11 +354,11 @@ TEST(AsciiResponse, ErrorMessageForEveryCode) {
     EXPECT_EQ(r->error_number, static_cast<std::uint8_t>(code));
   }
   // Lowercase and one digit parse too; a code the manual does not list is kept as a number.
-  auto lower = parseResponse("$VNERR,0a*" + [] {
+  auto lower = parseResponse(hold("$VNERR,0a*" + [] {
     char cs[4];
     std::snprintf(cs, sizeof cs, "%02X", xorOf("VNERR,0a"));
     return std::string(cs);
-  }());
+  }()));
   ASSERT_TRUE(lower.ok());
   EXPECT_EQ(lower->error(), ErrorCode::kWatchdogReset);
   auto unknown = parseResponse("$VNERR,0D*XX", ParseOptions::fromHost());

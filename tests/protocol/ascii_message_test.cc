@@ -8,12 +8,20 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <deque>
 #include <random>
 #include <string>
 #include <vector>
 
 namespace vn::protocol::ascii {
 namespace {
+
+// Keeps a built line alive for the rest of the test program, so the views a
+// parse returns stay valid (parsing a temporary std::string does not compile).
+std::string_view hold(std::string s) {
+  static std::deque<std::string> kept;
+  return kept.emplace_back(std::move(s));
+}
 
 // Independent oracles: XOR as 3.8.2 states it, and the 3.8.3 reference code.
 unsigned xorOf(std::string_view s) {
@@ -74,7 +82,7 @@ TEST(AsciiLine, NoFieldsAndEmptyFields) {
   ASSERT_TRUE(wnv.ok());
   EXPECT_EQ(wnv->header, "VNWNV");
   EXPECT_TRUE(wnv->fields.empty());
-  auto empty = parseLine(withXor("VNWRG,00,,"));
+  auto empty = parseLine(hold(withXor("VNWRG,00,,")));
   ASSERT_TRUE(empty.ok()) << empty.message();
   ASSERT_EQ(empty->fields.size(), 3u);
   EXPECT_EQ(empty->fields[1], "");
@@ -83,7 +91,7 @@ TEST(AsciiLine, NoFieldsAndEmptyFields) {
 
 TEST(AsciiLine, TerminatorsAccepted) {
   for (const char* t : {"", "\r\n", "\r", "\n"}) {
-    auto r = parseLine(std::string("$VNRRG,8*4B") + t);
+    auto r = parseLine(hold(std::string("$VNRRG,8*4B") + t));
     EXPECT_TRUE(r.ok()) << "terminator " << (t[0] ? int(t[0]) : 0) << ": " << r.message();
   }
 }
@@ -102,10 +110,10 @@ TEST(AsciiLine, Crc16EitherCase) {
   // 16-bit CRC of a line with hex letters in it, from the manual's reference code.
   const std::string body = "VNRRG,04,2.0.0.1";
   ASSERT_EQ(manualCrc(body), 0x9986u);
-  EXPECT_TRUE(parseLine("$" + body + "*9986").ok());
+  EXPECT_TRUE(parseLine(hold("$" + body + "*9986")).ok());
   char lower[8];
   std::snprintf(lower, sizeof lower, "%04x", manualCrc("VNRRG,5"));
-  EXPECT_TRUE(parseLine(std::string("$VNRRG,5*") + lower).ok()) << lower;
+  EXPECT_TRUE(parseLine(hold(std::string("$VNRRG,5*") + lower)).ok()) << lower;
 }
 
 TEST(AsciiLine, BypassOnlyWhenAllowed) {
@@ -191,11 +199,11 @@ TEST(AsciiLineMalformed, WrongChecksumNamesTheRightOne) {
   const std::string body = "VNRRG,08,-114.314,+000.058,-001.773";
   char crc[8];
   std::snprintf(crc, sizeof crc, "%04X", manualCrc(body));
-  ASSERT_TRUE(parseLine("$" + body + "*" + crc).ok());
+  ASSERT_TRUE(parseLine(hold("$" + body + "*" + crc)).ok());
   for (std::size_t i = 0; i < body.size(); ++i) {
     std::string broken = body;
     broken[i] = static_cast<char>(broken[i] ^ 0x01);
-    auto b = parseLine("$" + broken + "*" + crc);
+    auto b = parseLine(hold("$" + broken + "*" + crc));
     EXPECT_FALSE(b.ok()) << broken;
   }
 }
@@ -203,7 +211,7 @@ TEST(AsciiLineMalformed, WrongChecksumNamesTheRightOne) {
 TEST(AsciiLineMalformed, TooManyFields) {
   std::string body = "VNWRG";
   for (std::size_t i = 0; i < kMaxFields; ++i) body += ",1";
-  auto full = parseLine(withXor(body));
+  auto full = parseLine(hold(withXor(body)));
   ASSERT_TRUE(full.ok()) << full.message();
   EXPECT_EQ(full->fields.size(), kMaxFields);
   expectError(withXor(body + ",1"), ErrorCode::kTooManyParameters);

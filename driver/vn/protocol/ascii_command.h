@@ -7,6 +7,8 @@
 #pragma once
 
 #include <array>
+#include <concepts>
+#include <string>
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
@@ -85,6 +87,9 @@ Command simpleCommand(CommandId id, std::uint8_t argument = 0);
 // exists or may be written is the register catalogue's to say).
 ParseResult<Command> parseCommand(const Line& line);
 ParseResult<Command> parseCommand(std::string_view text, const ParseOptions& options = ParseOptions::fromHost());
+template <typename S>  // the values would dangle: parse a string that outlives the result
+  requires std::same_as<S, std::string>
+ParseResult<Command> parseCommand(S&& temporary, const ParseOptions& options = ParseOptions::fromHost()) = delete;
 
 Result<std::string_view> formatCommand(const Command& command, Checksum checksum, std::span<char> out);
 
@@ -116,6 +121,9 @@ bool isResponseHeader(std::string_view header);
 ParseResult<Response> parseResponse(const Line& line);
 ParseResult<Response> parseResponse(std::string_view text,
                                     const ParseOptions& options = ParseOptions::fromDevice());
+template <typename S>  // the values would dangle: parse a string that outlives the result
+  requires std::same_as<S, std::string>
+ParseResult<Response> parseResponse(S&& temporary, const ParseOptions& options = ParseOptions::fromDevice()) = delete;
 
 Result<std::string_view> formatResponse(const Response& response, Checksum checksum, std::span<char> out);
 Result<std::string_view> formatError(ErrorCode code, Checksum checksum, std::span<char> out);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
@@ -131,6 +132,10 @@ struct ParseOptions {
 //   more than kMaxFields                         Too Many Parameters
 //   control or non-ASCII byte, '$' inside        Invalid Parameter (Invalid Command in the header)
 ParseResult<Line> parseLine(std::string_view text, const ParseOptions& options = {});
+// The views would dangle: parse a string that outlives the result.
+template <typename S>
+  requires std::same_as<S, std::string>
+ParseResult<Line> parseLine(S&& temporary, const ParseOptions& options = {}) = delete;
 
 // Writes a line into a caller buffer, field by field, without allocating:
 //   LineWriter w(buffer); w.header("VNRRG"); w.field("08"); auto line = w.finish(Checksum::k8Bit);
