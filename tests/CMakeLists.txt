@@ -1,6 +1,7 @@
 # Every tests/<area>/<name>_test.cc is one GoogleTest program; ctest runs each test case.
 # A test links the library of its area (protocol -> vn_protocol, ...).
 set(VN_TEST_LIBS_protocol vn_protocol)
+set(VN_TEST_LIBS_nav vn_nav)
 set(VN_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB VN_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -24,7 +25,8 @@ if(VN_BENCHMARKS)
   foreach(bench_source ${benches})
     get_filename_component(name ${bench_source} NAME_WE)
     add_executable(${name} ${bench_source})
-    target_link_libraries(${name} PRIVATE vn_protocol benchmark::benchmark)
+    target_link_libraries(${name} PRIVATE vn_protocol vn_nav benchmark::benchmark)
+    target_compile_definitions(${name} PRIVATE VN_DATA_DIR="${VN_DATA_DIR}")
   endforeach()
 endif()
 

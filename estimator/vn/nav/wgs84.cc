@@ -1,0 +1,112 @@
+#include "vn/nav/wgs84.h"
+
+#include <cmath>
+#include <limits>
+
+namespace vn::nav {
+namespace {
+
+// LLA <-> ECEF is done here rather than with GeographicLib::Geocentric, whose
+// documented error bound is 7 nm: vnstack wants round trips below 1 nm, which is
+// close to the resolution of a double itself (one ulp of a 6.4e6 m coordinate
+// is 0.93 nm, one ulp of a latitude above 1 rad is 1.4 nm).  The arithmetic is
+// carried in long double (64-bit mantissa on x86-64) so that only the final
+// rounding to double is left.  Where long double is plain double the results
+// are still right, to a few nm.
+using Real = long double;
+
+constexpr Real kA = wgs84::kA;
+constexpr Real kF = 1.0L / 298.257223563L;
+constexpr Real kE2 = kF * (2.0L - kF);
+constexpr Real kB = kA * (1.0L - kF);
+constexpr Real kEp2 = kE2 / ((1.0L - kF) * (1.0L - kF));  // second eccentricity squared
+
+}  // namespace
+
+double meridianRadius(double lat) {
+  const double s = std::sin(lat);
+  const double w2 = 1.0 - wgs84::kE2 * s * s;
+  return wgs84::kA * (1.0 - wgs84::kE2) / (w2 * std::sqrt(w2));
+}
+
+double primeVerticalRadius(double lat) {
+  const double s = std::sin(lat);
+  return wgs84::kA / std::sqrt(1.0 - wgs84::kE2 * s * s);
+}
+
+Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla) {
+  const Real sin_lat = std::sin(static_cast<Real>(lla.x()));
+  const Real cos_lat = std::cos(static_cast<Real>(lla.x()));
+  const Real h = lla.z();
+  const Real rn = kA / std::sqrt(1.0L - kE2 * sin_lat * sin_lat);
+  const Real rho = (rn + h) * cos_lat;  // distance from the polar axis
+  return {static_cast<double>(rho * std::cos(static_cast<Real>(lla.y()))),
+          static_cast<double>(rho * std::sin(static_cast<Real>(lla.y()))),
+          static_cast<double>((rn * (1.0L - kE2) + h) * sin_lat)};
+}
+
+Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {
+  const Real x = r_e.x();
+  const Real y = r_e.y();
+  const Real z = r_e.z();
+  const Real p = std::hypot(x, y);
+  // Bowring's iteration on the reduced latitude beta (tan beta = (1 - f) tan lat),
+  // kept as unnormalised (sin, cos) pairs so that no trigonometric function is
+  // needed inside the loop and the poles (p = 0) are ordinary points.
+  // Near the surface it converges to long double precision in three passes.
+  Real sin_beta = z;
+  Real cos_beta = (1.0L - kF) * p;
+  Real sin_lat = 0.0L;
+  Real cos_lat = 0.0L;
+  for (int pass = 0; pass < 8; ++pass) {
+    const Real norm = std::hypot(sin_beta, cos_beta);
+    if (norm == 0.0L) {  // the earth's centre: call it the north pole, h = -b
+      sin_beta = 1.0L;
+      cos_beta = 0.0L;
+    } else {
+      sin_beta /= norm;
+      cos_beta /= norm;
+    }
+    const Real num = z + kEp2 * kB * sin_beta * sin_beta * sin_beta;
+    const Real den = p - kE2 * kA * cos_beta * cos_beta * cos_beta;
+    const Real len = std::hypot(num, den);
+    const Real new_sin = num / len;
+    const Real new_cos = den / len;
+    const bool converged = std::abs(new_sin - sin_lat) + std::abs(new_cos - cos_lat) <=
+                           4.0L * std::numeric_limits<Real>::epsilon();
+    sin_lat = new_sin;
+    cos_lat = new_cos;
+    if (converged) break;
+    sin_beta = (1.0L - kF) * sin_lat;
+    cos_beta = cos_lat;
+  }
+  // Height along the normal; well conditioned at every latitude (no 1 / cos).
+  const Real h = p * cos_lat + z * sin_lat - kA * std::sqrt(1.0L - kE2 * sin_lat * sin_lat);
+  return {static_cast<double>(std::atan2(sin_lat, cos_lat)), static_cast<double>(std::atan2(y, x)),
+          static_cast<double>(h)};
+}
+
+Eigen::Matrix3d rotationNedToEcef(double lat, double lon) {
+  const double sl = std::sin(lat);
+  const double cl = std::cos(lat);
+  const double so = std::sin(lon);
+  const double co = std::cos(lon);
+  // Columns are the north, east and down unit vectors in ECEF.
+  Eigen::Matrix3d C_ne;
+  C_ne << -sl * co, -so, -cl * co,
+          -sl * so,  co, -cl * so,
+                cl, 0.0,      -sl;
+  return C_ne;
+}
+
+Eigen::Vector3d earthRateNed(double lat) {
+  return {wgs84::kOmegaIe * std::cos(lat), 0.0, -wgs84::kOmegaIe * std::sin(lat)};
+}
+
+Eigen::Vector3d transportRateNed(double lat, double h, const Eigen::Vector3d& v_ned) {
+  const double rn_h = primeVerticalRadius(lat) + h;
+  const double rm_h = meridianRadius(lat) + h;
+  return {v_ned.y() / rn_h, -v_ned.x() / rm_h, -v_ned.y() * std::tan(lat) / rn_h};
+}
+
+}  // namespace vn::nav

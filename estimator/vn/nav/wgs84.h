@@ -1,0 +1,50 @@
+// The WGS-84 ellipsoid: constants, radii of curvature, geodetic <-> ECEF,
+// the NED frame's orientation and the angular rates a NED mechanisation needs.
+//
+// Positions are geodetic LLA as (latitude rad, longitude rad, height above the
+// ellipsoid m); ECEF in metres.  Names follow the strapdown textbooks
+// (Groves; Titterton & Weston; KF-GINS): R_M meridian radius, R_N prime-vertical
+// radius, C_ne rotation NED -> ECEF, omega_ie earth rate, omega_en transport rate.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace vn::nav {
+namespace wgs84 {
+
+// Defining parameters (NIMA TR8350.2).
+inline constexpr double kA = 6378137.0;                // semi-major axis, m
+inline constexpr double kF = 1.0 / 298.257223563;      // flattening
+inline constexpr double kOmegaIe = 7.292115e-5;        // earth rotation rate, rad/s
+inline constexpr double kGM = 3.986004418e14;          // gravitational constant incl. atmosphere, m^3/s^2
+// Derived.
+inline constexpr double kB = kA * (1.0 - kF);          // semi-minor axis, m
+inline constexpr double kE2 = kF * (2.0 - kF);         // first eccentricity squared
+
+}  // namespace wgs84
+
+// Radius of curvature in the meridian, R_M = a (1 - e^2) / (1 - e^2 sin^2 lat)^(3/2).
+double meridianRadius(double lat);
+// Radius of curvature in the prime vertical, R_N = a / sqrt(1 - e^2 sin^2 lat).
+double primeVerticalRadius(double lat);
+
+// Geodetic (lat rad, lon rad, h m) -> ECEF (m).
+Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla);
+// ECEF (m) -> geodetic (lat rad in [-pi/2, pi/2], lon rad in [-pi, pi], h m).
+// Accurate to the last bits of a double at every latitude, poles included:
+// LLA -> ECEF -> LLA comes back within 1 nm near the earth.
+Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e);
+
+// C_ne: the rotation taking NED components at (lat, lon) to ECEF components,
+// v_e = C_ne v_n.  Its transpose is C_en.
+Eigen::Matrix3d rotationNedToEcef(double lat, double lon);
+
+// omega_ie^n: the earth's rotation seen in NED, (W cos lat, 0, -W sin lat) rad/s.
+Eigen::Vector3d earthRateNed(double lat);
+// omega_en^n: the rotation of NED relative to the earth caused by moving over
+// the curved ellipsoid with velocity v_ned (m/s) at latitude lat and height h,
+// (vE / (R_N + h), -vN / (R_M + h), -vE tan(lat) / (R_N + h)) rad/s.
+// Singular at the poles (tan lat), as every NED mechanisation is.
+Eigen::Vector3d transportRateNed(double lat, double h, const Eigen::Vector3d& v_ned);
+
+}  // namespace vn::nav
