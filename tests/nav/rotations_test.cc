@@ -1,0 +1,264 @@
+#include "vn/nav/rotations.h"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+namespace vn::nav {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+const Eigen::Vector3d kNorth(1, 0, 0);
+const Eigen::Vector3d kEast(0, 1, 0);
+const Eigen::Vector3d kDown(0, 0, 1);
+
+Eigen::Vector3d ypr(double yaw_deg, double pitch_deg, double roll_deg) {
+  return {yaw_deg * kDeg, pitch_deg * kDeg, roll_deg * kDeg};
+}
+
+// The 3-2-1 sequence built from Eigen's active elementary rotations, an
+// independent route to C_nb = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Quaterniond referenceQnb(const Eigen::Vector3d& e) {
+  return Eigen::AngleAxisd(e.x(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(e.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(e.z(), Eigen::Vector3d::UnitX());
+}
+
+double quaternionDistance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return std::min((a.coeffs() - b.coeffs()).norm(), (a.coeffs() + b.coeffs()).norm());
+}
+
+TEST(Rotations, YawNinetyPutsNorthOnTheLeft) {
+  // Yaw +90 deg is a right-handed turn about down: the nose (body X) swings from
+  // north to east.  Seen from the body, north is then on the left, body -Y, and
+  // east is straight ahead, body +X.
+  const Eigen::Matrix3d C_bn = dcmFromYpr(ypr(90, 0, 0));
+  EXPECT_LT((C_bn * kNorth - Eigen::Vector3d(0, -1, 0)).norm(), 1e-15);
+  EXPECT_LT((C_bn * kEast - Eigen::Vector3d(1, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((C_bn * kDown - kDown).norm(), 1e-15);
+  // Its quaternion turns +90 deg about down: [x y z w] = [0 0 sin45 cos45].
+  const Eigen::Vector4d xyzw = xyzwFromQuaternion(quaternionFromYpr(ypr(90, 0, 0)));
+  EXPECT_LT((xyzw - Eigen::Vector4d(0, 0, std::sqrt(0.5), std::sqrt(0.5))).norm(), 1e-15);
+}
+
+TEST(Rotations, PitchUpAndRollRightSigns) {
+  // Pitch +30 deg is nose up: the down direction falls behind the nose, so in
+  // the body it has a negative X part; an accelerometer at rest, which reads
+  // -g = (0, 0, -9.8) in NED, sees +X specific force.
+  const Eigen::Vector3d down_b = dcmFromYpr(ypr(0, 30, 0)) * kDown;
+  EXPECT_LT((down_b - Eigen::Vector3d(-0.5, 0, std::sqrt(3) / 2)).norm(), 1e-15);
+  EXPECT_GT((dcmFromYpr(ypr(0, 30, 0)) * Eigen::Vector3d(0, 0, -9.8)).x(), 0.0);
+  // Roll +30 deg is right wing down: down gains a +Y (right) part in the body.
+  const Eigen::Vector3d down_r = dcmFromYpr(ypr(0, 0, 30)) * kDown;
+  EXPECT_LT((down_r - Eigen::Vector3d(0, 0.5, std::sqrt(3) / 2)).norm(), 1e-15);
+}
+
+TEST(Rotations, DcmMatchesTheElementaryRotationProduct) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d e(u(rng), u(rng) / 2, u(rng));
+    const Eigen::Matrix3d expected = referenceQnb(e).toRotationMatrix().transpose();
+    EXPECT_LT((dcmFromYpr(e) - expected).norm(), 1e-14);
+    EXPECT_LT(quaternionDistance(quaternionFromYpr(e), referenceQnb(e)), 1e-15);
+    EXPECT_LT((dcmFromQuaternion(quaternionFromYpr(e)) - expected).norm(), 1e-14);
+  }
+}
+
+TEST(Rotations, YprRoundTrips) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d e(u(rng), u(rng) / 2, u(rng));
+    const Eigen::Vector3d back = yprFromDcm(dcmFromYpr(e));
+    EXPECT_NEAR(back.x(), e.x(), 1e-12);
+    EXPECT_NEAR(back.y(), e.y(), 1e-12);
+    EXPECT_NEAR(back.z(), e.z(), 1e-12);
+    const Eigen::Vector3d via_q = yprFromQuaternion(quaternionFromYpr(e));
+    EXPECT_LT((via_q - e).norm(), 1e-12);
+  }
+}
+
+TEST(Rotations, RangesAtTheEdges) {
+  // Yaw 180 and -180 are the same attitude; roll likewise.  Both come back in [-pi, pi).
+  const Eigen::Vector3d e = yprFromDcm(dcmFromYpr(ypr(180, 10, -180)));
+  EXPECT_NEAR(std::abs(e.x()), kPi, 1e-12);
+  EXPECT_NEAR(std::abs(e.z()), kPi, 1e-12);
+  EXPECT_LT(e.x(), kPi);
+  // Yaw 270 is -90.
+  EXPECT_NEAR(yprFromDcm(dcmFromYpr(ypr(270, 0, 0))).x(), -kPi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(wrapPi(3 * kPi / 2), -kPi / 2);
+  EXPECT_DOUBLE_EQ(wrapPi(-3 * kPi / 2), kPi / 2);
+  EXPECT_DOUBLE_EQ(wrapPi(kPi), -kPi);
+}
+
+TEST(Rotations, GimbalLock) {
+  // Pitch +90: C_bn depends only on roll - yaw (rows 2, 3 are functions of it),
+  // so (yaw 30, roll 20) is the same attitude as (yaw 10, roll 0).
+  // Pitch -90: only roll + yaw counts, so it is (yaw 50, roll 0).
+  struct Case {
+    Eigen::Vector3d in, expected;
+  } cases[] = {{ypr(30, 90, 20), ypr(10, 90, 0)},
+               {ypr(30, -90, 20), ypr(50, -90, 0)},
+               {ypr(-170, 90, 40), ypr(150, 90, 0)},
+               {ypr(0, 90, 0), ypr(0, 90, 0)}};
+  for (const Case& c : cases) {
+    const Eigen::Matrix3d C_bn = dcmFromYpr(c.in);
+    const Eigen::Vector3d e = yprFromDcm(C_bn);
+    EXPECT_TRUE(std::isfinite(e.x()) && std::isfinite(e.y()) && std::isfinite(e.z()));
+    EXPECT_NEAR(e.x(), c.expected.x(), 1e-9) << c.in.transpose() / kDeg;
+    EXPECT_NEAR(e.y(), c.expected.y(), 1e-9);
+    EXPECT_EQ(e.z(), 0.0);
+    // Whatever the split, the attitude is the same.
+    EXPECT_LT((dcmFromYpr(e) - C_bn).norm(), 1e-12);
+    EXPECT_LT((dcmFromYpr(yprFromQuaternion(quaternionFromDcm(C_bn))) - C_bn).norm(), 1e-12);
+  }
+  // Just off lock the attitude still comes back exactly, even though the split
+  // between yaw and roll is poorly conditioned there.
+  for (double off : {1e-6, 1e-8, 1e-9}) {
+    const Eigen::Matrix3d C_bn = dcmFromYpr({0.4, kPi / 2 - off, -1.1});
+    EXPECT_LT((dcmFromYpr(yprFromDcm(C_bn)) - C_bn).norm(), 1e-12) << off;
+  }
+  // Inside the lock band (cos(pitch) < 1e-10) roll is forced to 0, which drops
+  // terms of size cos(pitch): the rebuilt DCM may differ by that much, no more.
+  const double off = 1e-11;
+  const Eigen::Matrix3d C_bn = dcmFromYpr({0.4, kPi / 2 - off, -1.1});
+  EXPECT_EQ(yprFromDcm(C_bn).z(), 0.0);
+  EXPECT_LT((dcmFromYpr(yprFromDcm(C_bn)) - C_bn).norm(), 3 * off);
+}
+
+TEST(Rotations, QuaternionDcmRoundTrips) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+    q.normalize();
+    const Eigen::Quaterniond back = quaternionFromDcm(dcmFromQuaternion(q));
+    EXPECT_GE(back.w(), 0.0);
+    EXPECT_LT(quaternionDistance(back, q), 1e-14);
+  }
+  // Rotations by pi (w = 0), where the trace-based formula would divide by zero.
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1).normalized()}) {
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(kPi, axis));
+    EXPECT_LT(quaternionDistance(quaternionFromDcm(dcmFromQuaternion(q)), q), 1e-14);
+  }
+}
+
+TEST(Rotations, DcmFromQuaternionMapsNedToBody) {
+  // q_nb turns body vectors into NED: q_nb * v_b = v_n, so C_bn = R(q_nb)^T.
+  const Eigen::Quaterniond q_nb = quaternionFromYpr(ypr(35, -12, 60));
+  const Eigen::Vector3d v_b(0.3, -1.2, 2.0);
+  const Eigen::Vector3d v_n = q_nb * v_b;
+  EXPECT_LT((dcmFromQuaternion(q_nb) * v_n - v_b).norm(), 1e-14);
+}
+
+TEST(Rotations, RotationVector) {
+  // (0, 0, pi/2) is the yaw +90 turn.
+  EXPECT_LT(quaternionDistance(quaternionFromRotationVector({0, 0, kPi / 2}), quaternionFromYpr(ypr(90, 0, 0))),
+            1e-15);
+  // Zero and tiny vectors: exact identity, and first order q = (1, phi / 2).
+  const Eigen::Quaterniond id = quaternionFromRotationVector(Eigen::Vector3d::Zero());
+  EXPECT_EQ(id.w(), 1.0);
+  EXPECT_EQ(id.vec().norm(), 0.0);
+  const Eigen::Vector3d tiny(1e-12, -2e-12, 3e-12);
+  EXPECT_LT((quaternionFromRotationVector(tiny).vec() - tiny / 2).norm(), 1e-28);
+  EXPECT_LT((rotationVectorFromQuaternion(quaternionFromRotationVector(tiny)) - tiny).norm(), 1e-27);
+  // Round trips over all angles up to pi, compared with Eigen's AngleAxis.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> angle(0.0, kPi);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const double a = i < 10 ? std::pow(10.0, -i) : angle(rng);  // include 1e-9 ... 1
+    const Eigen::Vector3d phi = a * axis;
+    const Eigen::Quaterniond q = quaternionFromRotationVector(phi);
+    EXPECT_LT(quaternionDistance(q, Eigen::Quaterniond(Eigen::AngleAxisd(a, axis))), 1e-15);
+    EXPECT_LT((rotationVectorFromQuaternion(q) - phi).norm(), 1e-14);
+    EXPECT_LT((rotationVectorFromQuaternion(Eigen::Quaterniond(-q.coeffs())) - phi).norm(), 1e-14);
+  }
+  EXPECT_NEAR(rotationVectorFromQuaternion(Eigen::Quaterniond(0, 0, 1, 0)).norm(), kPi, 1e-15);
+}
+
+TEST(Rotations, QuaternionFromTwoVectors) {
+  // North to east is yaw +90 (in the active sense q * from = to).
+  const auto q = quaternionFromTwoVectors(kNorth, 5.0 * kEast);
+  ASSERT_TRUE(q.ok()) << q.message();
+  EXPECT_LT(quaternionDistance(*q, quaternionFromYpr(ypr(90, 0, 0))), 1e-15);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d a(n(rng), n(rng), n(rng));
+    Eigen::Vector3d b(n(rng), n(rng), n(rng));
+    if (i % 3 == 0) b = a + 1e-9 * b;  // nearly parallel
+    if (i % 3 == 1) b = -a + 1e-9 * b;  // nearly opposite
+    const auto r = quaternionFromTwoVectors(a, b);
+    ASSERT_TRUE(r.ok());
+    EXPECT_LT((*r * a.normalized() - b.normalized()).norm(), 1e-12);
+    EXPECT_NEAR(r->norm(), 1.0, 1e-15);
+    // Smallest rotation: its angle is the angle between the vectors.
+    EXPECT_NEAR(Eigen::AngleAxisd(*r).angle(), std::atan2(a.cross(b).norm(), a.dot(b)), 1e-12);
+  }
+  // Exactly opposite, along an axis and not.
+  for (const Eigen::Vector3d& a : {kNorth, kDown, Eigen::Vector3d(1, 2, 3)}) {
+    const auto r = quaternionFromTwoVectors(a, -a);
+    ASSERT_TRUE(r.ok());
+    EXPECT_LT((*r * a + a).norm(), 1e-14);
+  }
+  // Accelerometer levelling: the body specific force at rest points up in NED.
+  const Eigen::Matrix3d C_bn = dcmFromYpr(ypr(0, 10, -20));
+  const Eigen::Vector3d f_b = C_bn * Eigen::Vector3d(0, 0, -9.8);
+  const auto level = quaternionFromTwoVectors(f_b, -kDown);
+  ASSERT_TRUE(level.ok());
+  const Eigen::Vector3d e = yprFromQuaternion(*level);
+  EXPECT_NEAR(e.y(), 10 * kDeg, 0.5 * kDeg);  // pitch and roll recovered up to the
+  EXPECT_NEAR(e.z(), -20 * kDeg, 0.5 * kDeg); // unobservable yaw coupling
+
+  const auto bad = quaternionFromTwoVectors(Eigen::Vector3d::Zero(), kEast);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("non-zero"), std::string::npos) << bad.message();
+  EXPECT_FALSE(quaternionFromTwoVectors(kNorth, Eigen::Vector3d(NAN, 0, 0)).ok());
+}
+
+TEST(Rotations, XyzwIsScalarLast) {
+  // [0 0 sin45 cos45] is yaw +90; read as scalar-first it would be a turn
+  // about body Y instead, which this catches.
+  const auto q = quaternionFromXyzw({0, 0, std::sqrt(0.5), std::sqrt(0.5)});
+  ASSERT_TRUE(q.ok()) << q.message();
+  EXPECT_DOUBLE_EQ(q->w(), std::sqrt(0.5));
+  EXPECT_DOUBLE_EQ(q->z(), std::sqrt(0.5));
+  EXPECT_NEAR(yprToDegrees(yprFromQuaternion(*q)).x(), 90.0, 1e-12);
+  const Eigen::Vector4d raw(0.1, -0.2, 0.3, 0.9);
+  const auto r = quaternionFromXyzw(raw / raw.norm());
+  ASSERT_TRUE(r.ok());
+  EXPECT_LT((xyzwFromQuaternion(*r) - raw / raw.norm()).norm(), 1e-15);
+  // Float-precision input is normalised.
+  const auto f = quaternionFromXyzw({0.0f, 0.0f, 0.7071069f, 0.7071069f});
+  ASSERT_TRUE(f.ok());
+  EXPECT_NEAR(f->norm(), 1.0, 1e-15);
+}
+
+TEST(Rotations, XyzwRejectsNonUnitInput) {
+  const auto zero = quaternionFromXyzw(Eigen::Vector4d::Zero());
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.message().find("norm"), std::string::npos) << zero.message();
+  EXPECT_FALSE(quaternionFromXyzw({1, 2, 3, 4}).ok());
+  EXPECT_FALSE(quaternionFromXyzw({0, 0, 0, NAN}).ok());
+  EXPECT_FALSE(quaternionFromXyzw({0, 0, 0, INFINITY}).ok());
+  EXPECT_TRUE(quaternionFromXyzw({0, 0, 0, 1.0005}).ok());
+  EXPECT_FALSE(quaternionFromXyzw({0, 0, 0, 1.0005}, 1e-4).ok());
+}
+
+TEST(Rotations, DegreesAndSkew) {
+  EXPECT_LT((yprFromDegrees({180, 90, -45}) - Eigen::Vector3d(kPi, kPi / 2, -kPi / 4)).norm(), 1e-15);
+  EXPECT_LT((yprToDegrees(yprFromDegrees({12.5, -3, 170})) - Eigen::Vector3d(12.5, -3, 170)).norm(), 1e-12);
+  const Eigen::Vector3d a(1, -2, 3), b(-0.5, 4, 2);
+  EXPECT_LT((skew(a) * b - a.cross(b)).norm(), 1e-15);
+  EXPECT_LT((skew(a) + skew(a).transpose()).norm(), 0.0 + 1e-300);
+}
+
+}  // namespace
+}  // namespace vn::nav
