@@ -1,7 +1,9 @@
 #include "vn/nav/wgs84.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <random>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -88,7 +90,19 @@ TEST(Wgs84, LlaEcefRoundTripOverTheGlobe) {
       }
     }
   }
+  // And 200000 random points, a tenth of them within 0.1 mrad of a pole.
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200000; ++i) {
+    double lat = u(rng) * kPi / 2;
+    if (i % 10 == 0) lat = std::copysign(kPi / 2 - 1e-4 * std::abs(u(rng)), lat);
+    const Eigen::Vector3d lla(lat, u(rng) * kPi, 50000.0 + 51000.0 * u(rng));
+    const double err = llaErrorMetres(lla, llaFromEcef(ecefFromLla(lla)));
+    worst = std::max(worst, err);
+    if (err >= 1e-9) ADD_FAILURE() << lla.transpose() << " err " << err;
+  }
   RecordProperty("worst_lla_round_trip_m", std::to_string(worst));
+  std::printf("worst LLA round trip %.3g m\n", worst);
 }
 
 TEST(Wgs84, EcefLlaRoundTripOfEcefPoints) {

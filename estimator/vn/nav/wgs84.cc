@@ -49,7 +49,7 @@ Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {
   const Real x = r_e.x();
   const Real y = r_e.y();
   const Real z = r_e.z();
-  const Real p = std::hypot(x, y);
+  const Real p = std::sqrt(x * x + y * y);  // long double's range makes hypot's care unneeded
   // Bowring's iteration on the reduced latitude beta (tan beta = (1 - f) tan lat),
   // kept as unnormalised (sin, cos) pairs so that no trigonometric function is
   // needed inside the loop and the poles (p = 0) are ordinary points.
@@ -59,7 +59,7 @@ Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {
   Real sin_lat = 0.0L;
   Real cos_lat = 0.0L;
   for (int pass = 0; pass < 8; ++pass) {
-    const Real norm = std::hypot(sin_beta, cos_beta);
+    const Real norm = std::sqrt(sin_beta * sin_beta + cos_beta * cos_beta);
     if (norm == 0.0L) {  // the earth's centre: call it the north pole, h = -b
       sin_beta = 1.0L;
       cos_beta = 0.0L;
@@ -69,7 +69,7 @@ Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {
     }
     const Real num = z + kEp2 * kB * sin_beta * sin_beta * sin_beta;
     const Real den = p - kE2 * kA * cos_beta * cos_beta * cos_beta;
-    const Real len = std::hypot(num, den);
+    const Real len = std::sqrt(num * num + den * den);
     const Real new_sin = num / len;
     const Real new_cos = den / len;
     const bool converged = std::abs(new_sin - sin_lat) + std::abs(new_cos - cos_lat) <=
