@@ -170,6 +170,8 @@ TEST(Wmm, MalformedFilesAreErrorsNamingTheProblem) {
       {"2025.0 WMM2025 11/13/2024\n 0 0 -29351.8 0.0 12.0 0.0\n", "degree n"},
       {"2025.0 WMM2025 11/13/2024\n 1 0 -29351.8 5.0 12.0 0.0\n 1 1 1 1 1 1\n", "m = 0"},
       {"2025.0 WMM2025 11/13/2024\n 1 0 1 0 0 0\n 1 0 1 0 0 0\n 1 1 1 1 1 1\n", "twice"},
+      {"2025.0 WMM2025 11/13/2024\n 1 0 -3e7 0.0 12.0 0.0\n 1 1 1 1 1 1\n", "1e6 nT"},
+      {"2025.0 WMM2025 11/13/2024\n 1 0 -29351.8 0.0 nan 0.0\n 1 1 1 1 1 1\n", "6 numbers"},
   };
   for (const Case& c : cases) {
     const auto model = MagneticModel::parse(c.text);

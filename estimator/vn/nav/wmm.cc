@@ -24,6 +24,7 @@ struct MagneticModel::Series {
 namespace {
 
 constexpr int kMaxDegree = 133;  // WMMHR's degree; anything above is not a WMM
+constexpr double kMaxAbsCoefficient = 1e6;  // nT or nT/yr; the main field's g10 is ~3e4
 
 // Splits a line into whitespace-separated tokens without allocating per token.
 int tokenize(std::string_view line, std::string_view* out, int max_tokens) {
@@ -111,6 +112,10 @@ Result<MagneticModel> MagneticModel::parse(std::string_view text) {
     if (count != 6 || !toInt(tok[0], r.n) || !toInt(tok[1], r.m) || !toDouble(tok[2], r.g) ||
         !toDouble(tok[3], r.h) || !toDouble(tok[4], r.dg) || !toDouble(tok[5], r.dh)) {
       return Status::Error(where + "expected 6 numbers 'n m g h dg dh' (degree, order, nT, nT, nT/yr, nT/yr)");
+    }
+    if (std::abs(r.g) > kMaxAbsCoefficient || std::abs(r.h) > kMaxAbsCoefficient ||
+        std::abs(r.dg) > kMaxAbsCoefficient || std::abs(r.dh) > kMaxAbsCoefficient) {
+      return Status::Error(where + "coefficients must lie within +-1e6 nT (nT/yr); the largest, g10, is ~30000 nT");
     }
     if (r.n < 1 || r.n > kMaxDegree || r.m < 0 || r.m > r.n) {
       return Status::Error(where + "degree n must be 1.." + std::to_string(kMaxDegree) + " and order m 0..n");
