@@ -43,7 +43,7 @@ class MagneticModel {
 
   // The field at geodetic latitude lat, longitude lon (rad), height h above the
   // WGS-84 ellipsoid (m), at decimal_year (e.g. 2025.5 = early July 2025).
-  // Allocation-free; about a microsecond.
+  // Allocation-free; 1-2 microseconds (tests/bench/wmm_bench.cc).
   MagneticField field(double lat, double lon, double h, double decimal_year) const;
 
   // Ok inside [validFrom(), validUntil()], else an error naming the window.
