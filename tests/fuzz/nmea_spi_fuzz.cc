@@ -2,6 +2,10 @@
 // read outside their input, and whatever parses must format again.
 #include <array>
 #include <cstddef>
+#include <string>
+#include <vector>
+
+#include "fuzz_runner.h"
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -29,4 +33,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)p::spi::decodeResponse(bytes.subspan(3), p::spi::Command::kReadRegister, data[1], data[2] % 80, options);
   }
   return 0;
+}
+
+// Seeds: well-formed sentences, a TSS1 line and the manual's SPI examples.
+std::vector<std::vector<std::uint8_t>> vnFuzzSeeds() {
+  std::vector<std::vector<std::uint8_t>> seeds;
+  for (std::string text : {std::string("$GPTHS,88.01,A*36\r\n"),
+                           std::string("$GPZDA,201530.00,04,07,2002,00,00*60\r\n"),
+                           std::string(":00FFFF -0049 0088 -0043\r\n"), std::string("$GPGGA,,,,,,0,,,,,,,,*66\r\n")}) {
+    seeds.emplace_back(text.begin(), text.end());
+  }
+  seeds.push_back({0x01, 0x05, 0x00, 0x00});
+  seeds.push_back({0x00, 0x01, 0x05, 0x00, 0x00, 0xC2, 0x01, 0x00});
+  seeds.push_back({0x02, 0x23, 0x00, 0x00, 0x01, 0x02, 0x01, 0x01});
+  seeds.push_back({0x00, 0x02, 0x01, 0x09});
+  return seeds;
 }

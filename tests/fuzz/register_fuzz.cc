@@ -2,6 +2,9 @@
 // register, the rest is both an ASCII parameter string and a binary payload.
 // Whatever parses must format, validate and re-parse without faults.
 #include <cstddef>
+#include <vector>
+
+#include "fuzz_runner.h"
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -29,4 +32,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (spec.repeats_last) (void)binaryOutputConfig(*decoded);
   }
   return 0;
+}
+
+// Seeds: each register's factory default as ASCII and as binary, so every
+// register's codec is exercised from the first run.
+std::vector<std::vector<std::uint8_t>> vnFuzzSeeds() {
+  using namespace vn::protocol;
+  std::vector<std::vector<std::uint8_t>> seeds;
+  auto table = allRegisters();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    RegisterValue value = factoryDefault(table[i]);
+    std::string text = formatAsciiFields(value);
+    std::vector<std::uint8_t> seed = {static_cast<std::uint8_t>(i)};
+    seed.insert(seed.end(), text.begin(), text.end());
+    seeds.push_back(seed);
+    std::vector<std::uint8_t> binary(binarySize(value) + 1);
+    binary[0] = static_cast<std::uint8_t>(i);
+    if (encodeBinary(value, std::span(binary).subspan(1)).ok()) seeds.push_back(binary);
+  }
+  return seeds;
 }
