@@ -27,7 +27,9 @@ add_custom_command(
 add_custom_target(vn_lcmtypes_cpp_gen DEPENDS ${cpp_headers})
 add_library(vn_lcmtypes INTERFACE)
 add_dependencies(vn_lcmtypes vn_lcmtypes_cpp_gen)
-target_include_directories(vn_lcmtypes INTERFACE ${cpp_out})
+# SYSTEM: lcm-gen's code trips -Wconversion/-Wpedantic, and consumers build
+# with -Werror; the generated code is not ours to fix.
+target_include_directories(vn_lcmtypes SYSTEM INTERFACE ${cpp_out})
 target_link_libraries(vn_lcmtypes INTERFACE PkgConfig::LCM)
 
 set(jar ${CMAKE_BINARY_DIR}/lcmtypes.jar)

@@ -1,6 +1,7 @@
 # Every tests/<area>/<name>_test.cc is one GoogleTest program; ctest runs each test case.
 # A test links the library of its area (protocol -> vn_protocol, ...).
 set(VN_TEST_LIBS_protocol vn_protocol)
+set(VN_TEST_LIBS_lcmtypes vn_lcmtypes vn_protocol)
 set(VN_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB VN_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
