@@ -39,3 +39,10 @@ if(VN_FUZZ)
     target_link_libraries(${name} PRIVATE vn_protocol)
   endforeach()
 endif()
+
+# The jar test runs `jar tf`, java and scripts/lcm-spy against build/lcmtypes.jar.
+if(TARGET lcmtypes_jar_test)
+  add_dependencies(lcmtypes_jar_test vn_lcmtypes_jar)
+  target_compile_definitions(lcmtypes_jar_test PRIVATE
+    VN_JAR_EXECUTABLE="${Java_JAR_EXECUTABLE}" VN_JAVA_EXECUTABLE="${Java_JAVA_EXECUTABLE}" VN_LCM_JAR="${LCM_JAR}")
+endif()
