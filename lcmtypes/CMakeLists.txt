@@ -1,4 +1,8 @@
 # Message types: C++ headers and a Java jar (for lcm-spy) generated at build time.
+# Constants are int8_t/int16_t on purpose: with --cpp-std c++11 lcm-gen makes
+# them `static constexpr` (usable by reference, e.g. in EXPECT_EQ or
+# std::max), whereas int32_t constants become separate unnamed enums whose
+# `A | B` is deprecated in C++20.
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(Java 17 COMPONENTS Development REQUIRED)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java REQUIRED)
@@ -21,7 +25,7 @@ endforeach()
 add_custom_command(
   OUTPUT ${cpp_headers}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_out}
-  COMMAND ${LCM_GEN} --cpp --cpp-hpath ${cpp_out} ${VN_LCM_FILES}
+  COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${cpp_out} ${VN_LCM_FILES}
   DEPENDS ${VN_LCM_FILES}
   COMMENT "lcm-gen --cpp")
 add_custom_target(vn_lcmtypes_cpp_gen DEPENDS ${cpp_headers})

@@ -24,7 +24,8 @@ struct LcmStruct {
   std::string package;
   std::string name;
   std::vector<LcmMember> members;
-  std::map<std::string, std::string> constants;  // name -> value text
+  std::map<std::string, std::string> constants;       // name -> value text
+  std::map<std::string, std::string> constant_types;  // name -> "int8_t", ...
 
   const LcmMember* member(const std::string& member_name) const {
     for (const LcmMember& m : members)
@@ -95,6 +96,7 @@ inline LcmStruct parseLcmFile(const std::filesystem::path& path) {
         std::size_t eq = item.find('=');
         if (eq == std::string::npos) return LcmStruct{};
         result.constants[trim(item.substr(0, eq))] = trim(item.substr(eq + 1));
+        result.constant_types[trim(item.substr(0, eq))] = type;
       }
       continue;
     }
