@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,19 @@ TYPED_TEST(RoundTrip, RejectsEveryTruncation) {
     EXPECT_LT(out.decode(cut.data(), 0, static_cast<int>(n)), 0) << "decoded from " << n << " of "
                                                                   << bytes.size() << " bytes";
   }
+}
+
+TEST(RoundTrip, NegativeElementCountThrowsInsteadOfReading) {
+  // lcm-gen 1.3's decode resizes the vector to the signed count before
+  // reading: a corrupt negative count throws std::length_error (a consumer's
+  // handler must not assume decode never throws), and nothing is read.
+  vn::gnss_sat_info_t empty{};
+  std::vector<std::uint8_t> bytes = encode(empty);
+  ASSERT_EQ(empty.num_sats, 0);
+  bytes[bytes.size() - 2] = 0xFF;  // num_sats is the last member: big-endian int16 -1
+  bytes[bytes.size() - 1] = 0xFF;
+  vn::gnss_sat_info_t out{};
+  EXPECT_THROW(out.decode(bytes.data(), 0, static_cast<int>(bytes.size())), std::length_error);
 }
 
 TEST(RoundTrip, EveryLcmSourceIsInTheTypeList) {
