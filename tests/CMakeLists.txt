@@ -3,6 +3,7 @@
 set(VN_TEST_LIBS_protocol vn_protocol)
 set(VN_TEST_LIBS_sim vn_sim)
 set(VN_TEST_LIBS_nav vn_nav)
+set(VN_TEST_LIBS_lcmtypes vn_lcmtypes vn_protocol)
 set(VN_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB VN_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -56,3 +57,10 @@ foreach(fuzz_source ${fuzzers})
     target_link_libraries(${name} PRIVATE vn_protocol vn_nav)
   endif()
 endforeach()
+
+# The jar test runs `jar tf`, java and scripts/lcm-spy against build/lcmtypes.jar.
+if(TARGET lcmtypes_jar_test)
+  add_dependencies(lcmtypes_jar_test vn_lcmtypes_jar)
+  target_compile_definitions(lcmtypes_jar_test PRIVATE
+    VN_JAR_EXECUTABLE="${Java_JAR_EXECUTABLE}" VN_JAVA_EXECUTABLE="${Java_JAVA_EXECUTABLE}" VN_LCM_JAR="${LCM_JAR}")
+endif()
