@@ -2,3 +2,5 @@
 file(GLOB VN_PROTOCOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vn/protocol/*.cc)
 add_library(vn_protocol STATIC ${VN_PROTOCOL_SOURCES})
 target_include_directories(vn_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Binary outputs are Eigen fixed-size vectors (binary_output.h).
+target_link_libraries(vn_protocol PUBLIC Eigen3::Eigen)
