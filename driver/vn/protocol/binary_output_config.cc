@@ -165,8 +165,10 @@ double outputRateHz(const BinaryOutputConfig& config) {
 }
 
 double bytesPerSecond(const BinaryOutputConfig& config, int elements) {
-  double rate = outputRateHz(config);
-  return rate == 0.0 ? 0.0 : static_cast<double>(packetSize(config.selection, elements)) * rate;
+  if (outputRateHz(config) == 0.0) return 0.0;
+  // Multiply before dividing: the product is an exact integer, so a load
+  // exactly at a baud limit compares equal instead of off by rounding.
+  return static_cast<double>(packetSize(config.selection, elements) * kImuRateHz) / config.rate_divisor;
 }
 
 Status checkBaudRate(std::span<const BinaryOutputConfig> configs, int port, std::uint32_t baud, int elements) {
