@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <vector>
 
 namespace vn::protocol::binary {
@@ -109,6 +111,24 @@ TEST(BinaryLayout, ExtensionWordOfManualConfigExample3) {
   ASSERT_EQ(parseHeader(packet, header), Scan::kComplete);
   EXPECT_EQ(header.selection, s);
   EXPECT_EQ(header.header_size, 12u);
+}
+
+TEST(BinaryLayout, WriteHeaderNeverExceedsItsMaximum) {
+  // Found while building registers 75-77: an all-ones mask (bits 30-31 set)
+  // made writeHeader emit three words per group, 37 bytes where the header
+  // documents at most 1 + 6 * 4.
+  OutputSelection all;
+  all.fields.fill(0xFFFFFFFFu);
+  std::uint8_t out[64];
+  std::fill(std::begin(out), std::end(out), 0xEE);
+  EXPECT_EQ(writeHeader(all, out), 25u);
+  EXPECT_EQ(out[25], 0xEE);
+  // Each group: 0xFFFF (bits 0-14 and extension) then 0x7FFF (bits 15-29).
+  EXPECT_EQ(out[0], 0x3F);
+  EXPECT_EQ(out[1], 0xFF);
+  EXPECT_EQ(out[2], 0xFF);
+  EXPECT_EQ(out[3], 0xFF);
+  EXPECT_EQ(out[4], 0x7F);
 }
 
 TEST(BinaryLayout, RefusesReservedGroupsAndFields) {

@@ -82,7 +82,9 @@ std::size_t writeHeader(const OutputSelection& selection, std::uint8_t* out) {
   std::size_t n = 0;
   out[n++] = selection.groupMask();
   for (int g = 0; g < kGroupCount; ++g) {
-    std::uint32_t mask = selection.fields[g];
+    // Two words hold 30 bits: without the cap, bits 30-31 would ask for a
+    // third word and overrun the documented 25-byte maximum.
+    std::uint32_t mask = selection.fields[g] & ((1u << kMaxFieldBits) - 1);
     if (mask == 0) continue;
     // 15 field bits per word; bit 15 says another word follows.
     do {

@@ -91,7 +91,9 @@ struct OutputSelection {
 
 // The header bytes after the sync byte: the group byte(s) and each selected
 // group's field word(s), little-endian, with extension bits where needed.
-// Returns the number of bytes written (at most 1 + 6 * 4).
+// Returns the number of bytes written (at most 1 + 6 * 4).  Mask bits 30
+// and 31 have no place in two field words and are not written (no such
+// field exists; valid() is false for them).
 std::size_t writeHeader(const OutputSelection& selection, std::uint8_t* out);
 
 enum class Scan : std::uint8_t {
