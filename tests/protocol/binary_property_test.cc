@@ -165,7 +165,7 @@ TEST_F(BinaryProperty, RandomBytesNeverReadOutOfBounds) {
     std::vector<std::uint8_t> bytes(1 + rng() % 120);
     for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
     bytes[0] = 0xFA;
-    if (trial % 2) bytes[1] &= 0x3F;  // plausible group byte
+    if (trial % 2 && bytes.size() > 1) bytes[1] &= 0x3F;  // plausible group byte
     if (!decodeExact(bytes, *out).ok()) continue;
     ++accepted;
     auto n = encodePacket(out->present, *out, buf);
