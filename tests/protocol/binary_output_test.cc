@@ -334,6 +334,15 @@ TEST_F(BinaryOutputTest, CommonAndOwnGroupFillTheSameMembers) {
   EXPECT_TRUE(commonEquivalent(15).empty());
 }
 
+TEST_F(BinaryOutputTest, QuantityCarriedTwiceTakesTheOwnGroupCopy) {
+  // Group 1 InsStatus (bit 12) then group 6 InsStatus (bit 0): payload order
+  // is group 1 first, so the group-6 copy is the one kept.
+  auto packet = framePacket({0x21, 0x00, 0x10, 0x01, 0x00}, Bytes().u16(0x0001).u16(0x0006).v);
+  ASSERT_TRUE(decodePacket(packet, *out).ok());
+  EXPECT_EQ(out->ins.status.raw, 0x0006);
+  EXPECT_TRUE(out->quantities().has(Group::kIns, ins::kInsStatus));
+}
+
 TEST_F(BinaryOutputTest, AbsentFieldsKeepTheirValues) {
   out->imu.temperature = 42.0f;
   ASSERT_TRUE(decodePacket(kExample1, *out).ok());

@@ -130,7 +130,8 @@ std::size_t packetSize(const OutputSelection& selection, int elements = 0);
 
 // Checks sync byte, header (reserved groups/fields), that `packet` is exactly
 // as long as its header and element counts say, and the CRC, then decodes
-// every field.  On error `out` is unchanged (short of a decoder that
+// every field.  A quantity carried twice (group 1 and its own group) takes
+// the own group's copy, which comes later.  On error `out` is unchanged (short of a decoder that
 // disagrees with the size table, which is reported as such).  Members of fields the packet
 // does not carry keep their previous values.  Never allocates on success and
 // never reads outside `packet`.
