@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "vn/protocol/binary_layout.h"
+#include "vn/protocol/binary_output_config.h"
 #include "vn/protocol/error_code.h"
 #include "vn/protocol/register_catalogue.h"
 #include "vn/protocol/status.h"
@@ -174,11 +175,8 @@ RegisterValue factoryDefault(const RegisterSpec& spec);
 
 // --- Binary output registers 75-77 ---------------------------------------------
 
-struct BinaryOutputConfig {
-  std::uint16_t async_mode = 0;    // 0 off, 1 serial port 1, 2 port 2, 3 both
-  std::uint16_t rate_divisor = 0;  // output rate = 800 Hz / divisor; 0 = poll only
-  binary::OutputSelection selection;
-};
+// The typed form of registers 75-77 is binary_output_config.h's.
+using binary::BinaryOutputConfig;
 // The selection a register 75-77 value describes, decoded with the same
 // extension-bit rules as a binary packet header.
 RegisterResult<BinaryOutputConfig> binaryOutputConfig(const RegisterValue& value);
