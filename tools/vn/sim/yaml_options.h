@@ -1,0 +1,45 @@
+// Strict reading of the sensor models' YAML: every key is known, every value
+// has the right type and range, and a mistake names the key and what is
+// allowed.  Shared by the model option readers; not a general YAML layer.
+#pragma once
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <yaml-cpp/yaml.h>
+
+#include "vn/protocol/status.h"
+
+namespace vn::sim::yaml {
+
+using vn::protocol::Status;
+
+// The mapping at `path` (e.g. "imu.gyro") may hold only `allowed` keys.  A
+// null or absent node is an empty mapping (all defaults).
+Status checkKeys(const YAML::Node& map, const std::string& path,
+                 std::initializer_list<std::string_view> allowed);
+
+// Reads map[key] into `out` when present; leaves it untouched when absent.
+// Values outside [min, max] are refused with the range in the message.
+Status readNumber(const YAML::Node& map, const std::string& path, const char* key, double& out,
+                  double min, double max);
+Status readInteger(const YAML::Node& map, const std::string& path, const char* key, int& out,
+                   int min, int max);
+Status readBool(const YAML::Node& map, const std::string& path, const char* key, bool& out);
+Status readVector3(const YAML::Node& map, const std::string& path, const char* key,
+                   Eigen::Vector3d& out);
+Status readOptionalVector3(const YAML::Node& map, const std::string& path, const char* key,
+                           std::optional<Eigen::Vector3d>& out);
+// A 3x3 matrix as a sequence of 9 numbers, row-major.
+Status readMatrix3(const YAML::Node& map, const std::string& path, const char* key,
+                   Eigen::Matrix3d& out);
+Status readOptionalMatrix3(const YAML::Node& map, const std::string& path, const char* key,
+                           std::optional<Eigen::Matrix3d>& out);
+
+// "a.b" from "a" and "b" (or "b" when the parent path is empty).
+std::string join(const std::string& path, std::string_view key);
+
+}  // namespace vn::sim::yaml
