@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vn/nav/gravity.h"
+#include "vn/nav/rotations.h"
 #include "vn/nav/wgs84.h"
 #include "vn/sim/baro_model.h"
 
@@ -19,7 +20,8 @@ Eigen::Vector3d positionRate(const Eigen::Vector3d& lla, const Eigen::Vector3d& 
 }
 
 Eigen::Quaterniond nedToEcef(const Eigen::Vector3d& lla) {
-  return Eigen::Quaterniond(vn::nav::rotationNedToEcef(lla.x(), lla.y()));
+  // quaternionFromDcm(M) is the quaternion whose rotation matrix is M^T.
+  return vn::nav::quaternionFromDcm(vn::nav::rotationNedToEcef(lla.x(), lla.y()).transpose());
 }
 
 // f_n = dv/dt + (2 w_ie + w_en) x v - g.
@@ -30,20 +32,18 @@ Eigen::Vector3d specificForceNed(const Eigen::Vector3d& lla, const MotionSample&
          vn::nav::gravityNed(lla.x(), lla.z());
 }
 
-// Rotation of the ECEF frame with respect to inertial space over tau seconds,
-// as the quaternion of C_i(t0)e(t0+tau)... expressed as C_ie(t0)^T C_ie(t0+tau).
+// C_ie(t0)^T C_ie(t0 + tau): the earth's rotation about its axis wrt
+// inertial space over tau seconds.
 Eigen::Quaterniond earthRotation(double tau) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(vn::nav::wgs84::kOmegaIe * tau, Eigen::Vector3d::UnitZ()));
+  return vn::nav::quaternionFromRotationVector(
+      Eigen::Vector3d(0.0, 0.0, vn::nav::wgs84::kOmegaIe * tau));
 }
 
 }  // namespace
 
 void attitudeFromEuler(double yaw, double pitch, double roll, double yaw_rate, double pitch_rate,
                        double roll_rate, Eigen::Quaterniond& q_nb, Eigen::Vector3d& w_nb_b) {
-  // C_nb = Rz(yaw) Ry(pitch) Rx(roll): the 3-2-1 sequence of the manual.
-  q_nb = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  q_nb = vn::nav::quaternionFromYpr(Eigen::Vector3d(yaw, pitch, roll));
   const double sr = std::sin(roll), cr = std::cos(roll);
   const double sp = std::sin(pitch), cp = std::cos(pitch);
   w_nb_b = {roll_rate - yaw_rate * sp, pitch_rate * cr + yaw_rate * sr * cp,
@@ -174,17 +174,13 @@ const TruthSample& TruthGenerator::step() {
   // C_b0b1 = C_b0n0 C_n0e C_e0e1 C_ne1 C_nb1.
   const Eigen::Quaterniond q_b0b1 =
       q_bn0 * q_ne0.conjugate() * earthRotation(t1 - t0) * nedToEcef(p_a) * m_a.q_nb;
-  const Eigen::AngleAxisd rotation(q_b0b1.normalized());
-  double angle = rotation.angle();
-  Eigen::Vector3d axis = rotation.axis();
-  if (angle > 3.141592653589793) angle -= 2.0 * 3.141592653589793;
 
   ++index_;
   lla_ = p_a;
   motion_now_ = m_a;
   updateFields(t1, lla_);
   fillTruth(t1, lla_, motion_now_, current_.truth);
-  current_.increment.delta_theta = axis * angle;
+  current_.increment.delta_theta = vn::nav::rotationVectorFromQuaternion(q_b0b1.normalized());
   current_.increment.delta_v = delta_v;
   current_.increment.dt = t1 - t0;
   return current_;
