@@ -79,7 +79,8 @@ TruthGenerator::TruthGenerator(std::shared_ptr<const Motion> motion, const Scena
       options_(options),
       environment_(std::move(environment)),
       dt_(1.0 / options.imu_rate),
-      lla_(options.latitude_deg * kDeg, options.longitude_deg * kDeg, options.height) {
+      lla_(options.latitude_deg * kDeg, options.longitude_deg * kDeg,
+           options.height - motion_->startOffsetDown()) {
   motion_now_ = motion_->at(0.0);
   updateFields(0.0, lla_);
   fillTruth(0.0, lla_, motion_now_, current_.truth);

@@ -45,6 +45,9 @@ class Motion {
   // Pure and deterministic; defined for 0 <= t <= the scenario's duration.
   // Called several times per IMU step: must not allocate.
   virtual MotionSample at(double t) const = 0;
+  // Where the motion starts below the configured start height (m): a motion
+  // oscillating about the configured height (the ship's heave) starts off it.
+  virtual double startOffsetDown() const { return 0.0; }
 };
 
 // Attitude and body rate from 3-2-1 Euler angles (rad) and their rates:

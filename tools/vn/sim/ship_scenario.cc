@@ -61,6 +61,9 @@ class ShipMotion final : public Motion {
     course_ = o.heading_deg * kDeg;
   }
 
+  // The configured height is the mean: start displaced by the initial heave.
+  double startOffsetDown() const override { return at(0.0).heave; }
+
   MotionSample at(double t) const override {
     MotionSample m;
     double z, z1, z2, r, r1, r2, p, p1, p2, y, y1, y2;
