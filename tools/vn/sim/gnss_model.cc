@@ -28,7 +28,7 @@ Result<GnssOutage> parseGnssOutage(const std::string& text) {
     return Status::Error("outage '" + text + "': expected start:duration in seconds, e.g. 120:30");
   }
   if (o.start < 0.0 || o.duration <= 0.0) {
-    return Status::Error("outage '" + text + "': start must be >= 0 s and duration > 0 s");
+    return Status::Error("outage '" + text + "': in start:duration the start must be >= 0 s and the duration > 0 s");
   }
   return o;
 }

@@ -1,5 +1,6 @@
 #include "vn/sim/imu_error_model.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <string>

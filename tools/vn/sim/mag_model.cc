@@ -1,5 +1,6 @@
 #include "vn/sim/mag_model.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 
