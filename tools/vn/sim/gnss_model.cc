@@ -57,8 +57,7 @@ Result<GnssOptions> gnssOptionsFromYaml(const YAML::Node& node, const std::strin
   if (Status s = yaml::readInteger(node, path, "fix_type", o.fix_type, 2, 4); !s.ok()) return s;
   if (Status s = yaml::readInteger(node, path, "num_sats", o.num_sats, 4, 60); !s.ok()) return s;
   if (Status s = yaml::readVector3(node, path, "antenna_offset", o.antenna_offset); !s.ok()) return s;
-  if (node.IsMap() && node["outages"].IsDefined() && !node["outages"].IsNull()) {
-    const YAML::Node list = node["outages"];
+  if (const YAML::Node list = yaml::child(node, "outages"); !list.IsNull()) {
     const std::string where = yaml::join(path, "outages");
     if (!list.IsSequence()) {
       return Status::Error(where + ": expected a sequence of \"start:duration\" strings");

@@ -103,9 +103,9 @@ Result<ImuErrorOptions> imuErrorOptionsFromYaml(const YAML::Node& node, const st
   if (Status s = yaml::checkKeys(node, path, {"gyro", "accel", "reference_temperature", "rate"});
       !s.ok())
     return s;
-  if (node.IsMap()) {
-    if (Status s = readGyro(node["gyro"], yaml::join(path, "gyro"), o.gyro); !s.ok()) return s;
-    if (Status s = readAccel(node["accel"], yaml::join(path, "accel"), o.accel); !s.ok()) return s;
+  {
+    if (Status s = readGyro(yaml::child(node, "gyro"), yaml::join(path, "gyro"), o.gyro); !s.ok()) return s;
+    if (Status s = readAccel(yaml::child(node, "accel"), yaml::join(path, "accel"), o.accel); !s.ok()) return s;
   }
   if (Status s = yaml::readNumber(node, path, "reference_temperature", o.reference_temperature,
                                   -60.0, 120.0);

@@ -32,9 +32,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
                                   "replay"});
       !s.ok())
     return s;
-  if (!node.IsMap()) return Status::Ok();
-  if (node["name"].IsDefined()) {
-    const YAML::Node name = node["name"];
+  if (const YAML::Node name = yaml::child(node, "name"); !name.IsNull()) {
     const std::string allowed = "static, drive, flight, ship, calibration, replay";
     if (!name.IsScalar()) return Status::Error("scenario.name: expected one of " + allowed);
     c.scenario = name.Scalar();
@@ -57,7 +55,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
     return s;
   if (Status s = yaml::readInteger(node, path, "substeps", o.substeps, 1, 64); !s.ok()) return s;
 
-  const YAML::Node st = node["static"];
+  const YAML::Node st = yaml::child(node, "static");
   if (Status s = yaml::checkKeys(st, "scenario.static", {"heading", "pitch", "roll"}); !s.ok()) return s;
   if (Status s = readFields(st, "scenario.static",
                             {{"heading", &c.static_options.heading_deg, -360.0, 360.0},
@@ -66,7 +64,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
       !s.ok())
     return s;
 
-  const YAML::Node d = node["drive"];
+  const YAML::Node d = yaml::child(node, "drive");
   if (Status s = yaml::checkKeys(d, "scenario.drive",
                                  {"heading", "max_speed", "max_lateral_accel", "max_acceleration",
                                   "max_grade", "vibration_scale"});
@@ -82,7 +80,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
       !s.ok())
     return s;
 
-  const YAML::Node f = node["flight"];
+  const YAML::Node f = yaml::child(node, "flight");
   if (Status s = yaml::checkKeys(f, "scenario.flight",
                                  {"heading", "cruise_speed", "climb_angle", "descent_angle",
                                   "max_bank", "cruise_height"});
@@ -98,7 +96,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
       !s.ok())
     return s;
 
-  const YAML::Node sh = node["ship"];
+  const YAML::Node sh = yaml::child(node, "ship");
   if (Status s = yaml::checkKeys(sh, "scenario.ship",
                                  {"significant_wave_height", "peak_period", "gamma", "speed",
                                   "heading", "roll_rms", "roll_period", "pitch_rms", "yaw_rms"});
@@ -117,7 +115,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
       !s.ok())
     return s;
 
-  const YAML::Node ca = node["calibration"];
+  const YAML::Node ca = yaml::child(node, "calibration");
   if (Status s = yaml::checkKeys(ca, "scenario.calibration",
                                  {"hold_time", "move_time", "tumble_time", "tumble_rate"});
       !s.ok())
@@ -130,13 +128,13 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
       !s.ok())
     return s;
 
-  const YAML::Node r = node["replay"];
+  const YAML::Node r = yaml::child(node, "replay");
   if (Status s = yaml::checkKeys(r, "scenario.replay", {"imu", "gnss"}); !s.ok()) return s;
-  if (r.IsMap()) {
+  {
     for (auto [key, out] : std::initializer_list<std::pair<const char*, std::string*>>{
              {"imu", &c.replay_imu_path}, {"gnss", &c.replay_gnss_path}}) {
-      const YAML::Node v = r[key];
-      if (!v.IsDefined() || v.IsNull()) continue;
+      const YAML::Node v = yaml::child(r, key);
+      if (v.IsNull()) continue;
       if (!v.IsScalar()) return Status::Error(std::string("scenario.replay.") + key + ": expected a file path");
       *out = v.Scalar();
     }
@@ -153,8 +151,7 @@ Result<SimConfig> simConfigFromYaml(const YAML::Node& doc) {
   SimConfig c;
   if (Status s = yaml::checkKeys(doc, "", {"seed", "scenario", "imu", "mag", "baro", "gnss"}); !s.ok())
     return s;
-  if (doc.IsMap() && doc["seed"].IsDefined()) {
-    const YAML::Node seed = doc["seed"];
+  if (const YAML::Node seed = yaml::child(doc, "seed"); !seed.IsNull()) {
     try {
       c.scenario_options.seed = seed.as<std::uint64_t>();
     } catch (const YAML::Exception&) {
@@ -162,8 +159,7 @@ Result<SimConfig> simConfigFromYaml(const YAML::Node& doc) {
                            (seed.IsScalar() ? seed.Scalar() : std::string("a non-scalar")) + "'");
     }
   }
-  const YAML::Node empty;
-  auto child = [&](const char* key) { return doc.IsMap() ? doc[key] : empty; };
+  auto child = [&](const char* key) { return yaml::child(doc, key); };
   if (Status s = readScenario(child("scenario"), c); !s.ok()) return s;
   auto imu = imuErrorOptionsFromYaml(child("imu"));
   if (!imu) return imu.status();

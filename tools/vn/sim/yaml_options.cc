@@ -44,7 +44,7 @@ std::string formatNumber(double v) {
 
 Status readFixedSequence(const YAML::Node& map, const std::string& path, const char* key,
                          double* out, int n, bool& present) {
-  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  const YAML::Node node = child(map, key);
   present = node.IsDefined() && !node.IsNull();
   if (!present) return Status::Ok();
   const std::string where = join(path, key);
@@ -61,6 +61,12 @@ Status readFixedSequence(const YAML::Node& map, const std::string& path, const c
 }
 
 }  // namespace
+
+YAML::Node child(const YAML::Node& map, const char* key) {
+  if (!map.IsDefined() || !map.IsMap()) return YAML::Node();
+  const YAML::Node node = map[key];
+  return node.IsDefined() ? node : YAML::Node();
+}
 
 std::string join(const std::string& path, std::string_view key) {
   return path.empty() ? std::string(key) : path + "." + std::string(key);
@@ -85,7 +91,7 @@ Status checkKeys(const YAML::Node& map, const std::string& path,
 
 Status readNumber(const YAML::Node& map, const std::string& path, const char* key, double& out,
                   double min, double max) {
-  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  const YAML::Node node = child(map, key);
   if (!node.IsDefined() || node.IsNull()) return Status::Ok();
   const std::string where = join(path, key);
   double v = 0.0;
@@ -100,7 +106,7 @@ Status readNumber(const YAML::Node& map, const std::string& path, const char* ke
 
 Status readInteger(const YAML::Node& map, const std::string& path, const char* key, int& out,
                    int min, int max) {
-  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  const YAML::Node node = child(map, key);
   if (!node.IsDefined() || node.IsNull()) return Status::Ok();
   const std::string where = join(path, key);
   double v = 0.0;
@@ -114,7 +120,7 @@ Status readInteger(const YAML::Node& map, const std::string& path, const char* k
 }
 
 Status readBool(const YAML::Node& map, const std::string& path, const char* key, bool& out) {
-  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  const YAML::Node node = child(map, key);
   if (!node.IsDefined() || node.IsNull()) return Status::Ok();
   const std::string where = join(path, key);
   if (node.IsScalar()) {

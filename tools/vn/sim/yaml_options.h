@@ -39,6 +39,10 @@ Status readMatrix3(const YAML::Node& map, const std::string& path, const char* k
 Status readOptionalMatrix3(const YAML::Node& map, const std::string& path, const char* key,
                            std::optional<Eigen::Matrix3d>& out);
 
+// map[key], or a null node when map is absent, not a mapping or lacks the key.
+// (yaml-cpp throws on any use of the "zombie" node a missing key returns.)
+YAML::Node child(const YAML::Node& map, const char* key);
+
 // "a.b" from "a" and "b" (or "b" when the parent path is empty).
 std::string join(const std::string& path, std::string_view key);
 
