@@ -68,10 +68,8 @@ class CalibrationMotion final : public Motion {
   MotionSample at(double t) const override {
     // The oscillation's phase restarts with each tumbling block (its amplitude is
     // zero outside the blocks, so the restart is seamless).
-    double t0 = 0.0;
-    for (double s : oscillation_starts_) {
-      if (s <= t) t0 = s;
-    }
+    const auto next = std::upper_bound(oscillation_starts_.begin(), oscillation_starts_.end(), t);
+    const double t0 = next == oscillation_starts_.begin() ? 0.0 : *(next - 1);
     const double w = oscillation_omega_;
     const double osc = std::sin(w * (t - t0)), osc1 = w * std::cos(w * (t - t0));
     const double amp = amplitude_.value(t), amp1 = amplitude_.rate(t);
