@@ -111,3 +111,30 @@ TEST(SimConfig, SyntaxErrorsAndMissingFilesAreReported) {
 
 }  // namespace
 }  // namespace vn::sim
+
+namespace vn::sim {
+namespace {
+
+// The documented example lists every key with its default: it must parse and
+// agree with the compiled defaults.
+TEST(SimConfig, DocumentedExampleParsesToTheDefaults) {
+  auto c = loadSimConfig(std::string(VN_SOURCE_DIR) + "/docs/vn-sim-example.yaml");
+  ASSERT_TRUE(c.ok()) << c.message();
+  const SimConfig d;
+  EXPECT_EQ(c->scenario, "drive");
+  EXPECT_EQ(c->imu.gyro.bias_correlation_time, d.imu.gyro.bias_correlation_time);
+  EXPECT_EQ(c->imu.gyro.turn_on_bias_sigma, d.imu.gyro.turn_on_bias_sigma);
+  EXPECT_EQ(c->imu.accel.temperature_sigma, d.imu.accel.temperature_sigma);
+  EXPECT_EQ(c->mag.soft_iron, d.mag.soft_iron);
+  EXPECT_EQ(c->mag.hard_iron, d.mag.hard_iron);
+  EXPECT_EQ(c->gnss.position_correlation_time, d.gnss.position_correlation_time);
+  EXPECT_EQ(c->ship.roll_period, d.ship.roll_period);
+  EXPECT_EQ(c->drive.max_lateral_accel, d.drive.max_lateral_accel);
+  EXPECT_EQ(c->flight.cruise_height, d.flight.cruise_height);
+  EXPECT_EQ(c->calibration.tumble_rate_deg, d.calibration.tumble_rate_deg);
+  EXPECT_EQ(c->scenario_options.warmup_time, d.scenario_options.warmup_time);
+  EXPECT_EQ(c->baro.temperature_noise, d.baro.temperature_noise);
+}
+
+}  // namespace
+}  // namespace vn::sim
