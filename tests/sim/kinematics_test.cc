@@ -14,6 +14,7 @@
 #include "vn/sim/calibration_scenario.h"
 #include "vn/sim/drive_scenario.h"
 #include "vn/sim/flight_scenario.h"
+#include "vn/sim/increment_accumulator.h"
 #include "vn/sim/scenario.h"
 #include "vn/sim/ship_scenario.h"
 #include "vn/sim/static_scenario.h"
@@ -181,6 +182,50 @@ TEST(Kinematics, IncrementsMatchInstantaneousRates) {
   // Vibration at 11-17 Hz: the trapezoid errs by ~dt^2 w^2 / 12 of the amplitude.
   EXPECT_LT(worst_rate, 1e-4);
   EXPECT_LT(worst_force, 0.05);
+}
+
+// The manual's promise for delta theta/velocity (4.4.12): integrating them
+// at a low rate keeps the precision of 800 Hz.  Accumulated to 10 Hz, the
+// same strapdown still reproduces a vibrating, turning drive closely; the
+// accumulated rotation equals the true attitude change wrt inertial space.
+TEST(Kinematics, AccumulatedTenHertzIncrementsKeepThePrecision) {
+  const ScenarioOptions o = options(120.0);
+  auto gen = TruthGenerator::create(makeDriveMotion(o), o);
+  ASSERT_TRUE(gen.ok());
+  const TruthState& t0 = gen->current().truth;
+  NavState s{t0.latitude, t0.longitude, t0.height, t0.velocity_ned, t0.q_nb};
+  IncrementAccumulator acc;
+  TruthState start = t0;
+  double worst_rotation = 0, worst_position = 0, worst_velocity = 0;
+  while (!gen->done()) {
+    const TruthSample& sample = gen->step();
+    acc.add(sample.increment);
+    if (acc.count() < 80) continue;
+    const ImuIncrement total = acc.total();
+    acc.reset();
+    const TruthState& t = sample.truth;
+    // C_b0b1 = C_b0n0 C_n0e C_e0e1 C_ne1 C_nb1, from the truth alone.
+    auto q_ne = [](const TruthState& x) {
+      return nav::quaternionFromDcm(nav::rotationNedToEcef(x.latitude, x.longitude).transpose());
+    };
+    const Quaterniond earth = nav::quaternionFromRotationVector(Vector3d(0, 0, nav::wgs84::kOmegaIe * total.dt));
+    const Quaterniond q_b0b1 = start.q_nb.conjugate() * q_ne(start).conjugate() * earth * q_ne(t) * t.q_nb;
+    worst_rotation = std::max(worst_rotation, (nav::rotationVectorFromQuaternion(q_b0b1) - total.delta_theta).norm());
+    strapdown(s, total);
+    const double rm = nav::meridianRadius(t.latitude) + t.height;
+    const double rn = nav::primeVerticalRadius(t.latitude) + t.height;
+    const Vector3d dp((s.lat - t.latitude) * rm, (s.lon - t.longitude) * rn * std::cos(t.latitude), t.height - s.h);
+    worst_position = std::max(worst_position, dp.norm());
+    worst_velocity = std::max(worst_velocity, (s.v - t.velocity_ned).norm());
+    start = t;
+  }
+  std::printf("10 Hz: rotation %.3g rad, position %.3g m, velocity %.3g m/s\n", worst_rotation, worst_position,
+              worst_velocity);
+  EXPECT_LT(worst_rotation, 1e-12);
+  // At 10 Hz the strapdown's own first-order nav-frame and midpoint terms
+  // cost more than at 800 Hz, still centimetres over two minutes of driving.
+  EXPECT_LT(worst_position, 0.05);
+  EXPECT_LT(worst_velocity, 2e-3);
 }
 
 }  // namespace
