@@ -13,7 +13,7 @@ namespace vn::sim {
 
 // max over x of sqrt((2x - 3 + 4 e^-x - e^-2x) / x^2), the Allan deviation of a
 // unit-variance Gauss-Markov process at averaging time x = tau / T (at x = 1.8926).
-inline constexpr double kGaussMarkovAllanPeak = 0.61738;
+inline constexpr double kGaussMarkovAllanPeak = 0.617364;
 
 class GaussMarkov {
  public:
