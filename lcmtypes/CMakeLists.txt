@@ -35,6 +35,12 @@ add_dependencies(vn_lcmtypes vn_lcmtypes_cpp_gen)
 # with -Werror; the generated code is not ours to fix.
 target_include_directories(vn_lcmtypes SYSTEM INTERFACE ${cpp_out})
 target_link_libraries(vn_lcmtypes INTERFACE PkgConfig::LCM)
+# GCC 12 at -O2 reports lcm-gen's decode() hash read as maybe-uninitialized
+# once inlined into a caller (system-header suppression does not reach
+# inlined code); it is initialised by __int64_t_decode_array before use.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(vn_lcmtypes INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 set(jar ${CMAKE_BINARY_DIR}/lcmtypes.jar)
 add_custom_command(

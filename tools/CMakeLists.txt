@@ -4,4 +4,4 @@ add_library(vn_sim STATIC ${VN_SIM_SOURCES})
 target_include_directories(vn_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # vn_nav: earth models (WGS-84, gravity, WMM, geoid, rotations) for the true motion;
 # yaml-cpp: the sensor error models' configuration.
-target_link_libraries(vn_sim PUBLIC vn_protocol vn_nav Eigen3::Eigen yaml-cpp)
+target_link_libraries(vn_sim PUBLIC vn_protocol vn_nav vn_lcmtypes Eigen3::Eigen yaml-cpp)
