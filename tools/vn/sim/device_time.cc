@@ -26,6 +26,13 @@ double unixTimeFromDecimalYear(double decimal_year) {
   return start + (decimal_year - static_cast<double>(year)) * days * 86400.0;
 }
 
+std::uint64_t gpsNsFromUnix(double unix_start, double elapsed) {
+  const double whole = std::floor(unix_start);
+  const auto seconds = static_cast<std::int64_t>(whole) - kGpsEpochUnix + kGpsUtcLeapSeconds;
+  const auto ns = std::llround((unix_start - whole) * 1e9) + std::llround(elapsed * 1e9);
+  return static_cast<std::uint64_t>(seconds * 1'000'000'000ll + ns);
+}
+
 protocol::binary::TimeUtc utcFromUnixNs(std::int64_t unix_ns) {
   std::int64_t seconds = unix_ns / 1'000'000'000;
   std::int64_t rem_ns = unix_ns % 1'000'000'000;
@@ -85,9 +92,7 @@ void DeviceTime::step(double scenario_time, bool fix_valid, bool fix_3d, const p
   if (fix_valid) time_known_ = true;
   pps_now_ = false;
   if (time_known_) {
-    const double unix_s = start_unix_ + scenario_time;
-    const double gps_s = unix_s - static_cast<double>(kGpsEpochUnix) + kGpsUtcLeapSeconds;
-    gps_ns_ = static_cast<std::uint64_t>(std::llround(gps_s * 1e9));
+    gps_ns_ = gpsNsFromUnix(start_unix_, scenario_time);
     const auto second = static_cast<std::int64_t>(gps_ns_ / 1'000'000'000);
     if (last_pps_second_ < 0) {
       last_pps_second_ = second;  // the receiver's first pulse once time is known

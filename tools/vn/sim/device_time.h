@@ -32,6 +32,10 @@ inline constexpr std::int64_t kGpsEpochUnix = 315'964'800;
 
 // Unix seconds (UTC) of a decimal year: year + fraction of that year's length.
 double unixTimeFromDecimalYear(double decimal_year);
+// GPS ns since the GPS epoch of `unix_start` (s) + `elapsed` (s), exact to the
+// ns: the large start is split into whole seconds so a double never carries
+// 1e18 ns (its resolution there is 256 ns).
+std::uint64_t gpsNsFromUnix(double unix_start, double elapsed);
 // Calendar fields of a Unix time (the binary TimeUtc layout: year since 2000).
 protocol::binary::TimeUtc utcFromUnixNs(std::int64_t unix_ns);
 

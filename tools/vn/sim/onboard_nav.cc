@@ -291,13 +291,11 @@ void fillGnssOutputs(const GnssFix* fix, double start_unix, protocol::binary::Gn
   }
   const bool has_time = fix->fix != GnssFixType::kNoFix;
   const bool has_pos = fix->fix >= GnssFixType::k2D;
-  const double unix_s = start_unix + fix->time;
-  const auto gps_ns = static_cast<std::uint64_t>(
-      std::llround((unix_s - static_cast<double>(kGpsEpochUnix) + kGpsUtcLeapSeconds) * 1e9));
+  const std::uint64_t gps_ns = gpsNsFromUnix(start_unix, fix->time);
   constexpr std::uint64_t kWeekNs = 604'800ull * 1'000'000'000ull;
   out.tow_ns = has_time ? gps_ns % kWeekNs : 0;
   out.week = has_time ? static_cast<std::uint16_t>(gps_ns / kWeekNs) : 0;
-  out.utc = has_time ? utcFromUnixNs(static_cast<std::int64_t>(std::llround(unix_s * 1e9))) : protocol::binary::TimeUtc{};
+  out.utc = has_time ? utcFromUnixNs(static_cast<std::int64_t>(gps_ns) + (kGpsEpochUnix - kGpsUtcLeapSeconds) * 1'000'000'000ll) : protocol::binary::TimeUtc{};
   out.time_info = {TimeStatus::make(has_time, has_time, has_time), static_cast<std::int8_t>(kGpsUtcLeapSeconds)};
   out.fix = static_cast<GnssFix>(fix->fix);
   out.num_sats = static_cast<std::uint8_t>(std::clamp(fix->num_sats, 0, 255));
