@@ -220,6 +220,19 @@ TEST_F(Device, WriteSettingsAnswersAfterItCompletesAndKeepsOrder) {
   EXPECT_FALSE(e.effects[1].write_settings);
 }
 
+TEST_F(Device, LinesBeyondThePendingQueueAreLostAsOverflows) {
+  CommandProcessor small(registers, SerialPort::kOne, nullptr, CommandProcessor::Options{.write_settings_s = 0.5, .max_pending_lines = 4});
+  small.feed("$VNWNV*57\r\n");
+  ASSERT_FALSE(small.next(0.0, buffer).has_value());  // flash busy
+  for (int i = 0; i < 6; ++i) small.feed("$VNRRG,7*XX\r\n");
+  std::string text;
+  while (auto a = small.next(1.0, buffer)) text += a->text;
+  std::string expected = "$VNWNV*57\r\n";
+  for (int i = 0; i < 4; ++i) expected += with8("VNRRG,7,40");
+  EXPECT_EQ(text, expected);
+  EXPECT_EQ(small.errorCounts()[static_cast<std::size_t>(ErrorCode::kSerialBufferOverflow)], 2u);
+}
+
 // ---- errors -------------------------------------------------------------------------
 
 TEST_F(Device, EveryErrorAHostCanProvoke) {

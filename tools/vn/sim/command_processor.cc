@@ -195,6 +195,8 @@ std::optional<Answer> CommandProcessor::next(double now_s, std::span<char> out) 
       break;
     }
   }
+  // A Write Settings just began: its answer comes when it completes.
+  if (write_settings_due_ && answer.text.empty() && !answer.effects.any()) return std::nullopt;
   stats_.max_serial_tx_usage = std::max(stats_.max_serial_tx_usage, static_cast<std::uint32_t>(answer.text.size()));
   return answer;
 }

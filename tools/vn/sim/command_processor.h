@@ -125,7 +125,8 @@ class CommandProcessor {
   void feed(std::string_view bytes);
 
   // The next answer due at `now_s` (seconds, the device loop's clock), or
-  // nullopt when nothing is pending or a Write Settings is still running.
+  // nullopt when nothing is pending or a Write Settings is running (also
+  // right after the $VNWNV is taken: its answer comes when it completes).
   // `out` should hold kMinOutputSize characters; a smaller one may truncate
   // a command prompt screen (the text is cut at a line end).
   std::optional<Answer> next(double now_s, std::span<char> out);
