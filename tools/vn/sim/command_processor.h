@@ -27,21 +27,14 @@
 #include "vn/protocol/ascii_message.h"
 #include "vn/protocol/error_code.h"
 #include "vn/sim/command_prompt.h"
+#include "vn/sim/measurement_source.h"
 #include "vn/sim/register_file.h"
 
 namespace vn::sim {
 
-// What the output side offers for reading a measurement register (one with
-// an async_header in the catalogue, e.g. 8 YPR, 80 DTV): the register's data
-// fields written exactly as its async output writes them
-// (protocol::ascii::writeAsyncFields).  Reading register 80 must reset its
-// poll integral (manual 6.1.2).  Returns false when it has no value for `id`;
-// the processor then answers with the register file's stored value.
-class MeasurementSource {
- public:
-  virtual ~MeasurementSource() = default;
-  virtual bool writeRegisterFields(int id, protocol::ascii::LineWriter& writer) = 0;
-};
+// Measurement registers are read through MeasurementSource (measurement_source.h):
+// when it has no value for an id, the processor answers with the register
+// file's stored value.
 
 // What the device loop must carry out after sending an answer's text.
 struct CommandEffects {

@@ -1,0 +1,80 @@
+#include "vn/sim/serial_link.h"
+
+#include <algorithm>
+
+namespace vn::sim {
+
+SerialLink::SerialLink(PtyPort port, int baud) : port_(std::move(port)), baud_(baud), pacer_(baud) {
+  chunk_.reserve(4096);
+}
+
+bool SerialLink::send(std::span<const std::uint8_t> bytes) {
+  if (queue_.size() + bytes.size() > kQueueCapacity) {
+    ++dropped_;
+    return false;
+  }
+  queue_.insert(queue_.end(), bytes.begin(), bytes.end());
+  bytes_queued_ += bytes.size();
+  return true;
+}
+
+bool SerialLink::send(std::string_view text) {
+  return send(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+}
+
+void SerialLink::switchBaudAfterQueued(int baud) { pending_baud_ = std::make_pair(bytes_queued_, baud); }
+
+void SerialLink::clearOutput() {
+  bytes_queued_ -= queue_.size();
+  queue_.clear();
+}
+
+bool SerialLink::hostBaudMatches() const { return port_.hostBaud() == baud_; }
+
+std::uint8_t SerialLink::garble(std::uint8_t byte) {
+  // A receiver sampling at the wrong rate sees framing errors and other
+  // bytes; xorshift noise mixed with the byte is as good as any model.
+  noise_ ^= noise_ << 13;
+  noise_ ^= noise_ >> 17;
+  noise_ ^= noise_ << 5;
+  return static_cast<std::uint8_t>(byte ^ (noise_ | 1u));
+}
+
+void SerialLink::flush(double now) {
+  bool matches = hostBaudMatches();
+  while (!queue_.empty()) {
+    std::size_t n = std::min(pacer_.allowance(now), queue_.size());
+    if (pending_baud_ && pending_baud_->first > bytes_sent_)
+      n = std::min<std::size_t>(n, pending_baud_->first - bytes_sent_);
+    if (n == 0) break;
+    chunk_.assign(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
+    if (!matches)
+      for (auto& b : chunk_) b = garble(b);
+    // Bytes the host side has no room for are lost, as when nobody reads a
+    // real port.
+    port_.write(chunk_);
+    queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
+    bytes_sent_ += n;
+    pacer_.consume(now, n, !queue_.empty());
+    if (pending_baud_ && bytes_sent_ >= pending_baud_->first) {
+      baud_ = pending_baud_->second;
+      pacer_.setBaud(baud_);
+      pending_baud_.reset();
+      matches = hostBaudMatches();
+    }
+  }
+  if (queue_.empty() && pending_baud_ && bytes_sent_ >= pending_baud_->first) {
+    baud_ = pending_baud_->second;
+    pacer_.setBaud(baud_);
+    pending_baud_.reset();
+  }
+}
+
+std::size_t SerialLink::receive(std::span<std::uint8_t> out) {
+  std::size_t n = port_.read(out);
+  if (n > 0 && !hostBaudMatches())
+    for (std::size_t i = 0; i < n; ++i) out[i] = garble(out[i]);
+  return n;
+}
+
+}  // namespace vn::sim

@@ -1,0 +1,85 @@
+// The virtual VN-200: physics, the device's IMU/navigation model, its
+// registers and non-volatile memory, its command processors and outputs,
+// and its serial ports on pseudo-terminals, driven by one IMU tick at a time.
+//
+//   auto device = SimDevice::create(config, options);
+//   while (!stop && device->step()) device->waitForNextTick();
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "vn/protocol/status.h"
+#include "vn/sim/command_processor.h"
+#include "vn/sim/device_model.h"
+#include "vn/sim/output_generator.h"
+#include "vn/sim/physics.h"
+#include "vn/sim/register_file.h"
+#include "vn/sim/serial_link.h"
+#include "vn/sim/sim_clock.h"
+#include "vn/sim/sim_config.h"
+
+namespace vn::sim {
+
+struct SimDeviceOptions {
+  std::string port_path = "/tmp/vn200";  // serial port 1 (a symlink to the pty)
+  std::string port2_path;                // serial port 2; empty = not connected
+  // Non-volatile memory file for Write Settings; empty = settings are lost
+  // when the process ends (as on a unit that was never saved).
+  std::string nvm_path;
+  std::string data_dir;   // holds wmm/ and egm96/
+  double speed = 1.0;     // 1 real time, 10 ten times faster, 0 as fast as possible
+};
+
+class SimDevice {
+ public:
+  static protocol::Result<std::unique_ptr<SimDevice>> create(const SimConfig& config, const SimDeviceOptions& options);
+
+  // One IMU tick (1/800 s of simulated time): host input answered, physics
+  // and device model advanced, outputs queued, serial lines flushed.
+  // Returns false once the scenario has ended.
+  bool step();
+  // Sleeps (watching the ptys) until the next tick is due.
+  void waitForNextTick();
+
+  double simTime() const { return clock_.simTime(); }
+  const DeviceSnapshot& snapshot() const { return snapshot_; }
+  const RegisterFile& registers() const { return registers_; }
+  const PhysicsSimulation& physics() const { return *physics_; }
+  std::uint64_t resets() const { return resets_; }
+
+  // The cable: unplug() removes the pty and its link (as /dev/ttyUSB0
+  // vanishes), replug() creates a new one at the same path.
+  void unplug(SerialPort port);
+  protocol::Status replug(SerialPort port);
+
+ private:
+  SimDevice(const SimConfig& config, const SimDeviceOptions& options, PhysicsSimulation physics);
+  struct Port {
+    std::optional<SerialLink> link;
+    std::unique_ptr<CommandProcessor> commands;
+    std::string path;
+  };
+  Port& port(SerialPort p) { return ports_[p == SerialPort::kOne ? 0 : 1]; }
+  void serviceHost(SerialPort p, double now);
+  void apply(SerialPort p, const CommandEffects& effects, double now);
+  void powerOn();  // reset: registers from NVM, model and outputs re-initialised
+
+  SimConfig config_;
+  SimDeviceOptions options_;
+  std::unique_ptr<PhysicsSimulation> physics_;
+  RegisterFile registers_;
+  std::unique_ptr<DeviceModel> model_;
+  std::unique_ptr<OutputGenerator> outputs_;
+  std::unique_ptr<PortOutputs> port_outputs_;
+  DeviceSnapshot snapshot_;
+  SimClock clock_;
+  std::array<Port, 2> ports_;
+  std::array<char, 8192> answer_buffer_{};
+  std::array<std::uint8_t, 16384> io_buffer_{};
+  std::uint64_t resets_ = 0;
+};
+
+}  // namespace vn::sim
