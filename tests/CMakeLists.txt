@@ -64,3 +64,8 @@ if(TARGET lcmtypes_jar_test)
   target_compile_definitions(lcmtypes_jar_test PRIVATE
     VN_JAR_EXECUTABLE="${Java_JAR_EXECUTABLE}" VN_JAVA_EXECUTABLE="${Java_JAVA_EXECUTABLE}" VN_LCM_JAR="${LCM_JAR}")
 endif()
+
+# Process-level vn-sim tests run the built program.
+if(TARGET vn_sim_process_test)
+  add_dependencies(vn_sim_process_test vn-sim)
+endif()

@@ -1,0 +1,134 @@
+// vn-sim: a virtual VN-200 on a pseudo-terminal.  Flags, LCM and signals
+// only; the device is vn::sim::SimDevice.
+#include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "vn/sim/sim_device.h"
+#include "vn/sim/truth_message.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+std::int64_t nowMicros() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "vn-sim: a virtual VN-200 GNSS/INS on a pseudo-terminal.\n"
+      "Open --port with any serial program (vn-driver, screen, minicom) as you would /dev/ttyUSB0.\n"
+      "Publishes the true motion and sensor errors on <prefix>SIM_TRUTH.\n\n"
+      "Exit codes: 0 scenario finished or stopped by SIGINT/SIGTERM; 1 bad flags or configuration;\n"
+      "2 cannot create the pty or reach LCM."};
+  vn::sim::SimDeviceOptions options;
+  std::string config_path, scenario, lcm_url, truth_channel = "SIM_TRUTH", replay_imu, replay_gnss;
+  double duration = 0, latitude = 1000, longitude = 1000, height = -1e9, year = 0;
+  double wave_height = 0, wave_period = 0;
+  long long seed = -1;
+  int truth_divisor = 8;
+  std::vector<std::string> outages;
+  options.data_dir = VN_DATA_DIR;
+
+  app.add_option("--port", options.port_path, "Path of the symlink to serial port 1's pty")->capture_default_str();
+  app.add_option("--port2", options.port2_path, "Path for serial port 2 (none if not given)");
+  app.add_option("--config", config_path, "Simulation YAML (scenario, sensor models; docs/vn-sim-example.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario, "static | drive | flight | ship | calibration | replay (overrides the YAML)")
+      ->check(CLI::IsMember({"static", "drive", "flight", "ship", "calibration", "replay"}));
+  app.add_option("--replay-imu", replay_imu, "replay: IMU increments file (t dthx dthy dthz [rad] dvx dvy dvz [m/s])");
+  app.add_option("--replay-gnss", replay_gnss, "replay: GNSS .pos file (t lat lon h sN sE sD)");
+  app.add_option("--duration", duration, "Simulated seconds to run (default: the YAML's, 600)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--lat", latitude, "Start latitude [deg]")->check(CLI::Range(-90.0, 90.0));
+  app.add_option("--lon", longitude, "Start longitude [deg]")->check(CLI::Range(-180.0, 180.0));
+  app.add_option("--alt", height, "Start height above the WGS-84 ellipsoid [m]");
+  app.add_option("--date", year, "Start date as a decimal year, for the WMM (2025.0-2030.0)")
+      ->check(CLI::Range(2025.0, 2030.0));
+  app.add_option("--seed", seed, "Random seed (same seed, same run)")->check(CLI::NonNegativeNumber);
+  app.add_option("--speed", options.speed, "Speed-up factor: 1 real time, 10 ten times faster, 0 as fast as possible")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--wave-height", wave_height, "ship: significant wave height Hs [m]")->check(CLI::PositiveNumber);
+  app.add_option("--wave-period", wave_period, "ship: peak period Tp [s]")->check(CLI::PositiveNumber);
+  app.add_option("--gnss-outage", outages, "START:DURATION in seconds; repeatable");
+  app.add_option("--nvm", options.nvm_path, "Non-volatile memory file for Write Settings (none: settings are not kept)");
+  app.add_option("--data-dir", options.data_dir, "Folder with wmm/ and egm96/")->capture_default_str();
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
+  app.add_option("--truth-channel", truth_channel, "Channel for the truth")->capture_default_str();
+  app.add_option("--truth-divisor", truth_divisor, "Publish SIM_TRUTH every N IMU ticks (800/N Hz)")
+      ->capture_default_str()->check(CLI::Range(1, 800));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;  // --help is 0; every flag error is 1, as documented
+  }
+
+  auto config = config_path.empty() ? vn::sim::simConfigFromYamlText("{}") : vn::sim::loadSimConfig(config_path);
+  if (!config) {
+    spdlog::error("{}", config.message());
+    return 1;
+  }
+  if (!scenario.empty()) config->scenario = scenario;
+  if (!replay_imu.empty()) config->replay_imu_path = replay_imu;
+  if (!replay_gnss.empty()) config->replay_gnss_path = replay_gnss;
+  if (duration > 0) config->scenario_options.duration = duration;
+  if (latitude < 999) config->scenario_options.latitude_deg = latitude;
+  if (longitude < 999) config->scenario_options.longitude_deg = longitude;
+  if (height > -1e8) config->scenario_options.height = height;
+  if (year > 0) config->scenario_options.decimal_year = year;
+  if (seed >= 0) config->scenario_options.seed = static_cast<std::uint64_t>(seed);
+  if (wave_height > 0) config->ship.significant_wave_height = wave_height;
+  if (wave_period > 0) config->ship.peak_period = wave_period;
+  for (const auto& text : outages) {
+    auto outage = vn::sim::parseGnssOutage(text);
+    if (!outage) {
+      spdlog::error("--gnss-outage {}: {}", text, outage.message());
+      return 1;
+    }
+    config->gnss.outages.push_back(*outage);
+  }
+
+  lcm::LCM lcm(lcm_url);
+  if (!lcm.good()) {
+    spdlog::error("cannot open LCM{}", lcm_url.empty() ? "" : " at " + lcm_url);
+    return 2;
+  }
+  auto device = vn::sim::SimDevice::create(*config, options);
+  if (!device) {
+    spdlog::error("{}", device.message());
+    return device.message().find("pty") != std::string::npos ? 2 : 1;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  spdlog::info("vn-sim: {} scenario on {}{}, speed {}x", config->scenario, options.port_path,
+               options.port2_path.empty() ? "" : " and " + options.port2_path, options.speed);
+
+  vn::sim_truth_t truth_msg;
+  vn::sim::SimTruthRecord record;
+  std::int64_t tick = 0;
+  while (!g_stop && (*device)->step()) {
+    if (tick++ % truth_divisor == 0) {
+      const auto& sim = (*device)->physics();
+      sim.fillTruth(record);
+      const auto& time = (*device)->snapshot().out.time;
+      vn::sim::toMessage(record, *config, nowMicros(), static_cast<std::int64_t>(time.startup_ns),
+                         static_cast<std::int64_t>(time.gps_ns), truth_msg);
+      lcm.publish(truth_channel, &truth_msg);
+    }
+    (*device)->waitForNextTick();
+  }
+  spdlog::info("vn-sim: stopped at {:.1f} s simulated", (*device)->simTime());
+  return 0;
+}
