@@ -244,3 +244,34 @@ TEST(VnSimProcess, BadFlagsExitNonZeroWithAMessage) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(VnSimProcess, WritesTheTruthFileAndPublishesAtTheSameRate) {
+  std::string port = uniquePath("truth");
+  std::string truth = uniquePath("truth_csv");
+  {
+    SimProcess sim({"--port", port, "--scenario", "drive", "--duration", "2", "--speed", "0", "--lcm-url",
+                    uniqueLcm(5), "--truth-file", truth, "--truth-divisor", "80"});
+    ASSERT_EQ(sim.waitExit(30s), 0);
+  }
+  std::FILE* f = std::fopen(truth.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  char line[2048];
+  int lines = 0;
+  double last_time = -1;
+  while (std::fgets(line, sizeof line, f)) {
+    if (lines++ == 0) {
+      EXPECT_EQ(std::string(line).rfind("time_s,time_startup_ns,lat_deg", 0), 0u);
+      continue;
+    }
+    double t = std::atof(line);
+    EXPECT_GT(t, last_time);
+    last_time = t;
+  }
+  std::fclose(f);
+  EXPECT_EQ(lines, 1 + 20);  // 2 s at 800/80 = 10 Hz
+  std::filesystem::remove(truth);
+}
+
+}  // namespace

@@ -7,11 +7,13 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <optional>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "vn/sim/sim_device.h"
+#include "vn/sim/truth_file.h"
 #include "vn/sim/truth_message.h"
 
 namespace {
@@ -34,7 +36,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 scenario finished or stopped by SIGINT/SIGTERM; 1 bad flags or configuration;\n"
       "2 cannot create the pty or reach LCM."};
   vn::sim::SimDeviceOptions options;
-  std::string config_path, scenario, lcm_url, truth_channel = "SIM_TRUTH", replay_imu, replay_gnss;
+  std::string config_path, scenario, lcm_url, truth_channel = "SIM_TRUTH", replay_imu, replay_gnss, truth_path;
   double duration = 0, latitude = 1000, longitude = 1000, height = -1e9, year = 0;
   double wave_height = 0, wave_period = 0;
   long long seed = -1;
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
   app.add_option("--data-dir", options.data_dir, "Folder with wmm/ and egm96/")->capture_default_str();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--truth-channel", truth_channel, "Channel for the truth")->capture_default_str();
+  app.add_option("--truth-file", truth_path, "Also write the truth as CSV to this file (same rate as SIM_TRUTH)");
   app.add_option("--truth-divisor", truth_divisor, "Publish SIM_TRUTH every N IMU ticks (800/N Hz)")
       ->capture_default_str()->check(CLI::Range(1, 800));
   try {
@@ -110,6 +113,15 @@ int main(int argc, char** argv) {
     spdlog::error("{}", device.message());
     return device.message().find("pty") != std::string::npos ? 2 : 1;
   }
+  std::optional<vn::sim::TruthFile> truth_file;
+  if (!truth_path.empty()) {
+    auto file = vn::sim::TruthFile::create(truth_path);
+    if (!file) {
+      spdlog::error("{}", file.message());
+      return 1;
+    }
+    truth_file = std::move(*file);
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   spdlog::info("vn-sim: {} scenario on {}{}, speed {}x", config->scenario, options.port_path,
@@ -126,8 +138,20 @@ int main(int argc, char** argv) {
       vn::sim::toMessage(record, *config, nowMicros(), static_cast<std::int64_t>(time.startup_ns),
                          static_cast<std::int64_t>(time.gps_ns), truth_msg);
       lcm.publish(truth_channel, &truth_msg);
+      if (truth_file) {
+        if (auto written = truth_file->write(record, static_cast<std::int64_t>(time.startup_ns)); !written) {
+          spdlog::error("{}", written.message());
+          return 1;
+        }
+      }
     }
     (*device)->waitForNextTick();
+  }
+  if (truth_file) {
+    if (auto closed = truth_file->close(); !closed) {
+      spdlog::error("{}", closed.message());
+      return 1;
+    }
   }
   spdlog::info("vn-sim: stopped at {:.1f} s simulated", (*device)->simTime());
   return 0;
