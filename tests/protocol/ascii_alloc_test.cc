@@ -12,23 +12,7 @@
 #include "vn/protocol/ascii_message.h"
 #include "vn/protocol/async_ascii.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC inlines these into gtest's `new TestClass` and then warns that free()
-// meets operator new; they are a matched replacement pair, so the warning is wrong here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpragmas"
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "../support/allocation_counter.h"
 
 namespace vn::protocol::ascii {
 namespace {
@@ -45,7 +29,7 @@ TEST(AsciiAllocation, ParsingGoodLinesAllocatesNothing) {
   // One round first, so nothing lazily initialised is counted.
   ASSERT_TRUE(parseAsync(kGps).ok()) << parseAsync(kGps).message();
 
-  const long before = g_allocations.load();
+  const long before = vn::test::allocations();
   bool ok = true;
   for (int i = 0; i < 100; ++i) {
     ok &= parseLine(kReply).ok();
@@ -60,17 +44,17 @@ TEST(AsciiAllocation, ParsingGoodLinesAllocatesNothing) {
     if (ypr.ok()) ok &= formatAsync(*ypr, out).ok();
     ok &= formatCommand(readRegister(8), Checksum::kCrc16, out).ok();
   }
-  const long after = g_allocations.load();
+  const long after = vn::test::allocations();
   EXPECT_TRUE(ok);
   EXPECT_EQ(after - before, 0);
 }
 
 TEST(AsciiAllocation, CounterWorks) {
   // The count must be able to fail: an error message is a std::string.
-  const long before = g_allocations.load();
+  const long before = vn::test::allocations();
   auto r = parseLine("$VNRRG,8*4A");
   EXPECT_FALSE(r.ok());
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(vn::test::allocations() - before, 0);
 }
 
 }  // namespace

@@ -11,17 +11,7 @@
 #include <string>
 #include <vector>
 
-// Counts heap allocations so a test can show the hot path makes none.  GCC
-// sees the replaced pair as mismatched once inlined; it is the standard pair.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::size_t g_allocations = 0;
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "../support/allocation_counter.h"
 
 namespace vn::protocol::nmea {
 namespace {
@@ -311,16 +301,16 @@ TEST(Nmea, ParsesOtherValidFormatting) {
 
 TEST(Nmea, ParseAndFormatDoNotAllocate) {
   std::array<char, 256> buffer{};
-  const std::size_t before = g_allocations;
+  const long before = vn::test::allocations();
   for (std::string_view text : {kRmc, kGga, kGsa12, kGsv[2], kPashr}) {
     auto s = parseSentence(text);
     ASSERT_TRUE(s.ok());
     auto n = formatSentence(*s, buffer);
     ASSERT_TRUE(n.ok());
   }
-  EXPECT_EQ(g_allocations, before);
+  EXPECT_EQ(vn::test::allocations(), before);
   EXPECT_FALSE(parseSentence("$GPHDT,1,T*00").ok());  // an error message does allocate: the counter works
-  EXPECT_GT(g_allocations, before);
+  EXPECT_GT(vn::test::allocations(), before);
 }
 
 TEST(Nmea, RefusesMalformedSentences) {

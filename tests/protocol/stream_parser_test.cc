@@ -12,26 +12,7 @@
 #include "../support/stream_samples.h"
 #include "vn/protocol/binary_layout.h"
 
-// Counts heap allocations while `g_counting` is set, to show that parsing
-// allocates nothing per message.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-// Kept out of line: inlined, GCC 12 pairs the free() with the allocation's
-// `new` expression and warns (-Wmismatched-new-delete) although both sides are
-// replaced together.
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "../support/allocation_counter.h"
 
 namespace vn::protocol {
 namespace {
@@ -577,16 +558,14 @@ TEST(StreamParser, FeedingAllocatesNothing) {
   samples::MixedStream s = samples::mixedStream(13, 2000, Garbage::kAnyByte, 5, 5);
   StreamParser parser;
   std::uint64_t seen = 0;
-  g_allocations = 0;
-  g_counting = true;
+  const long before = vn::test::allocations();
   for (std::size_t size : {std::size_t{1}, std::size_t{3}, std::size_t{4096}}) {
     for (std::size_t offset = 0; offset < s.bytes.size(); offset += size) {
       std::span<const std::uint8_t> rest(s.bytes.data() + offset, std::min(size, s.bytes.size() - offset));
       while (std::optional<Message> m = parser.next(rest)) seen += m->bytes.size();
     }
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(vn::test::allocations() - before, 0);
   EXPECT_EQ(seen, 3 * totalBytes(s.messages));
 }
 

@@ -7,36 +7,10 @@
 #include <memory>
 #include <new>
 
+#include "../support/allocation_counter.h"
 #include "sim_test_snapshot.h"
 #include "vn/protocol/register_value.h"
 #include "vn/sim/output_generator.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace vn::sim {
 namespace {
@@ -65,7 +39,7 @@ TEST(OutputAllocation, TickDoesNotAllocate) {
   auto gen = std::make_unique<OutputGenerator>();
   std::array<char, 256> buf{};
   std::size_t bytes = 0;
-  const long before = g_allocations.load();
+  const long before = vn::test::allocations();
   for (std::int64_t t = 0; t < 1600; ++t) {
     snapshot->tick = t;
     out->clear();
@@ -75,7 +49,7 @@ TEST(OutputAllocation, TickDoesNotAllocate) {
     w.header("VNRRG");
     (void)gen->writeRegisterFields(t % 2 ? 80 : 27, w);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(vn::test::allocations() - before, 0);
   EXPECT_GT(bytes, 1600u * 3u * 100u);  // the outputs really went out
   EXPECT_FALSE(out->ports[0].overflowed());
 }
