@@ -275,3 +275,53 @@ TEST(VnSimProcess, WritesTheTruthFileAndPublishesAtTheSameRate) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(VnSimProcess, UnplugRemovesThePortAndReplugBringsItBack) {
+  std::string port = uniquePath("unplug");
+  SimProcess sim({"--port", port, "--scenario", "static", "--duration", "60", "--lcm-url", uniqueLcm(6),
+                  "--unplug", "1:1.5"});
+  auto deadline = Clock::now() + 5s;
+  while (!std::filesystem::exists(port) && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(std::filesystem::exists(port));
+  deadline = Clock::now() + 5s;
+  while (std::filesystem::exists(std::filesystem::symlink_status(port)) && Clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(port))) << "not unplugged";
+  deadline = Clock::now() + 5s;
+  while (!std::filesystem::exists(port) && Clock::now() < deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(std::filesystem::exists(port)) << "not replugged";
+  Client host(port, B115200);
+  ASSERT_TRUE(host.ok());
+  host.send("$VNRRG,05*XX\r\n");
+  EXPECT_EQ(host.awaitLine("$VNRRG,05", 2s), "$VNRRG,05,115200*5D\r\n");
+}
+
+TEST(VnSimProcess, CorruptionBreaksSomeMessagesAndTheParserRejectsThem) {
+  std::string port = uniquePath("corrupt");
+  SimProcess sim({"--port", port, "--scenario", "static", "--duration", "60", "--lcm-url", uniqueLcm(7),
+                  "--corrupt", "0.001"});
+  Client host(port, B115200);
+  ASSERT_TRUE(host.ok());
+  host.send("$VNWRG,75,1,8,01,0029*XX\r\n");  // 100 Hz binary next to the 40 Hz ASCII INS output
+  auto bytes = host.readFor(3000ms);
+  vn::protocol::StreamParser parser;
+  std::span<const std::uint8_t> rest(bytes);
+  std::size_t good = 0;
+  vn::protocol::binary::BinaryOutput out;
+  while (auto m = parser.next(rest)) {
+    ++good;
+    if (m->kind != vn::protocol::MessageKind::kBinary) continue;
+    // Whatever passed its CRC is an intact packet: it decodes, and its time
+    // stamp lies on the device's 800 Hz tick grid.
+    ASSERT_TRUE(vn::protocol::binary::decodePacket(m->bytes, out).ok());
+    EXPECT_EQ(out.time.startup_ns % 1'250'000u, 0u);
+  }
+  const auto& stats = parser.stats();
+  EXPECT_GT(good, 100u);
+  // ~0.3 % of bytes faulted: some messages must fail their checks, none may pass broken.
+  EXPECT_GT(stats.binary_crc_failures + stats.ascii_checksum_failures + stats.bytes_discarded, 0u);
+}
+
+}  // namespace

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <optional>
 #include <cstdlib>
 #include <string>
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   double wave_height = 0, wave_period = 0;
   long long seed = -1;
   int truth_divisor = 8;
-  std::vector<std::string> outages;
+  std::vector<std::string> outages, unplugs;
   options.data_dir = VN_DATA_DIR;
 
   app.add_option("--port", options.port_path, "Path of the symlink to serial port 1's pty")->capture_default_str();
@@ -65,6 +66,11 @@ int main(int argc, char** argv) {
   app.add_option("--wave-height", wave_height, "ship: significant wave height Hs [m]")->check(CLI::PositiveNumber);
   app.add_option("--wave-period", wave_period, "ship: peak period Tp [s]")->check(CLI::PositiveNumber);
   app.add_option("--gnss-outage", outages, "START:DURATION in seconds; repeatable");
+  app.add_option("--unplug", unplugs, "START:DURATION in simulated seconds: the cable of port 1 pulled; repeatable");
+  app.add_option("--corrupt", options.corrupt_rate,
+                 "Per-byte fault rate of the output lines: each byte flipped, dropped or duplicated with this "
+                 "probability each (robustness tests)")
+      ->check(CLI::Range(0.0, 0.3));
   app.add_option("--nvm", options.nvm_path, "Non-volatile memory file for Write Settings (none: settings are not kept)");
   app.add_option("--data-dir", options.data_dir, "Folder with wmm/ and egm96/")->capture_default_str();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
@@ -103,6 +109,17 @@ int main(int argc, char** argv) {
     config->gnss.outages.push_back(*outage);
   }
 
+  for (const auto& text : unplugs) {
+    double start = 0, length = 0;
+    char colon = 0;
+    if (std::sscanf(text.c_str(), "%lf%c%lf", &start, &colon, &length) != 3 || colon != ':' || start < 0 ||
+        length <= 0) {
+      spdlog::error("--unplug {}: expected START:DURATION in seconds, e.g. 30:5", text);
+      return 1;
+    }
+    options.unplugs.push_back({start, length});
+  }
+  if (seed >= 0) options.corrupt_seed = static_cast<std::uint64_t>(seed) + 1;
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
     spdlog::error("cannot open LCM{}", lcm_url.empty() ? "" : " at " + lcm_url);

@@ -40,6 +40,21 @@ std::uint8_t SerialLink::garble(std::uint8_t byte) {
   return static_cast<std::uint8_t>(byte ^ (noise_ | 1u));
 }
 
+void SerialLink::setCorruption(double rate, std::uint64_t seed) {
+  corrupt_rate_ = rate;
+  fault_state_ = seed | 1u;
+}
+
+namespace {
+// splitmix64: a small deterministic generator for the fault pattern.
+std::uint64_t nextRandom(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+}  // namespace
+
 void SerialLink::flush(double now) {
   bool matches = hostBaudMatches();
   while (!queue_.empty()) {
@@ -50,6 +65,25 @@ void SerialLink::flush(double now) {
     chunk_.assign(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
     if (!matches)
       for (auto& b : chunk_) b = garble(b);
+    if (corrupt_rate_ > 0) {
+      faulty_.clear();
+      for (std::uint8_t b : chunk_) {
+        double u = static_cast<double>(nextRandom(fault_state_) >> 11) * 0x1.0p-53;
+        if (u < corrupt_rate_) {  // flip one bit
+          faulty_.push_back(static_cast<std::uint8_t>(b ^ (1u << (nextRandom(fault_state_) % 8))));
+          ++corrupted_;
+        } else if (u < 2 * corrupt_rate_) {  // drop
+          ++corrupted_;
+        } else if (u < 3 * corrupt_rate_) {  // duplicate
+          faulty_.push_back(b);
+          faulty_.push_back(b);
+          ++corrupted_;
+        } else {
+          faulty_.push_back(b);
+        }
+      }
+      chunk_.swap(faulty_);
+    }
     // Bytes the host side has no room for are lost, as when nobody reads a
     // real port.
     port_.write(chunk_);

@@ -45,7 +45,12 @@ class SerialLink {
   // Host bytes that arrived, garbled if the host's baud is wrong.
   std::size_t receive(std::span<std::uint8_t> out);
 
+  // Line faults for robustness tests: each byte sent is, with probability
+  // `rate` each, flipped in one bit, dropped, or sent twice.
+  void setCorruption(double rate, std::uint64_t seed);
+
   std::uint64_t bytesSent() const { return bytes_sent_; }
+  std::uint64_t bytesCorrupted() const { return corrupted_; }
   std::uint64_t messagesDropped() const { return dropped_; }
   bool hostBaudMatches() const;
 
@@ -61,6 +66,10 @@ class SerialLink {
   std::uint64_t bytes_sent_ = 0;
   std::uint64_t dropped_ = 0;
   std::uint32_t noise_ = 0x9E3779B9u;
+  double corrupt_rate_ = 0.0;
+  std::uint64_t fault_state_ = 0;
+  std::uint64_t corrupted_ = 0;
+  std::vector<std::uint8_t> faulty_;
   std::vector<std::uint8_t> chunk_;
 };
 

@@ -57,6 +57,7 @@ Status SimDevice::replug(SerialPort p) {
   auto pty = PtyPort::open(port.path);
   if (!pty) return pty.status();
   port.link.emplace(std::move(*pty), registerBaud(registers_, p));
+  if (options_.corrupt_rate > 0) port.link->setCorruption(options_.corrupt_rate, options_.corrupt_seed);
   port.commands = std::make_unique<CommandProcessor>(registers_, p, outputs_.get());
   port.commands->setSnapshot(&snapshot_);
   return Status::Ok();
@@ -82,6 +83,16 @@ void SimDevice::powerOn() {
 bool SimDevice::step() {
   if (physics_->done()) return false;
   double now = clock_.simTime();
+  bool pulled = false;
+  for (const auto& u : options_.unplugs) pulled = pulled || (now >= u.start && now < u.start + u.duration);
+  if (pulled != unplugged_) {
+    unplugged_ = pulled;
+    if (pulled) {
+      unplug(SerialPort::kOne);
+    } else if (Status s = replug(SerialPort::kOne); !s) {
+      std::fprintf(stderr, "vn-sim: replug failed: %s\n", s.message().c_str());
+    }
+  }
   for (SerialPort p : {SerialPort::kOne, SerialPort::kTwo}) serviceHost(p, now);
 
   const PhysicsSample& sample = physics_->step();

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vn/protocol/status.h"
 #include "vn/sim/command_processor.h"
@@ -31,6 +32,14 @@ struct SimDeviceOptions {
   std::string nvm_path;
   std::string data_dir;   // holds wmm/ and egm96/
   double speed = 1.0;     // 1 real time, 10 ten times faster, 0 as fast as possible
+  // Robustness tests: the cable pulled at `start` s for `duration` s (port 1),
+  // and a per-byte fault rate on every port's output (flip, drop, duplicate).
+  struct Unplug {
+    double start = 0, duration = 0;
+  };
+  std::vector<Unplug> unplugs;
+  double corrupt_rate = 0.0;
+  std::uint64_t corrupt_seed = 1;
 };
 
 class SimDevice {
@@ -80,6 +89,7 @@ class SimDevice {
   std::array<char, 8192> answer_buffer_{};
   std::array<std::uint8_t, 16384> io_buffer_{};
   std::uint64_t resets_ = 0;
+  bool unplugged_ = false;
 };
 
 }  // namespace vn::sim
