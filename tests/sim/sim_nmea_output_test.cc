@@ -10,6 +10,7 @@
 #include "sim_test_snapshot.h"
 #include "vn/protocol/nmea.h"
 #include "vn/protocol/tss1.h"
+#include "vn/sim/nmea_payload.h"
 #include "vn/sim/output_generator.h"
 
 namespace vn::sim {
@@ -146,6 +147,17 @@ TEST(NmeaOutput, SentencesParseBackToTheSnapshot) {
     EXPECT_EQ(z->date, (nmea::Date{2016, 1, 26}));
     EXPECT_EQ(z->zone_hours, 0);
     ASSERT_TRUE(nmea::parseZda(ls[14]).ok()) << ls[14];
+  }
+}
+
+TEST(NmeaOutput, GgaSplitsTheEllipsoidHeightAtTheGeoid) {
+  auto snapshot = testing::makeSnapshot();
+  snapshot->geoid_undulation = -25.278;  // the manual's GGA example separation
+  for (auto source : {nmea::DataSource::kGnss, nmea::DataSource::kIns}) {
+    const double h = source == nmea::DataSource::kGnss ? snapshot->out.gnss.pos_lla.z() : snapshot->out.ins.pos_lla.z();
+    nmea::Gga g = ggaSentence(*snapshot, source);
+    EXPECT_DOUBLE_EQ(*g.geoid_separation_m, -25.278);
+    EXPECT_NEAR(*g.altitude_msl_m, h + 25.278, 1e-9);
   }
 }
 

@@ -51,6 +51,9 @@ void DeviceModel::reset(const RegisterFile& registers) {
 void DeviceModel::step(const PhysicsSample& sample, const RegisterFile& registers, DeviceSnapshot& snap) {
   ++tick_;
   const TruthState& truth = sample.truth.truth;
+  // The geoid varies over kilometres, so the truth's value at the true
+  // position serves for the estimated one (replay has none: 0).
+  snap.geoid_undulation = truth.valid ? truth.height - truth.msl_height : 0.0;
 
   // --- IMU subsystem ---
   const Compensation mag_comp = compensationFromRegister(registers.get(23));

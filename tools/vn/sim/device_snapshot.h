@@ -35,6 +35,9 @@ struct DeviceSnapshot {
   // Attitude and position for the NED / ECEF integration frames of register 82.
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();  // body -> NED
   double latitude = 0.0, longitude = 0.0;                    // rad
+  // The device's geoid model at its position (EGM96): height above the
+  // ellipsoid minus height above mean sea level, for NMEA's GGA.
+  double geoid_undulation = 0.0;  // m
 
   // Register 30's appended fields: SerialStatus (VPE or INS status word)
   // and SerialCount (SyncIn count/time, SyncOut count, GPS PPS time).

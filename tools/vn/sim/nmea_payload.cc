@@ -105,10 +105,10 @@ nmea::Gga ggaSentence(const DeviceSnapshot& s, Source source) {
                                                  : nmea::GgaQuality::kGps;
   g.satellites_used = std::min<std::uint8_t>(s.out.gnss.num_sats, 99);
   g.hdop = s.out.gnss.dop.hdop;
-  // The snapshot has no geoid model: the height above the ellipsoid with a
-  // zero separation keeps altitude + separation = ellipsoidal height true.
-  g.altitude_msl_m = f.lla.z();
-  g.geoid_separation_m = 0.0;
+  // GGA gives mean-sea-level altitude and the geoid separation (NMEA 0183);
+  // their sum is the height above the ellipsoid.
+  g.altitude_msl_m = f.lla.z() - s.geoid_undulation;
+  g.geoid_separation_m = s.geoid_undulation;
   g.station_id = 0;
   return g;
 }
