@@ -4,6 +4,7 @@ set(VN_TEST_LIBS_protocol vn_protocol)
 set(VN_TEST_LIBS_sim vn_sim)
 set(VN_TEST_LIBS_nav vn_nav)
 set(VN_TEST_LIBS_lcmtypes vn_lcmtypes vn_protocol)
+set(VN_TEST_LIBS_driver vn_driver)
 set(VN_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB VN_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
@@ -68,4 +69,9 @@ endif()
 # Process-level vn-sim tests run the built program.
 if(TARGET vn_sim_process_test)
   add_dependencies(vn_sim_process_test vn-sim)
+endif()
+
+# The driver benchmark (decode + build + encode) needs vn-driver's library.
+if(TARGET driver_message_bench)
+  target_link_libraries(driver_message_bench PRIVATE vn_driver)
 endif()
