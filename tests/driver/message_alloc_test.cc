@@ -1,0 +1,72 @@
+// Building messages must not allocate per packet (800 Hz): this program
+// replaces the global operator new to count calls around decode + build.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <random>
+#include <vector>
+
+#include "../protocol/binary_test_util.h"
+#include "vn/driver/message_builder.h"
+#include "vn/protocol/binary_output.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace vn::driver {
+namespace {
+
+namespace bin = vn::protocol::binary;
+
+TEST(MessageAllocation, DecodeAndBuildEveryMessageDoNotAllocate) {
+  std::mt19937_64 rng(11);
+  auto in = std::make_unique<bin::BinaryOutput>();
+  auto out = std::make_unique<bin::BinaryOutput>();
+  bin::testing::randomFill(*in, rng);
+  in->gnss.sat_info.num_sats = 255;
+  in->gnss.raw_meas.num_sats = 255;
+  bin::OutputSelection all;
+  all.fields = {0x7FFF, 0x03FF, 0x07FF, 0xFFFF, 0x11FE, 0x07FF};
+  std::vector<std::uint8_t> buf(bin::kMaxPacketSize);
+  auto n = bin::encodePacket(all, *in, buf);
+  ASSERT_TRUE(n.ok()) << n.message();
+  MessageBuilder builder;
+
+  long before = g_allocations.load();
+  for (int i = 0; i < 10; ++i) {
+    if (!bin::decodePacket(std::span(buf).first(*n), *out).ok()) break;
+    builder.build(*out, 1000 + i);
+  }
+  long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_EQ(builder.gnssRaw().sats.size(), 255u);
+  EXPECT_EQ(builder.imu().utime, 1009);
+
+  // The counter works: growing a vector past its capacity allocates.
+  before = g_allocations.load();
+  std::vector<int> grow;
+  grow.push_back(1);
+  EXPECT_GT(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace vn::driver
