@@ -510,6 +510,28 @@ TEST_F(MessageBuilderTest, SatelliteVectorsFollowTheCountWithoutReallocating) {
   EXPECT_GT(bytesOf(builder.gnssSatInfo()).size(), 255u * 8u);
 }
 
+// Every field through the wire: encodePacket -> decodePacket -> build gives
+// the same member values as the literals put in (floats and doubles travel
+// bit-exact).
+TEST_F(MessageBuilderTest, EveryFieldThroughTheWire) {
+  std::vector<std::uint8_t> buf(bin::kMaxPacketSize);
+  auto n = bin::encodePacket(allFields(), *out, buf);
+  ASSERT_TRUE(n.ok()) << n.message();
+  auto decoded = std::make_unique<BinaryOutput>();
+  ASSERT_TRUE(bin::decodePacket(std::span(buf).first(*n), *decoded).ok());
+  EXPECT_EQ(builder.build(*decoded, 12).bits, 0x3F);
+  expectTimeFull(builder.imu().time);
+  EXPECT_EQ(v(builder.imu().delta_vel_mps), (F{0.051f, 0.052f, -0.053f}));
+  EXPECT_EQ(builder.gnss().lon_deg, -122.987654321098);
+  EXPECT_EQ(builder.gnss().edop, 2.7f);
+  EXPECT_EQ(builder.gnssSatInfo().sats[1].azimuth_deg, -90);
+  EXPECT_EQ(builder.gnssRaw().sats[1].slot, -7);
+  EXPECT_EQ(builder.gnssRaw().sats[0].carrier_phase_cycles, 110'000'456.25);
+  EXPECT_EQ(v(builder.ins().dcm_ned_to_body[0]), (F{10, 13, 16}));
+  EXPECT_EQ(builder.ins().delayed_heave_m, 0.625f);
+  EXPECT_EQ(builder.ins().vel_u_mps, 0.0625f);
+}
+
 // The DCM transpose from wire bytes: Attitude group (bit 4 of the group
 // byte), field Dcm (bit 3), nine floats 1..9 in wire order.
 TEST(MessageBuilderBytes, DcmWireOrderIsColumnMajor) {
