@@ -9,7 +9,7 @@ SerialLink::SerialLink(PtyPort port, int baud) : port_(std::move(port)), baud_(b
 }
 
 bool SerialLink::send(std::span<const std::uint8_t> bytes) {
-  if (queue_.size() + bytes.size() > kQueueCapacity) {
+  if (!queue_.empty() && queue_.size() + bytes.size() > kQueueCapacity) {
     ++dropped_;
     return false;
   }

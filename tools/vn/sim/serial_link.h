@@ -22,10 +22,11 @@ namespace vn::sim {
 
 class SerialLink {
  public:
-  // The device's output buffer; beyond it new messages are dropped (the
-  // device's Output Buffer Overflow).  Generous: bandwidth is refused at
-  // configuration time, this only bounds a host that never reads.
-  static constexpr std::size_t kQueueCapacity = 256 * 1024;
+  // The device's 2048-character output buffer (manual 3.7, Output Buffer
+  // Overflow): a message that does not fit behind what is waiting is
+  // dropped.  A message longer than the buffer (a RawMeas packet with many
+  // satellites) still goes out when the buffer is empty.
+  static constexpr std::size_t kQueueCapacity = 2048;
 
   SerialLink(PtyPort port, int baud);
 
@@ -33,6 +34,8 @@ class SerialLink {
   int baud() const { return baud_; }
 
   // Queues a whole message, or drops it (returns false) when it does not fit.
+  // Ports whose configured outputs exceed their baud therefore lose whole
+  // messages, never parts of them.
   bool send(std::span<const std::uint8_t> bytes);
   bool send(std::string_view text);
   // Switch to `baud` once everything queued so far has been sent.
