@@ -4,6 +4,7 @@ set(VN_TEST_LIBS_protocol vn_protocol)
 set(VN_TEST_LIBS_sim vn_sim)
 set(VN_TEST_LIBS_nav vn_nav)
 set(VN_TEST_LIBS_lcmtypes vn_lcmtypes vn_protocol)
+set(VN_TEST_LIBS_driver vn_driver)
 set(VN_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 file(GLOB VN_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -1,0 +1,129 @@
+// SerialPort against a pty pair this test owns: raw bytes both ways, the
+// exclusive lock, the baud rates termios can set, and the hang-up when the
+// other end goes away.
+#include "vn/driver/serial_port.h"
+
+#include <fcntl.h>
+#include <pty.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstring>
+#include <string>
+
+namespace vn::driver {
+namespace {
+
+using namespace std::chrono_literals;
+
+class PtyPair {
+ public:
+  PtyPair() {
+    char name[256] = {};
+    if (::openpty(&master_, &slave_, name, nullptr, nullptr) == 0) path_ = name;
+    // Only the master is needed: the SerialPort opens the slave by path.
+    if (slave_ >= 0) ::close(slave_);
+  }
+  ~PtyPair() { closeMaster(); }
+  void closeMaster() {
+    if (master_ >= 0) ::close(master_);
+    master_ = -1;
+  }
+  int master() const { return master_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  int master_ = -1;
+  int slave_ = -1;
+  std::string path_;
+};
+
+TEST(SerialPort, MissingPathNamesThePathAndTheErrno) {
+  auto port = SerialPort::open("/tmp/vn_no_such_port_for_test", 115200);
+  ASSERT_FALSE(port.ok());
+  EXPECT_NE(port.message().find("/tmp/vn_no_such_port_for_test"), std::string::npos) << port.message();
+  EXPECT_NE(port.message().find(std::strerror(ENOENT)), std::string::npos) << port.message();
+}
+
+TEST(SerialPort, NotATtyIsRefused) {
+  auto port = SerialPort::open("/dev/null", 115200);
+  ASSERT_FALSE(port.ok());
+  EXPECT_NE(port.message().find("/dev/null"), std::string::npos) << port.message();
+}
+
+TEST(SerialPort, BytesCrossBothWays) {
+  PtyPair pty;
+  ASSERT_FALSE(pty.path().empty());
+  auto port = SerialPort::open(pty.path(), 921600);
+  ASSERT_TRUE(port.ok()) << port.message();
+  EXPECT_EQ(port->baud(), 921600u);
+  ASSERT_TRUE(port->write(std::string_view("$VNRRG,01*XX\r\n")).ok());
+  std::array<char, 64> got{};
+  ssize_t n = 0;
+  for (int i = 0; i < 100 && n <= 0; ++i) {
+    n = ::read(pty.master(), got.data(), got.size());
+    if (n <= 0) ::usleep(10000);
+  }
+  // Raw mode: nothing translated (CR LF stays CR LF, no echo).
+  EXPECT_EQ(std::string(got.data(), static_cast<std::size_t>(std::max<ssize_t>(n, 0))), "$VNRRG,01*XX\r\n");
+  const char reply[] = "\xFA\x01\r\n$";
+  ASSERT_EQ(::write(pty.master(), reply, 5), 5);
+  std::array<std::uint8_t, 16> in{};
+  auto r = port->read(in, 500ms);
+  ASSERT_TRUE(r.ok()) << r.message();
+  ASSERT_EQ(*r, 5u);
+  EXPECT_EQ(in[0], 0xFA);
+  EXPECT_EQ(in[2], '\r');
+  EXPECT_EQ(in[3], '\n');
+  // Nothing more: a bounded wait returns 0.
+  auto none = port->read(in, 50ms);
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(*none, 0u);
+}
+
+TEST(SerialPort, SecondOpenIsRefusedWhileTheFirstHoldsIt) {
+  PtyPair pty;
+  auto first = SerialPort::open(pty.path(), 115200);
+  ASSERT_TRUE(first.ok()) << first.message();
+  auto second = SerialPort::open(pty.path(), 115200);
+  ASSERT_FALSE(second.ok());
+  EXPECT_NE(second.message().find(pty.path()), std::string::npos) << second.message();
+  first->close();
+  auto third = SerialPort::open(pty.path(), 115200);
+  EXPECT_TRUE(third.ok()) << third.message();
+}
+
+TEST(SerialPort, EveryAcceptedBaudButOneCanBeSet) {
+  PtyPair pty;
+  auto port = SerialPort::open(pty.path(), 9600);
+  ASSERT_TRUE(port.ok()) << port.message();
+  // Manual register 5's rates; 128000 has no termios constant.
+  for (std::uint32_t baud : {9600u, 19200u, 38400u, 57600u, 115200u, 230400u, 460800u, 921600u}) {
+    EXPECT_TRUE(port->setBaud(baud).ok()) << baud;
+    EXPECT_EQ(port->baud(), baud);
+  }
+  Status bad = port->setBaud(128000);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("128000"), std::string::npos) << bad.message();
+  EXPECT_EQ(port->baud(), 921600u);
+  EXPECT_FALSE(termiosSupportsBaud(128000));
+  EXPECT_FALSE(SerialPort::open(pty.path(), 12345).ok());
+}
+
+TEST(SerialPort, OtherEndClosingIsReportedAsLost) {
+  PtyPair pty;
+  auto port = SerialPort::open(pty.path(), 115200);
+  ASSERT_TRUE(port.ok()) << port.message();
+  EXPECT_FALSE(port->lost());
+  pty.closeMaster();
+  std::array<std::uint8_t, 16> in{};
+  auto r = port->read(in, 500ms);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(port->lost());
+  EXPECT_NE(r.message().find(pty.path()), std::string::npos) << r.message();
+}
+
+}  // namespace
+}  // namespace vn::driver
