@@ -23,11 +23,13 @@ using Clock = testing::Clock;
 const std::string kSim = VN_BINARY_DIR "/tools/vn-sim";
 
 // vn-sim with an NVM file holding serial port 1 at `baud` (vn-sim's
-// register file format: <id>@<port>,<parameters>).
+// register file format: <id>@<port>,<parameters>).  ASCII async output is
+// off in it: at 9600 baud the factory 40 Hz $VNINS (~5 kB/s) overruns the
+// line and vn-sim queues without bound, so no command would be answered.
 struct SimAtBaud {
   SimAtBaud(const std::string& tag, int lcm_offset, std::uint32_t baud)
       : port(testing::uniquePath(tag)), nvm(testing::uniquePath(tag + "_nvm")) {
-    std::ofstream(nvm) << "5@1," << baud << "\n";
+    std::ofstream(nvm) << "5@1," << baud << "\n6@1,0\n";
     auto args = testing::simArgs(port, lcm_offset);
     args.insert(args.end(), {"--nvm", nvm});
     sim = std::make_unique<Process>(kSim, args);
