@@ -70,3 +70,10 @@ endif()
 if(TARGET vn_sim_process_test)
   add_dependencies(vn_sim_process_test vn-sim)
 endif()
+
+# Driver tests run vn-sim and vn-driver as processes.
+foreach(t device_session_test driver_process_test)
+  if(TARGET ${t})
+    add_dependencies(${t} vn-sim vn-driver)
+  endif()
+endforeach()

@@ -118,6 +118,11 @@ struct Driver {
   }
   void publishReply(vn::reg_reply_t& reply) {
     if (!reply.ok) spdlog::info("request {}: {}", reply.request_id, reply.message);
+    if (reply.result == vn::reg_reply_t::RESULT_DEVICE_ERROR) {  // the session consumed this $VNERR as the answer
+      ++status.device_errors;
+      status.last_device_error_code = reply.error_code;
+      status.last_device_error_name = reply.error_name;
+    }
     if (lcm->publish(reply_channel, &reply) != 0) ++status.publish_failures;
   }
   // Serves queued requests; the device link may be absent.
