@@ -72,7 +72,7 @@ if(TARGET vn_sim_process_test)
 endif()
 
 # Driver tests run vn-sim and vn-driver as processes.
-foreach(t device_session_test driver_process_test)
+foreach(t device_session_test driver_process_test register_service_test)
   if(TARGET ${t})
     add_dependencies(${t} vn-sim vn-driver)
   endif()

@@ -247,6 +247,23 @@ TEST(DriverProcess, DeviceResetMidStreamIsReconfigured) {
   EXPECT_EQ(back->values.at(0), "1");
 }
 
+TEST(DriverProcess, PortVanishingIsNoticedAndTheDriverReconnects) {
+  Rig rig("vanish", 15, "");
+  ASSERT_TRUE(rig.ready && rig.bus->good());
+  ASSERT_TRUE(rig.awaitStreaming());
+  rig.sim.reset();  // the cable is pulled: vn-sim removes its pty
+  auto gone = rig.bus->awaitStatus([](const status_t& s) { return s.link_state == status_t::LINK_DISCONNECTED; }, 5s);
+  ASSERT_TRUE(gone) << "no DISCONNECTED status after the port vanished";
+  EXPECT_FALSE(gone->last_error.empty());
+  rig.sim = std::make_unique<Process>(kSim, testing::simArgs(rig.port, 15));
+  auto back = rig.awaitStreaming(20s);
+  ASSERT_TRUE(back) << "not streaming again after the port came back";
+  EXPECT_GE(back->reconnects, 1);
+  auto flowing = rig.bus->awaitStatus(
+      [](const status_t& s) { return std::abs(s.rates_hz[0] - kDefaultPacketRate) < 0.1 * kDefaultPacketRate; }, 5s);
+  EXPECT_TRUE(flowing);
+}
+
 TEST(DriverProcess, HelpDocumentsExitCodesAndBadConfigExits3) {
   Process help(kDriver, {"--help"});
   EXPECT_EQ(help.waitExit(5s), 0);
