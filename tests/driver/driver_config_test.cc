@@ -41,6 +41,22 @@ TEST(DriverConfig, DefaultsAreTheBriefs) {
   EXPECT_EQ(*minimum, 921600u);
 }
 
+TEST(DriverConfig, ShippedExampleStatesTheDefaults) {
+  auto config = loadDriverConfig(VN_SOURCE_DIR "/docs/vn-driver-example.yaml");
+  ASSERT_TRUE(config.ok()) << config.message();
+  EXPECT_EQ(config->port, "/dev/ttyUSB0");
+  DriverConfig defaults;
+  EXPECT_EQ(config->baud, defaults.baud);
+  EXPECT_EQ(config->prefix, defaults.prefix);
+  EXPECT_EQ(config->retries, defaults.retries);
+  EXPECT_EQ(config->stall_timeout_ms, defaults.stall_timeout_ms);
+  auto a = outputRequests(*config), b = outputRequests(defaults);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->size(), b->size());
+  for (std::size_t i = 0; i < a->size(); ++i) EXPECT_TRUE((*a)[i].config == (*b)[i].config) << i;
+  EXPECT_FALSE(loadDriverConfig("/tmp/vn_no_such_driver_config.yaml").ok());
+}
+
 TEST(DriverConfig, YamlOverridesAndOutputs) {
   auto config = driverConfigFromYaml(
       "port: /dev/ttyUSB3\nbaud: 230400\nprefix: BOW\nretries: 4\n"
