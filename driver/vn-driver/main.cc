@@ -46,6 +46,8 @@ struct Driver {
   vn::driver::RegisterService service;
   vn::status_t status{};
   bool reset_seen = false;
+  // A tool turned ASCII output on (register 6): its lines no longer mean a reset.
+  bool ascii_output_expected = false;
   vn::protocol::binary::BinaryOutput decoded;
   Clock::time_point last_status{};
   int rate_window_packets = 0;
@@ -96,7 +98,7 @@ struct Driver {
         if (comma != std::string_view::npos) code = static_cast<unsigned>(std::strtoul(std::string(text.substr(comma + 1, 2)).c_str(), nullptr, 16));
         status.last_device_error_code = static_cast<std::int16_t>(code);
         status.last_device_error_name = std::string(vn::protocol::errorName(static_cast<std::uint8_t>(code)));
-      } else if (vn::driver::isAsyncAsciiHeader(header)) {
+      } else if (!ascii_output_expected && vn::driver::isAsyncAsciiHeader(header)) {
         // ASCII async output is off in our configuration: the device reset
         // (or was restored to factory settings) and needs configuring again.
         reset_seen = true;
@@ -225,6 +227,7 @@ int main(int argc, char** argv) {
   d.service.setOutputs(d.outputs);
   d.service.setWrittenHook([&d](int id, const std::vector<std::string>& values) {
     // Adopt what a tool changed, so a reconfiguration re-applies it.
+    if (id == 6) d.ascii_output_expected = values.at(0).find_first_not_of("0 ") != std::string::npos;
     if (id == 5) d.config.baud = static_cast<std::uint32_t>(std::stoul(values.at(0)));
     if (id >= 75 && id <= 77) {
       std::string joined;
@@ -271,6 +274,7 @@ int main(int argc, char** argv) {
     while (!g_stop && !lost) {  // one configuration per pass
       d.setLink(vn::status_t::LINK_CONNECTING);
       d.reset_seen = false;
+      d.ascii_output_expected = false;  // start-up writes register 6 = 0
       vn::driver::StartupPlan plan{d.config.baud, d.outputs};
       auto identity = vn::driver::startDevice(session, plan, [&d](std::string_view step) {
         if (step == "pause async output") d.setLink(vn::status_t::LINK_CONFIGURING);
