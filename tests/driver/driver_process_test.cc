@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -265,8 +266,15 @@ TEST(DriverProcess, PortVanishingIsNoticedAndTheDriverReconnects) {
 }
 
 TEST(DriverProcess, HelpDocumentsExitCodesAndBadConfigExits3) {
-  Process help(kDriver, {"--help"});
-  EXPECT_EQ(help.waitExit(5s), 0);
+  std::string text;
+  if (FILE* help = ::popen((kDriver + " --help").c_str(), "r")) {
+    char buf[512];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, help)) text.append(buf, n);
+    EXPECT_EQ(::pclose(help), 0);
+  }
+  for (const char* documented : {"Exit codes", "--port", "--baud", "--config", "--prefix", "--lcm-url",
+                                 "--allow-writes", "--raw-log"})
+    EXPECT_NE(text.find(documented), std::string::npos) << documented;
   std::string cfg = testing::uniquePath("badcfg") + ".yaml";
   std::ofstream(cfg) << "port: /tmp/x\nbaudrate: 9600\n";
   Process bad(kDriver, {"--config", cfg});
