@@ -6,6 +6,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -16,6 +18,8 @@
 
 #include "vn/driver/device_session.h"
 #include "vn/driver/driver_config.h"
+#include "vn/driver/message_builder.h"
+#include "vn/driver/rate_meter.h"
 #include "vn/driver/register_service.h"
 #include "vn/driver/startup.h"
 #include "vn/protocol/binary_output.h"
@@ -50,7 +54,35 @@ struct Driver {
   bool ascii_output_expected = false;
   vn::protocol::binary::BinaryOutput decoded;
   Clock::time_point last_status{};
-  int rate_window_packets = 0;
+  // Data messages: one per channel a packet has fields for (docs/channels.md),
+  // encoded into a kept buffer so publishing does not allocate per packet.
+  vn::driver::MessageBuilder builder;
+  vn::driver::ChannelRates rates;
+  int packets_rate = -1;
+  std::array<std::string, 6> channels;
+  std::array<int, 6> channel_rate{};
+  std::vector<std::uint8_t> encoded = std::vector<std::uint8_t>(65536);
+
+  template <typename M>
+  void publishData(int index, const M& msg, std::int64_t now) {
+    int size = msg.getEncodedSize();
+    if (static_cast<std::size_t>(size) > encoded.size()) encoded.resize(static_cast<std::size_t>(size));
+    if (msg.encode(encoded.data(), 0, size) != size || lcm->publish(channels[index], encoded.data(), static_cast<unsigned>(size)) != 0) {
+      ++status.publish_failures;
+      return;
+    }
+    rates.count(channel_rate[index], now);
+  }
+  void publishPacket(std::int64_t now) {
+    using vn::driver::Message;
+    auto set = builder.build(decoded, now);
+    if (set.has(Message::kImu)) publishData(0, builder.imu(), now);
+    if (set.has(Message::kGnss)) publishData(1, builder.gnss(), now);
+    if (set.has(Message::kGnssSatInfo)) publishData(2, builder.gnssSatInfo(), now);
+    if (set.has(Message::kGnssRaw)) publishData(3, builder.gnssRaw(), now);
+    if (set.has(Message::kIns)) publishData(4, builder.ins(), now);
+    if (set.has(Message::kTiming)) publishData(5, builder.timing(), now);
+  }
 
   void setLink(std::int8_t state) {
     if (status.link_state == state) return;
@@ -75,16 +107,14 @@ struct Driver {
     if (raw_log.is_open()) raw_log.write(reinterpret_cast<const char*>(m.bytes.data()), static_cast<std::streamsize>(m.bytes.size()));
     if (m.kind == vn::protocol::MessageKind::kBinary) {
       ++status.packets_binary;
-      ++rate_window_packets;
-      if (vn::protocol::binary::decodePacket(m.bytes, decoded).ok() &&
-          decoded.present.has(vn::protocol::binary::Group::kTime, vn::protocol::binary::time::kTimeStartup)) {
+      const std::int64_t now = status.last_packet_utime;
+      rates.count(packets_rate, now);
+      if (!vn::protocol::binary::decodePacket(m.bytes, decoded).ok()) return;
+      if (decoded.present.has(vn::protocol::binary::Group::kTime, vn::protocol::binary::time::kTimeStartup)) {
         status.has_device_time = true;
         status.time_startup_ns = static_cast<std::int64_t>(decoded.time.startup_ns);
       }
-      // PUBLISH CALL SITE (wip/drvmsg): build imu_t / gnss_t / ins_t / timing_t
-      // from `decoded` with message_builder.h and publish them on
-      // <prefix>_IMU, _GNSS, _INS, _TIMING here.  Until that merges the
-      // driver publishes counts only, in status_t.
+      publishPacket(now);
       return;
     }
     if (m.kind == vn::protocol::MessageKind::kAsciiVn) {
@@ -250,8 +280,13 @@ int main(int argc, char** argv) {
   d.status.channel_prefix = d.config.prefix;
   d.status.port = d.config.port;
   d.status.link_state = vn::status_t::LINK_DISCONNECTED;
-  d.status.rate_names = {"binary packets"};
-  d.status.rates_hz = {0.0f};
+  d.packets_rate = d.rates.add("binary packets");
+  const char* data_channels[] = {"IMU", "GNSS", "GNSS_SATINFO", "GNSS_RAW", "INS", "TIME"};
+  for (std::size_t i = 0; i < d.channels.size(); ++i) {
+    d.channels[i] = p + data_channels[i];
+    d.channel_rate[i] = d.rates.add(d.channels[i]);
+  }
+  d.rates.fill(hostMicros(), d.status);
   vn::protocol::StreamStats totals;  // counters of earlier sessions
   auto backoff = 250ms;
   bool first_connection = true;
@@ -302,8 +337,6 @@ int main(int argc, char** argv) {
                    identity->firmware, session.port().baud());
       d.setLink(vn::status_t::LINK_STREAMING);
       d.reset_seen = false;
-      auto window_start = Clock::now();
-      d.rate_window_packets = 0;
       while (!g_stop) {
         lcm.handleTimeout(0);
         d.serve(&session);
@@ -326,10 +359,7 @@ int main(int argc, char** argv) {
           break;
         }
         if (now - d.last_status >= 1s) {
-          double seconds = std::chrono::duration<double>(now - window_start).count();
-          d.status.rates_hz[0] = static_cast<float>(d.rate_window_packets / std::max(seconds, 1e-3));
-          d.rate_window_packets = 0;
-          window_start = now;
+          d.rates.fill(hostMicros(), d.status);
           d.fillCounters(session, totals);
           d.publishStatus();
         }

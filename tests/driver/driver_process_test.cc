@@ -134,8 +134,16 @@ TEST(DriverProcess, StartsWithTheDeviceAtAWrongBaudAndVerifiesTheConfiguration) 
   // A second later the packets flow at the configured rates.
   auto later = rig.bus->awaitStatus([&](const status_t& x) { return x.packets_binary > s->packets_binary + 400; }, 5s);
   ASSERT_TRUE(later);
-  ASSERT_EQ(later->n_rates, 1);
+  ASSERT_EQ(later->n_rates, 7);
+  EXPECT_EQ(later->rate_names[0], "binary packets");
   EXPECT_NEAR(later->rates_hz[0], kDefaultPacketRate, 0.1 * kDefaultPacketRate);
+  // The default outputs: raw IMU at 400 Hz, GNSS at 5 Hz, INS at 50 Hz, each
+  // published on its own channel (docs/channels.md).
+  std::map<std::string, float> rate;
+  for (int i = 0; i < later->n_rates; ++i) rate[later->rate_names[i]] = later->rates_hz[i];
+  EXPECT_NEAR(rate["VN200_IMU"], 400, 40);
+  EXPECT_NEAR(rate["VN200_GNSS"], 5, 1.5);
+  EXPECT_NEAR(rate["VN200_INS"], 50, 6);
   EXPECT_EQ(later->crc_failures, 0);
 
   // Read back over LCM: what the driver wrote is what the default config asks for.
