@@ -177,6 +177,7 @@ struct Driver {
 int main(int argc, char** argv) {
   CLI::App app{
       "vn-driver: talks to a VectorNav VN-200 on a serial port, configures its binary outputs, publishes\n"
+      "what it sends on <prefix>_IMU, _GNSS, _GNSS_SATINFO, _GNSS_RAW, _INS and _TIME, its health on\n"
       "<prefix>_STATUS (1 Hz) and serves <prefix>_REG_REQ -> <prefix>_REG_REPLY.  Reconnects with back-off\n"
       "when the port vanishes and reconfigures after a device reset.\n\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM; 1 bad flags; 2 cannot reach LCM; 3 bad configuration\n"
