@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/channel_map_table.h"
 #include "lcm_source.h"
 #include "vn/protocol/binary_layout.h"
 
@@ -23,59 +24,9 @@ using vn::protocol::binary::Group;
 using vn::protocol::binary::kGroupCount;
 using vn::test::LcmStruct;
 
-struct Row {
-  int line = 0;
-  int group = 0;  // 1..6 as the manual numbers them
-  std::string group_label;
-  int bit = -1;
-  std::string field;
-  std::string message;
-  std::vector<std::string> members;
-  std::vector<std::string> presence;  // has_* flags, or {"message"}
-};
+using Row = vn::test::ChannelMapRow;
 
-std::string unquote(std::string s) {
-  s = vn::test::trim(s);
-  if (s.size() >= 2 && s.front() == '`' && s.back() == '`') s = s.substr(1, s.size() - 2);
-  return s;
-}
-
-std::vector<std::string> splitList(const std::string& cell) {
-  std::vector<std::string> out;
-  std::stringstream ss(cell);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(unquote(item));
-  return out;
-}
-
-// The rows of the table under "## Binary output field map".
-std::vector<Row> readMap() {
-  std::ifstream in(std::string(VN_SOURCE_DIR) + "/docs/channels.md");
-  std::vector<Row> rows;
-  std::string line;
-  bool in_section = false;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (line.rfind("## ", 0) == 0) in_section = line == "## Binary output field map";
-    if (!in_section || line.rfind("| ", 0) != 0) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line.substr(1));
-    std::string cell;
-    while (std::getline(ss, cell, '|')) cells.push_back(vn::test::trim(cell));
-    if (cells.size() < 6 || cells[0].empty() || !isdigit(static_cast<unsigned char>(cells[0][0]))) continue;
-    Row r;
-    r.line = n;
-    std::size_t space = cells[0].find(' ');
-    r.group = std::stoi(cells[0].substr(0, space));
-    r.group_label = space == std::string::npos ? "" : cells[0].substr(space + 1);
-    r.bit = std::stoi(cells[1]);
-    r.field = cells[2];
-    r.message = unquote(cells[3]);
-    r.members = splitList(cells[4]);
-    r.presence = splitList(cells[5]);
-    rows.push_back(r);
-  }
-  return rows;
-}
+std::vector<Row> readMap() { return vn::test::readChannelMap(std::string(VN_SOURCE_DIR) + "/docs/channels.md"); }
 
 class ChannelMap : public ::testing::Test {
  protected:
