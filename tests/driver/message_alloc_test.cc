@@ -77,20 +77,20 @@ TEST(MessageAllocation, ClockOffsetAndRatesDoNotAllocatePerPacket) {
   const int ins = rates.add("VN200_INS");
   vn::status_t status{};
   rates.fill(0, status);  // the first fill sizes the strings and vectors
-  std::int64_t sum = 0;
+  std::uint64_t sum = 0;  // unsigned: 40 000 host times overflow a signed sum
   long before = g_allocations.load();
   for (std::int64_t i = 0; i < 40'000; ++i) {  // 50 s at 800 Hz: the bucket ring wraps
     const std::int64_t device_ns = 1'000'000'000 + i * 1'250'000;
     const std::int64_t host_us = 1'765'000'000'000'000 + device_ns / 1000 + (i * 7919) % 900;
     clock.add(host_us, device_ns);
-    sum += *clock.map(device_ns);
+    sum += static_cast<std::uint64_t>(*clock.map(device_ns));
     rates.count(imu, host_us);
     if (i % 2 == 0) rates.count(ins, host_us);
     if (i % 800 == 0) rates.fill(host_us, status);
   }
   long after = g_allocations.load();
   EXPECT_EQ(after - before, 0);
-  EXPECT_NE(sum, 0);
+  EXPECT_NE(sum, 0u);
   EXPECT_NEAR(status.rates_hz[0], 800.0f, 1.0f);
   EXPECT_NEAR(status.rates_hz[1], 400.0f, 1.0f);
 }
