@@ -33,44 +33,10 @@ Eigen::Vector3d saturate(const Eigen::Vector3d& v, double range) {
   return v.cwiseMax(-range).cwiseMin(range);
 }
 
-Status readGyro(const YAML::Node& node, const std::string& path, GyroErrorOptions& o) {
-  if (Status s = yaml::checkKeys(node, path,
-                                 {"noise_density", "bias_instability", "bias_correlation_time",
-                                  "turn_on_bias_sigma", "scale_factor_sigma", "misalignment_sigma",
-                                  "temperature_sigma", "g_sensitivity_sigma", "range",
-                                  "turn_on_bias", "scale_misalignment", "g_sensitivity"});
-      !s.ok())
-    return s;
-  for (auto [key, value] : std::initializer_list<std::pair<const char*, double*>>{{"noise_density", &o.noise_density},
-                            {"bias_instability", &o.bias_instability},
-                            {"turn_on_bias_sigma", &o.turn_on_bias_sigma},
-                            {"scale_factor_sigma", &o.scale_factor_sigma},
-                            {"misalignment_sigma", &o.misalignment_sigma},
-                            {"temperature_sigma", &o.temperature_sigma},
-                            {"g_sensitivity_sigma", &o.g_sensitivity_sigma}}) {
-    if (Status s = yaml::readNumber(node, path, key, *value, 0.0, kInf); !s.ok()) return s;
-  }
-  if (Status s = yaml::readNumber(node, path, "bias_correlation_time", o.bias_correlation_time,
-                                  1e-3, kInf);
-      !s.ok())
-    return s;
-  if (Status s = yaml::readNumber(node, path, "range", o.range, 1.0, kInf); !s.ok()) return s;
-  if (Status s = yaml::readOptionalVector3(node, path, "turn_on_bias", o.turn_on_bias); !s.ok())
-    return s;
-  if (Status s = yaml::readOptionalMatrix3(node, path, "scale_misalignment", o.scale_misalignment);
-      !s.ok())
-    return s;
-  return yaml::readOptionalMatrix3(node, path, "g_sensitivity", o.g_sensitivity);
-}
-
-Status readAccel(const YAML::Node& node, const std::string& path, AccelErrorOptions& o) {
-  if (Status s = yaml::checkKeys(node, path,
-                                 {"noise_density", "bias_instability", "bias_correlation_time",
-                                  "turn_on_bias_sigma", "scale_factor_sigma", "misalignment_sigma",
-                                  "temperature_sigma", "range", "turn_on_bias",
-                                  "scale_misalignment"});
-      !s.ok())
-    return s;
+// The keys gyro and accelerometer share; `range_min` is the smallest range
+// the model accepts for the sensor.
+template <typename Options>
+Status readSharedSensorKeys(const YAML::Node& node, const std::string& path, Options& o, double range_min) {
   for (auto [key, value] : std::initializer_list<std::pair<const char*, double*>>{{"noise_density", &o.noise_density},
                             {"bias_instability", &o.bias_instability},
                             {"turn_on_bias_sigma", &o.turn_on_bias_sigma},
@@ -83,10 +49,35 @@ Status readAccel(const YAML::Node& node, const std::string& path, AccelErrorOpti
                                   1e-3, kInf);
       !s.ok())
     return s;
-  if (Status s = yaml::readNumber(node, path, "range", o.range, 0.1, kInf); !s.ok()) return s;
+  if (Status s = yaml::readNumber(node, path, "range", o.range, range_min, kInf); !s.ok()) return s;
   if (Status s = yaml::readOptionalVector3(node, path, "turn_on_bias", o.turn_on_bias); !s.ok())
     return s;
   return yaml::readOptionalMatrix3(node, path, "scale_misalignment", o.scale_misalignment);
+}
+
+Status readGyro(const YAML::Node& node, const std::string& path, GyroErrorOptions& o) {
+  if (Status s = yaml::checkKeys(node, path,
+                                 {"noise_density", "bias_instability", "bias_correlation_time",
+                                  "turn_on_bias_sigma", "scale_factor_sigma", "misalignment_sigma",
+                                  "temperature_sigma", "g_sensitivity_sigma", "range",
+                                  "turn_on_bias", "scale_misalignment", "g_sensitivity"});
+      !s.ok())
+    return s;
+  if (Status s = readSharedSensorKeys(node, path, o, 1.0); !s.ok()) return s;
+  if (Status s = yaml::readNumber(node, path, "g_sensitivity_sigma", o.g_sensitivity_sigma, 0.0, kInf); !s.ok())
+    return s;
+  return yaml::readOptionalMatrix3(node, path, "g_sensitivity", o.g_sensitivity);
+}
+
+Status readAccel(const YAML::Node& node, const std::string& path, AccelErrorOptions& o) {
+  if (Status s = yaml::checkKeys(node, path,
+                                 {"noise_density", "bias_instability", "bias_correlation_time",
+                                  "turn_on_bias_sigma", "scale_factor_sigma", "misalignment_sigma",
+                                  "temperature_sigma", "range", "turn_on_bias",
+                                  "scale_misalignment"});
+      !s.ok())
+    return s;
+  return readSharedSensorKeys(node, path, o, 0.1);
 }
 
 Status checkMatrix(const std::optional<Eigen::Matrix3d>& m, const std::string& name) {

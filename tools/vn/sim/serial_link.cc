@@ -90,18 +90,17 @@ void SerialLink::flush(double now) {
     queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
     bytes_sent_ += n;
     pacer_.consume(now, n, !queue_.empty());
-    if (pending_baud_ && bytes_sent_ >= pending_baud_->first) {
-      baud_ = pending_baud_->second;
-      pacer_.setBaud(baud_);
-      pending_baud_.reset();
-      matches = hostBaudMatches();
-    }
+    if (applyPendingBaud()) matches = hostBaudMatches();
   }
-  if (queue_.empty() && pending_baud_ && bytes_sent_ >= pending_baud_->first) {
-    baud_ = pending_baud_->second;
-    pacer_.setBaud(baud_);
-    pending_baud_.reset();
-  }
+  applyPendingBaud();  // a switch asked for with nothing queued before it
+}
+
+bool SerialLink::applyPendingBaud() {
+  if (!pending_baud_ || bytes_sent_ < pending_baud_->first) return false;
+  baud_ = pending_baud_->second;
+  pacer_.setBaud(baud_);
+  pending_baud_.reset();
+  return true;
 }
 
 std::size_t SerialLink::receive(std::span<std::uint8_t> out) {

@@ -59,6 +59,8 @@ class SerialLink {
 
  private:
   std::uint8_t garble(std::uint8_t byte);
+  // Switches the baud once the bytes queued before the request have left.
+  bool applyPendingBaud();
 
   PtyPort port_;
   int baud_;
