@@ -9,3 +9,28 @@ target_link_libraries(vn_sim PUBLIC vn_protocol vn_nav vn_lcmtypes Eigen3::Eigen
 add_executable(vn-sim vn-sim/main.cc)
 target_link_libraries(vn-sim PRIVATE vn_sim vn_lcmtypes CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(vn-sim PRIVATE VN_DATA_DIR="${VN_DATA_DIR}")
+
+# vnctl's library (register catalogue lookups, value validation, the
+# LCM and direct-port transports, commands) and the program.
+file(GLOB VN_CTL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vn/ctl/*.cc)
+if(VN_CTL_SOURCES)
+  add_library(vn_ctl STATIC ${VN_CTL_SOURCES})
+  target_include_directories(vn_ctl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vn_ctl PUBLIC vn_driver vn_calib vn_protocol vn_lcmtypes PkgConfig::LCM yaml-cpp)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vnctl/main.cc)
+  add_executable(vnctl vnctl/main.cc)
+  target_link_libraries(vnctl PRIVATE vn_ctl CLI11::CLI11 spdlog::spdlog)
+endif()
+
+# vn-report: an LCM log to one HTML page with gnuplot PNGs.
+file(GLOB VN_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vn/report/*.cc)
+if(VN_REPORT_SOURCES)
+  add_library(vn_report STATIC ${VN_REPORT_SOURCES})
+  target_include_directories(vn_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vn_report PUBLIC vn_lcmtypes vn_nav PkgConfig::LCM)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vn-report/main.cc)
+  add_executable(vn-report vn-report/main.cc)
+  target_link_libraries(vn-report PRIVATE vn_report CLI11::CLI11 spdlog::spdlog)
+endif()

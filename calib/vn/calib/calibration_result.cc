@@ -1,0 +1,231 @@
+#include "vn/calib/calibration_result.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace vn::calib {
+namespace {
+
+constexpr SensorKind kKinds[] = {SensorKind::kMag, SensorKind::kAccel, SensorKind::kGyro};
+
+YAML::Node matrixNode(const Eigen::Matrix3d& m) {
+  YAML::Node rows(YAML::NodeType::Sequence);
+  for (int r = 0; r < 3; ++r) {
+    YAML::Node row(YAML::NodeType::Sequence);
+    row.SetStyle(YAML::EmitterStyle::Flow);
+    for (int c = 0; c < 3; ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  rows.SetStyle(YAML::EmitterStyle::Flow);
+  return rows;
+}
+
+YAML::Node vectorNode(const Eigen::Vector3d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  for (int i = 0; i < 3; ++i) n.push_back(v(i));
+  return n;
+}
+
+Result<double> finiteNumber(const YAML::Node& node, const std::string& where) {
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
+    return Status::Error(where + ": expected a finite number");
+  }
+  return value;
+}
+
+Result<CompensationResult> parseResult(const YAML::Node& node, SensorKind kind, const std::string& where) {
+  if (!node.IsMap()) return Status::Error(where + ": expected a mapping with C and B");
+  CompensationResult r;
+  r.kind = kind;
+  static const char* const kKnown[] = {"register", "C", "B", "reference_norm", "n_samples",
+                                       "residual_rms_before", "residual_rms_after", "residual_max_before",
+                                       "residual_max_after", "coverage", "condition_number", "verdict",
+                                       "reason", "units", "source"};
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    bool known = false;
+    for (const char* k : kKnown) known = known || key == k;
+    if (!known) {
+      return Status::Error(where + ": unknown key '" + key +
+                           "' (expected C, B, register, reference_norm, the residual figures, verdict, reason)");
+    }
+  }
+  const YAML::Node c = node["C"];
+  if (!c || !c.IsSequence() || c.size() != 3) {
+    return Status::Error(where + ".C: must be 3 rows of 3 numbers, [[c00, c01, c02], [c10, c11, c12], [c20, c21, c22]]");
+  }
+  for (std::size_t row = 0; row < 3; ++row) {
+    if (!c[row].IsSequence() || c[row].size() != 3) {
+      return Status::Error(where + ".C: must be 3 rows of 3 numbers; row " + std::to_string(row) + " is not");
+    }
+    for (std::size_t col = 0; col < 3; ++col) {
+      auto v = finiteNumber(c[row][col], where + ".C[" + std::to_string(row) + "][" + std::to_string(col) + "]");
+      if (!v) return v.status();
+      r.C(static_cast<int>(row), static_cast<int>(col)) = *v;
+    }
+  }
+  const YAML::Node b = node["B"];
+  if (!b || !b.IsSequence() || b.size() != 3) return Status::Error(where + ".B: must be 3 numbers, [b0, b1, b2]");
+  for (std::size_t i = 0; i < 3; ++i) {
+    auto v = finiteNumber(b[i], where + ".B[" + std::to_string(i) + "]");
+    if (!v) return v.status();
+    r.B(static_cast<int>(i)) = *v;
+  }
+  if (node["register"]) {
+    auto v = finiteNumber(node["register"], where + ".register");
+    if (!v) return v.status();
+    if (*v != compensationRegister(kind)) {
+      return Status::Error(where + ".register: " + std::to_string(static_cast<int>(*v)) + " does not hold " +
+                           sensorKey(kind) + " compensation; expected " + std::to_string(compensationRegister(kind)));
+    }
+  }
+  struct Field { const char* key; double* value; };
+  const Field fields[] = {{"reference_norm", &r.reference_norm}, {"residual_rms_before", &r.residual_rms_before},
+                          {"residual_rms_after", &r.residual_rms_after}, {"residual_max_before", &r.residual_max_before},
+                          {"residual_max_after", &r.residual_max_after}, {"coverage", &r.coverage},
+                          {"condition_number", &r.condition_number}};
+  for (const Field& f : fields) {
+    if (!node[f.key]) continue;
+    auto v = finiteNumber(node[f.key], where + "." + f.key);
+    if (!v) return v.status();
+    *f.value = *v;
+  }
+  if (node["n_samples"]) {
+    auto v = finiteNumber(node["n_samples"], where + ".n_samples");
+    if (!v) return v.status();
+    r.n_samples = static_cast<int>(*v);
+  }
+  // A file without a verdict was not produced by a judged fit: treat it as
+  // marginal so that applying it needs no force, but is visible.
+  r.verdict = Verdict::kMarginal;
+  if (node["verdict"]) {
+    const std::string v = node["verdict"].as<std::string>();
+    if (v == "accept") r.verdict = Verdict::kAccept;
+    else if (v == "marginal") r.verdict = Verdict::kMarginal;
+    else if (v == "reject") r.verdict = Verdict::kReject;
+    else return Status::Error(where + ".verdict: '" + v + "' is not one of accept, marginal, reject");
+  }
+  if (node["reason"]) r.reason = node["reason"].as<std::string>();
+  return r;
+}
+
+}  // namespace
+
+const char* sensorKey(SensorKind kind) {
+  switch (kind) {
+    case SensorKind::kMag: return "mag";
+    case SensorKind::kAccel: return "accel";
+    case SensorKind::kGyro: return "gyro";
+  }
+  return "?";
+}
+
+int compensationRegister(SensorKind kind) {
+  switch (kind) {
+    case SensorKind::kMag: return 23;
+    case SensorKind::kAccel: return 25;
+    case SensorKind::kGyro: return 84;
+  }
+  return 0;
+}
+
+const char* verdictName(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kAccept: return "accept";
+    case Verdict::kMarginal: return "marginal";
+    case Verdict::kReject: return "reject";
+  }
+  return "?";
+}
+
+std::optional<CompensationResult>& CalibrationFile::operator[](SensorKind kind) {
+  return kind == SensorKind::kMag ? mag : kind == SensorKind::kAccel ? accel : gyro;
+}
+const std::optional<CompensationResult>& CalibrationFile::operator[](SensorKind kind) const {
+  return kind == SensorKind::kMag ? mag : kind == SensorKind::kAccel ? accel : gyro;
+}
+
+Status writeCalibrationFile(const std::string& path, const CalibrationFile& file) {
+  YAML::Node root(YAML::NodeType::Map);
+  for (SensorKind kind : kKinds) {
+    const auto& r = file[kind];
+    if (!r) continue;
+    YAML::Node n;
+    n["register"] = compensationRegister(kind);
+    n["C"] = matrixNode(r->C);
+    n["B"] = vectorNode(r->B);
+    n["reference_norm"] = r->reference_norm;
+    n["n_samples"] = r->n_samples;
+    n["residual_rms_before"] = r->residual_rms_before;
+    n["residual_rms_after"] = r->residual_rms_after;
+    n["residual_max_before"] = r->residual_max_before;
+    n["residual_max_after"] = r->residual_max_after;
+    n["coverage"] = r->coverage;
+    n["condition_number"] = r->condition_number;
+    n["verdict"] = verdictName(r->verdict);
+    n["reason"] = r->reason;
+    root[sensorKey(kind)] = n;
+  }
+  if (root.size() == 0) return Status::Error("calibration file " + path + ": nothing to write (no mag, accel or gyro result)");
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << root;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    if (!f) return Status::Error("cannot write " + tmp + ": check that the folder exists and is writable");
+    f << out.c_str() << "\n";
+    f.flush();
+    if (!f) return Status::Error("writing " + tmp + " failed (disk full?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status::Error("cannot rename " + tmp + " to " + path);
+  }
+  return Status::Ok();
+}
+
+Result<CalibrationFile> parseCalibrationYaml(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return Status::Error(origin + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) return Status::Error(origin + ": expected a mapping with mag, accel and/or gyro");
+  CalibrationFile file;
+  try {
+    for (const auto& entry : root) {
+      const std::string key = entry.first.as<std::string>();
+      bool matched = false;
+      for (SensorKind kind : kKinds) {
+        if (key != sensorKey(kind)) continue;
+        auto r = parseResult(entry.second, kind, origin + ": " + key);
+        if (!r) return r.status();
+        file[kind] = *r;
+        matched = true;
+      }
+      if (!matched) return Status::Error(origin + ": unknown top-level key '" + key + "' (expected mag, accel or gyro)");
+    }
+  } catch (const YAML::Exception& e) {
+    return Status::Error(origin + ": " + e.msg);
+  }
+  if (!file.mag && !file.accel && !file.gyro) return Status::Error(origin + ": no mag, accel or gyro result in the file");
+  return file;
+}
+
+Result<CalibrationFile> readCalibrationFile(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return Status::Error("cannot open calibration file " + path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parseCalibrationYaml(ss.str(), path);
+}
+
+}  // namespace vn::calib
