@@ -5,14 +5,23 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Release at -O2 by default: debug information was about a third of a test
+# program's compile time (roundtrip_test: 27 s with -g, 19 s without), and CI
+# builds everything on two cores.  Configure with
+# -DCMAKE_BUILD_TYPE=RelWithDebInfo to debug.
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags" FORCE)
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags" FORCE)
 
 option(VN_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(VN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VN_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(VN_BENCHMARKS "Build Google Benchmark programs" ON)
+# The test areas (folders of tests/) to build; empty = all.  The sanitized CI
+# run uses "protocol" only: see scripts/test.
+set(VN_TEST_AREAS "" CACHE STRING "Semicolon-separated test areas to build (empty: all)")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(VN_WERROR)

@@ -13,8 +13,25 @@ set(VN_TEST_LIBS_lcmtypes vn_lcmtypes vn_protocol)
 set(VN_TEST_LIBS_driver vn_driver)
 set(VN_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-file(GLOB VN_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(area ${VN_TEST_AREAS})
+file(GLOB test_areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+if(VN_TEST_AREAS)
+  set(test_areas ${VN_TEST_AREAS})
+endif()
+# One precompiled header (GoogleTest, GoogleMock, Eigen) reused by every test
+# program: parsing those headers was most of the suite's build time.
+add_library(vn_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_pch.cc)
+target_link_libraries(vn_test_pch PRIVATE GTest::gtest GTest::gmock Eigen3::Eigen)
+# -pthread (it defines _REENTRANT) on the header and every test alike: LCM's
+# flags bring it to some tests, and a PCH is only used under identical macros.
+target_compile_options(vn_test_pch PRIVATE -pthread)
+target_compile_definitions(vn_test_pch PRIVATE
+  VN_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VN_BINARY_DIR="${CMAKE_BINARY_DIR}" VN_DATA_DIR="${VN_DATA_DIR}")
+target_precompile_headers(vn_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>
+  <Eigen/Dense> <string> <vector> <chrono> <thread> <filesystem>)
+
+# vn_tests builds every test program and nothing else (scripts/test --sanitize).
+add_custom_target(vn_tests)
+foreach(area ${test_areas})
   if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area STREQUAL "bench" OR area STREQUAL "fuzz" OR area STREQUAL "data"
      OR area STREQUAL "support")
     continue()
@@ -30,6 +47,8 @@ foreach(area ${VN_TEST_AREAS})
     endforeach()
     add_executable(${name} ${test_source})
     target_link_libraries(${name} PRIVATE ${libs} GTest::gtest_main GTest::gmock)
+    target_compile_options(${name} PRIVATE -pthread)
+    target_precompile_headers(${name} REUSE_FROM vn_test_pch)
     target_compile_definitions(${name} PRIVATE
       VN_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VN_BINARY_DIR="${CMAKE_BINARY_DIR}" VN_DATA_DIR="${VN_DATA_DIR}")
     # Process tests in these areas run the built programs (VN_BINARY_DIR).
@@ -40,6 +59,7 @@ foreach(area ${VN_TEST_AREAS})
         endif()
       endforeach()
     endif()
+    add_dependencies(vn_tests ${name})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
   endforeach()
 endforeach()
@@ -66,6 +86,7 @@ foreach(fuzz_source ${fuzzers})
   target_link_libraries(${name}_run PRIVATE vn_protocol vn_nav)
   target_include_directories(${name}_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
   target_compile_definitions(${name}_run PRIVATE VN_DATA_DIR="${VN_DATA_DIR}")
+  add_dependencies(vn_tests ${name}_run)
   add_test(NAME ${name}_seeds COMMAND ${name}_run)
   set_tests_properties(${name}_seeds PROPERTIES TIMEOUT 300)
   if(VN_FUZZ)
