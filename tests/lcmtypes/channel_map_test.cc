@@ -4,6 +4,7 @@
 // .lcm sources, so neither the document nor the messages can drift.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <map>
@@ -159,6 +160,11 @@ TEST_F(ChannelMap, DriverMessagesHaveNoUnmappedData) {
     for (const std::string& m : r.members) mapped[r.message].insert(m);
     for (const std::string& p : r.presence) mapped[r.message].insert(p);
   }
+  const auto derived = vn::test::readDerivedMembers(std::string(VN_SOURCE_DIR) + "/docs/channels.md");
+  for (const Row& r : derived) {
+    for (const std::string& m : r.members) mapped[r.message].insert(m);
+    for (const std::string& p : r.presence) mapped[r.message].insert(p);
+  }
   const std::set<std::string> metadata = {"utime", "time", "binary_output", "delta_frame"};
   for (const char* name : {"device_time_t", "imu_t", "gnss_t", "gnss_sat_info_t", "gnss_raw_t", "ins_t"}) {
     auto s = structs_.find(name);
@@ -167,6 +173,33 @@ TEST_F(ChannelMap, DriverMessagesHaveNoUnmappedData) {
       EXPECT_TRUE(mapped[name].count(m.name) || metadata.count(m.name)) << name << "." << m.name
                                                                         << " is in no row of docs/channels.md";
   }
+}
+
+TEST_F(ChannelMap, DerivedMembersExistWithTheirFlags) {
+  // docs/channels.md "Derived members": each named member and flag is in the
+  // struct, the flag a boolean, and none of them is also a field's member.
+  const auto derived = vn::test::readDerivedMembers(std::string(VN_SOURCE_DIR) + "/docs/channels.md");
+  ASSERT_FALSE(derived.empty()) << "docs/channels.md: no Derived members table";
+  for (const Row& r : derived) {
+    SCOPED_TRACE("docs/channels.md:" + std::to_string(r.line));
+    auto s = structs_.find(r.message);
+    ASSERT_NE(s, structs_.end()) << r.message;
+    for (const std::string& m : r.members) EXPECT_NE(s->second.member(m), nullptr) << r.message << "." << m;
+    for (const std::string& p : r.presence) {
+      const vn::test::LcmMember* flag = s->second.member(p);
+      ASSERT_NE(flag, nullptr) << r.message << "." << p;
+      EXPECT_EQ(flag->type, "boolean") << p;
+    }
+    for (const Row& field : rows_)
+      for (const std::string& m : r.members)
+        EXPECT_TRUE(field.message != r.message ||
+                    std::find(field.members.begin(), field.members.end(), m) == field.members.end())
+            << m << " is both derived and carried by " << field.field;
+  }
+  // The clock-offset mapping (clock_offset.h) reaches consumers in the time block.
+  const vn::test::LcmMember* host_time = structs_.at("device_time_t").member("host_time_us");
+  ASSERT_NE(host_time, nullptr);
+  EXPECT_EQ(host_time->type, "int64_t");
 }
 
 TEST_F(ChannelMap, DriverMessagesCarryTheDeviceTime) {

@@ -64,7 +64,7 @@ template <class V> void visit(vn::device_time_t& m, V& v) {
   F(has_time_startup); F(time_startup_ns); F(has_time_gps); F(time_gps_ns); F(has_gps_tow); F(gps_tow_ns);
   F(has_gps_week); F(gps_week); F(has_time_sync_in); F(time_sync_in_ns); F(has_time_pps); F(time_pps_ns);
   F(has_time_utc); F(time_utc); F(has_sync_in_count); F(sync_in_count); F(has_sync_out_count);
-  F(sync_out_count); F(has_time_status); F(time_status);
+  F(sync_out_count); F(has_time_status); F(time_status); F(has_host_time); F(host_time_us);
 }
 template <class V> void visit(vn::timing_t& m, V& v) { F(utime); F(time); }
 template <class V> void visit(vn::imu_t& m, V& v) {

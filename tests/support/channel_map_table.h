@@ -71,4 +71,30 @@ inline std::vector<ChannelMapRow> readChannelMap(const std::string& path) {
   return rows;
 }
 
+// The "Derived members" table of docs/channels.md: members vn-driver
+// computes rather than copies from a field (message, members, presence).
+inline std::vector<ChannelMapRow> readDerivedMembers(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<ChannelMapRow> rows;
+  std::string line;
+  bool in_section = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.rfind("## ", 0) == 0) in_section = line == "## Derived members";
+    if (!in_section || line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line.substr(1));
+    std::string cell;
+    while (std::getline(ss, cell, '|')) cells.push_back(trimCell(cell));
+    if (cells.size() < 4) continue;
+    ChannelMapRow r;
+    r.line = n;
+    r.message = unquoteCell(cells[0]);
+    r.members = splitCellList(cells[1]);
+    r.presence = splitCellList(cells[2]);
+    r.field = cells[3];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 }  // namespace vn::test

@@ -66,6 +66,7 @@ bool DeviceSession::awaitResponse(const ascii::Command* expect, std::string_view
       return true;
     }
     std::span<const std::uint8_t> rest(buffer_.data(), *n);
+    if (on_raw_ && *n > 0) on_raw_(rest);
     bool done = false;
     while (auto m = parser_.next(rest)) {
       last_message_utime_ = hostMicros();
@@ -291,9 +292,13 @@ Status DeviceSession::writeOutputs(std::span<const OutputRequest> outputs) {
 Status DeviceSession::pump(milliseconds timeout) {
   auto n = port_.read(buffer_, timeout);
   if (!n) return n.status();
+  if (*n == 0) return Status::Ok();
   std::span<const std::uint8_t> rest(buffer_.data(), *n);
+  if (on_raw_) on_raw_(rest);
+  // One clock read per chunk: every message in it arrived by this instant.
+  const std::int64_t now = hostMicros();
   while (auto m = parser_.next(rest)) {
-    last_message_utime_ = hostMicros();
+    last_message_utime_ = now;
     if (m->kind == protocol::MessageKind::kAsciiVn) {
       std::string_view body = bodyOf(lineText(*m));
       if (body.substr(0, 5) == "VNERR") ++device_errors_;

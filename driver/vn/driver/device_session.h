@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,9 @@ class DeviceSession {
   DeviceSession(SerialPort port, SessionOptions options = {});
 
   void setMessageHandler(MessageHandler handler) { on_message_ = std::move(handler); }
+  // Every chunk of bytes read from the port, before parsing (raw captures).
+  using RawHandler = std::function<void(std::span<const std::uint8_t>)>;
+  void setRawHandler(RawHandler handler) { on_raw_ = std::move(handler); }
 
   // Sends `command` and waits for its response, retrying after a timeout.
   // `timeout` 0 uses options().response_timeout.
@@ -122,6 +126,7 @@ class DeviceSession {
   SessionOptions options_;
   protocol::StreamParser parser_;
   MessageHandler on_message_;
+  RawHandler on_raw_;
   std::array<std::uint8_t, 4096> buffer_{};
   std::uint64_t device_errors_ = 0;
   std::int64_t last_message_utime_ = 0;

@@ -57,6 +57,9 @@ bool fillTime(const bin::OutputSelection& q, const bin::TimeOutputs& t, std::int
   m.sync_in_count = value<std::int64_t>(has(kSyncInCnt), t.sync_in_count);
   m.has_sync_out_count = flag(has(kSyncOutCnt));
   m.sync_out_count = value<std::int64_t>(has(kSyncOutCnt), t.sync_out_count);
+  // Derived, not a field: set by MessageBuilder::build when it is given one.
+  m.has_host_time = false;
+  m.host_time_us = 0;
   m.has_time_status = flag(has(kTimeStatus));
   m.time_status = value<std::int16_t>(has(kTimeStatus), t.status.raw);
   return groupBits(q, Group::kTime) != 0;
@@ -246,13 +249,18 @@ MessageBuilder::MessageBuilder(MessageBuilderOptions options) : options_(options
   raw_.sats.reserve(bin::kMaxSatellites);
 }
 
-MessageSet MessageBuilder::build(const protocol::binary::BinaryOutput& out, std::int64_t host_utime) {
+MessageSet MessageBuilder::build(const protocol::binary::BinaryOutput& out, std::int64_t host_utime,
+                                 std::optional<std::int64_t> device_host_us) {
   // Group-1 fields folded onto their own groups: one presence test per quantity.
   const bin::OutputSelection q = out.quantities();
   MessageSet made;
 
   vn::device_time_t& time = timing_.time;
   const bool has_time = fillTime(q, out.time, options_.binary_output, time);
+  if (device_host_us && time.has_time_startup) {
+    time.has_host_time = true;
+    time.host_time_us = *device_host_us;
+  }
   if (has_time) {
     timing_.utime = host_utime;
     made.add(Message::kTiming);

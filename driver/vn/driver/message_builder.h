@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "vn/device_time_t.hpp"
 #include "vn/gnss_raw_t.hpp"
@@ -65,7 +66,11 @@ class MessageBuilder {
   // Builds every message `out` has data for, stamped with `host_utime` (µs
   // since the epoch, the arrival of the packet's sync byte), and says which.
   // Messages not in the returned set keep their previous contents.
-  MessageSet build(const protocol::binary::BinaryOutput& out, std::int64_t host_utime);
+  // `device_host_us`: the host time the packet's TimeStartup maps to
+  // (ClockOffset::map), copied to time.host_time_us when the packet has a
+  // TimeStartup; without it has_host_time is false.
+  MessageSet build(const protocol::binary::BinaryOutput& out, std::int64_t host_utime,
+                   std::optional<std::int64_t> device_host_us = std::nullopt);
 
   const vn::imu_t& imu() const { return imu_; }
   const vn::gnss_t& gnss() const { return gnss_; }

@@ -1,0 +1,363 @@
+#include "vn/driver/driver_runtime.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <optional>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "vn/driver/device_session.h"
+#include "vn/driver/message_builder.h"
+#include "vn/driver/rate_meter.h"
+#include "vn/driver/register_service.h"
+#include "vn/driver/serial_port.h"
+#include "vn/driver/startup.h"
+#include "vn/protocol/binary_output.h"
+#include "vn/protocol/error_code.h"
+#include "vn/protocol/stream_parser.h"
+
+namespace vn::driver {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+Backoff::Backoff(milliseconds initial, milliseconds max)
+    : initial_(initial), max_(std::max(initial, max)), current_(initial) {}
+
+milliseconds Backoff::next() {
+  const milliseconds now = current_;
+  current_ = std::min(current_ * 2, max_);
+  return now;
+}
+
+namespace {
+
+constexpr std::array<const char*, 6> kDataChannels = {"IMU", "GNSS", "GNSS_SATINFO", "GNSS_RAW", "INS", "TIME"};
+
+void addStats(protocol::StreamStats& total, const protocol::StreamStats& s) {
+  total.bytes_received += s.bytes_received;
+  total.bytes_discarded += s.bytes_discarded;
+  total.binary_crc_failures += s.binary_crc_failures;
+  total.ascii_checksum_failures += s.ascii_checksum_failures;
+  total.resyncs += s.resyncs;
+}
+
+}  // namespace
+
+struct DriverRuntime::State {
+  DriverRuntimeOptions options;
+  Transport* transport = nullptr;
+  std::vector<OutputRequest> outputs;
+  std::string status_channel, reply_channel, request_channel;
+  std::array<std::string, kDataChannels.size()> channels;
+  std::array<int, kDataChannels.size()> channel_rate{};
+  int packets_rate = -1;
+  RegisterService service;
+  MessageBuilder builder;
+  ChannelRates rates;
+  ClockOffset clock;
+  vn::status_t status{};
+  protocol::binary::BinaryOutput decoded;
+  protocol::StreamStats totals;  // parser counters of earlier sessions
+  // Encoded messages: grows to the largest message once, then reused.
+  std::vector<std::uint8_t> encoded = std::vector<std::uint8_t>(65536);
+  Clock::time_point last_status{};
+  bool reset_seen = false;
+  // A tool turned ASCII output on (register 6): its lines no longer mean a reset.
+  bool ascii_output_expected = false;
+  const std::atomic<bool>* stop = nullptr;
+
+  bool stopping() const { return stop != nullptr && stop->load(std::memory_order_relaxed); }
+
+  template <typename M>
+  bool encodeAndPublish(const std::string& channel, const M& msg) {
+    const int size = msg.getEncodedSize();
+    if (static_cast<std::size_t>(size) > encoded.size()) encoded.resize(static_cast<std::size_t>(size));
+    if (msg.encode(encoded.data(), 0, size) != size ||
+        !transport->publish(channel, std::span<const std::uint8_t>(encoded.data(), static_cast<std::size_t>(size)))) {
+      ++status.publish_failures;
+      return false;
+    }
+    return true;
+  }
+  template <typename M>
+  void publishData(std::size_t index, const M& msg, std::int64_t now) {
+    if (encodeAndPublish(channels[index], msg)) rates.count(channel_rate[index], now);
+  }
+
+  void setLink(std::int8_t state) {
+    if (status.link_state == state) return;
+    status.link_state = state;
+    publishStatus();
+  }
+  void error(std::string message) {
+    if (options.on_event) options.on_event(message);
+    status.last_error = std::move(message);
+    status.last_error_utime = hostMicros();
+  }
+  void publishStatus() {
+    status.utime = hostMicros();
+    status.requests_handled = static_cast<std::int64_t>(service.handled());
+    status.requests_failed = static_cast<std::int64_t>(service.failed());
+    status.n_rates = static_cast<std::int16_t>(status.rate_names.size());
+    encodeAndPublish(status_channel, status);
+    last_status = Clock::now();
+  }
+  void publishReply(vn::reg_reply_t& reply) {
+    if (reply.result == vn::reg_reply_t::RESULT_DEVICE_ERROR) {  // the session consumed this $VNERR as the answer
+      ++status.device_errors;
+      status.last_device_error_code = reply.error_code;
+      status.last_device_error_name = reply.error_name;
+    }
+    encodeAndPublish(reply_channel, reply);
+  }
+  void serve(DeviceSession* session) {
+    while (auto reply = service.serveOne(session)) publishReply(*reply);
+  }
+
+  void onBinary(const protocol::Message& m, std::int64_t now) {
+    ++status.packets_binary;
+    rates.count(packets_rate, now);
+    if (!protocol::binary::decodePacket(m.bytes, decoded).ok()) return;
+    std::optional<std::int64_t> device_host;
+    if (decoded.present.has(protocol::binary::Group::kTime, protocol::binary::time::kTimeStartup)) {
+      const auto startup = static_cast<std::int64_t>(decoded.time.startup_ns);
+      status.has_device_time = true;
+      status.time_startup_ns = startup;
+      clock.add(now, startup);
+      device_host = clock.map(startup);
+    }
+    const MessageSet set = builder.build(decoded, now, device_host);
+    if (set.has(Message::kImu)) publishData(0, builder.imu(), now);
+    if (set.has(Message::kGnss)) publishData(1, builder.gnss(), now);
+    if (set.has(Message::kGnssSatInfo)) publishData(2, builder.gnssSatInfo(), now);
+    if (set.has(Message::kGnssRaw)) publishData(3, builder.gnssRaw(), now);
+    if (set.has(Message::kIns)) publishData(4, builder.ins(), now);
+    if (set.has(Message::kTiming)) publishData(5, builder.timing(), now);
+  }
+  void onAscii(const protocol::Message& m) {
+    ++status.packets_ascii;
+    std::string_view text(reinterpret_cast<const char*>(m.bytes.data()), m.bytes.size());
+    std::string_view header = text.substr(1, text.find_first_of(",*") - 1);
+    if (header == "VNERR") {
+      ++status.device_errors;
+      unsigned code = 0;
+      const auto comma = text.find(',');
+      if (comma != std::string_view::npos && comma + 1 < text.size()) {
+        char digits[3] = {text[comma + 1], comma + 2 < text.size() ? text[comma + 2] : '\0', '\0'};
+        code = static_cast<unsigned>(std::strtoul(digits, nullptr, 16));
+      }
+      status.last_device_error_code = static_cast<std::int16_t>(code);
+      status.last_device_error_name = std::string(protocol::errorName(static_cast<std::uint8_t>(code)));
+    } else if (!ascii_output_expected && isAsyncAsciiHeader(header)) {
+      // ASCII async output is off in our configuration: the device reset
+      // (or was restored to factory settings) and needs configuring again.
+      reset_seen = true;
+    }
+  }
+  void onMessage(const protocol::Message& m) {
+    const std::int64_t now = hostMicros();
+    status.last_packet_utime = now;
+    if (m.kind == protocol::MessageKind::kBinary) onBinary(m, now);
+    else if (m.kind == protocol::MessageKind::kAsciiVn) onAscii(m);
+  }
+  void fillCounters(const DeviceSession& session) {
+    const auto& s = session.parser().stats();
+    status.bytes_received = static_cast<std::int64_t>(totals.bytes_received + s.bytes_received);
+    status.bytes_discarded = static_cast<std::int64_t>(totals.bytes_discarded + s.bytes_discarded);
+    status.crc_failures = static_cast<std::int64_t>(totals.binary_crc_failures + s.binary_crc_failures);
+    status.checksum_failures = static_cast<std::int64_t>(totals.ascii_checksum_failures + s.ascii_checksum_failures);
+    status.resyncs = static_cast<std::int64_t>(totals.resyncs + s.resyncs);
+  }
+  // Waits `d`, still answering requests (as not connected) and stopping on request.
+  void idle(milliseconds d) {
+    const auto end = Clock::now() + d;
+    while (!stopping() && Clock::now() < end) {
+      const auto left = std::chrono::duration_cast<milliseconds>(end - Clock::now());
+      transport->poll(std::clamp(left, 0ms, 20ms));
+      serve(nullptr);
+      if (Clock::now() - last_status >= options.status_period) publishStatus();
+    }
+  }
+  void adoptWrite(int id, const std::vector<std::string>& values) {
+    // What a tool changed becomes the configuration a reconfiguration re-applies.
+    if (id == 6) ascii_output_expected = !values.empty() && values[0].find_first_not_of("0 ") != std::string::npos;
+    if (id == 5 && !values.empty()) options.config.baud = static_cast<std::uint32_t>(std::strtoul(values[0].c_str(), nullptr, 10));
+    if (id >= 75 && id <= 77) {
+      std::string joined;
+      for (const auto& v : values) joined += (joined.empty() ? "" : ",") + v;
+      auto parsed = protocol::binary::parseBinaryOutputConfig(joined);
+      if (!parsed) return;
+      auto it = std::find_if(outputs.begin(), outputs.end(), [id](const auto& o) { return o.register_id == id; });
+      if (it != outputs.end()) it->config = *parsed;
+      else outputs.push_back({static_cast<std::uint8_t>(id), *parsed});
+      service.setOutputs(outputs);
+    }
+  }
+
+  // Streams until the link is lost (true), or a reset or stall asks for a
+  // reconfiguration (false), or stop.
+  bool stream(DeviceSession& session) {
+    setLink(vn::status_t::LINK_STREAMING);
+    reset_seen = false;
+    const std::int64_t stall_us = std::int64_t{options.config.stall_timeout_ms} * 1000;
+    while (!stopping()) {
+      transport->poll(0ms);
+      serve(&session);
+      const Status pumped = session.pump(10ms);
+      if (!pumped) {
+        error(pumped.message());
+        return true;
+      }
+      status.baud = static_cast<std::int32_t>(session.port().baud());
+      if (reset_seen) {
+        error("device reset detected (ASCII async output is back); reconfiguring");
+        return false;
+      }
+      const std::int64_t quiet = hostMicros() - std::max(session.lastMessageUtime(), status.last_packet_utime);
+      if (quiet > stall_us) {
+        setLink(vn::status_t::LINK_STALLED);
+        error("no intact message for " + std::to_string(options.config.stall_timeout_ms) + " ms; reconfiguring");
+        return false;
+      }
+      if (Clock::now() - last_status >= options.status_period) {
+        rates.fill(hostMicros(), status);
+        fillCounters(session);
+        publishStatus();
+      }
+    }
+    return false;
+  }
+
+  void run() {
+    Backoff backoff(options.initial_backoff, milliseconds(options.config.max_backoff_ms));
+    bool first_connection = true;
+    while (!stopping()) {
+      setLink(vn::status_t::LINK_DISCONNECTED);
+      auto opened = SerialPort::open(options.config.port, options.config.baud);
+      if (!opened) {
+        error(opened.message());
+        idle(backoff.next());
+        continue;
+      }
+      if (!first_connection) ++status.reconnects;
+      first_connection = false;
+      DeviceSession session(std::move(*opened), sessionOptions(options.config));
+      session.setMessageHandler([this](const protocol::Message& m) { onMessage(m); });
+      if (options.raw_log != nullptr) {
+        session.setRawHandler([this](std::span<const std::uint8_t> bytes) {
+          options.raw_log->write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        });
+      }
+      bool lost = false;
+      while (!stopping() && !lost) {  // one configuration per pass
+        setLink(vn::status_t::LINK_CONNECTING);
+        reset_seen = false;
+        ascii_output_expected = false;  // start-up writes register 6 = 0
+        const StartupPlan plan{options.config.baud, outputs};
+        auto identity = startDevice(session, plan, [this](std::string_view step) {
+          if (step == "pause async output") setLink(vn::status_t::LINK_CONFIGURING);
+        });
+        status.baud = static_cast<std::int32_t>(session.port().baud());
+        if (!identity) {
+          error("start-up failed: " + identity.message());
+          lost = session.port().lost();
+          fillCounters(session);
+          if (!lost) {
+            idle(backoff.next());
+            // Give the port back on a persistent failure, so a replaced device is found afresh.
+            if (backoff.atMax()) lost = true;
+          }
+          continue;
+        }
+        backoff.reset();
+        status.model = identity->model;
+        status.hardware_revision = identity->hardware_revision;
+        status.serial_number = identity->serial_number;
+        status.firmware = identity->firmware;
+        if (options.on_event)
+          options.on_event("configured " + identity->model + " (serial " + identity->serial_number + ", firmware " +
+                           identity->firmware + ") at " + std::to_string(session.port().baud()) + " baud");
+        lost = stream(session);
+        fillCounters(session);
+      }
+      addStats(totals, session.parser().stats());
+      if (options.raw_log != nullptr) options.raw_log->flush();
+      if (!stopping()) idle(backoff.next());
+    }
+    setLink(vn::status_t::LINK_DISCONNECTED);
+    publishStatus();
+  }
+};
+
+Result<DriverRuntime> DriverRuntime::create(DriverRuntimeOptions options, Transport& transport) {
+  auto outputs = outputRequests(options.config);
+  if (!outputs) return outputs.status();
+  {
+    std::vector<protocol::binary::BinaryOutputConfig> configs;
+    for (const auto& o : *outputs) configs.push_back(o.config);
+    auto minimum = protocol::binary::minimumBaudRate(configs, options.config.device_port);
+    if (!minimum || *minimum > options.config.baud)
+      return Status::Error("the configured outputs need at least " +
+                           (minimum ? std::to_string(*minimum) : std::string("more than 921600")) + " baud; " +
+                           std::to_string(options.config.baud) +
+                           " cannot carry them: raise the baud or lower the rates");
+  }
+  if (options.config.port.empty()) return Status::Error("no serial port: give --port or 'port:' in the config");
+
+  auto s = std::make_unique<State>();
+  s->options = std::move(options);
+  s->transport = &transport;
+  s->outputs = std::move(*outputs);
+  s->clock = ClockOffset(s->options.clock);
+  const DriverConfig& config = s->options.config;
+  const std::string p = config.prefix.empty() ? "" : config.prefix + "_";
+  s->status_channel = p + "STATUS";
+  s->reply_channel = p + "REG_REPLY";
+  s->request_channel = p + "REG_REQ";
+  RegisterServiceOptions service_options;
+  service_options.allow_writes = s->options.allow_writes;
+  service_options.default_timeout = milliseconds(config.response_timeout_ms);
+  service_options.retries = config.retries;
+  s->service = RegisterService(service_options);
+  s->service.setOutputs(s->outputs);
+  State* state = s.get();
+  s->service.setWrittenHook(
+      [state](int id, const std::vector<std::string>& values) { state->adoptWrite(id, values); });
+
+  s->status.channel_prefix = config.prefix;
+  s->status.port = config.port;
+  s->status.link_state = vn::status_t::LINK_DISCONNECTED;
+  s->packets_rate = s->rates.add("binary packets");
+  for (std::size_t i = 0; i < kDataChannels.size(); ++i) {
+    s->channels[i] = p + kDataChannels[i];
+    s->channel_rate[i] = s->rates.add(s->channels[i]);
+  }
+  s->rates.fill(hostMicros(), s->status);
+  return DriverRuntime(std::move(s));
+}
+
+DriverRuntime::DriverRuntime(std::unique_ptr<State> state) : s_(std::move(state)) {}
+DriverRuntime::DriverRuntime(DriverRuntime&&) noexcept = default;
+DriverRuntime& DriverRuntime::operator=(DriverRuntime&&) noexcept = default;
+DriverRuntime::~DriverRuntime() = default;
+
+const std::string& DriverRuntime::requestChannel() const { return s_->request_channel; }
+const std::string& DriverRuntime::statusChannel() const { return s_->status_channel; }
+const std::string& DriverRuntime::replyChannel() const { return s_->reply_channel; }
+const vn::status_t& DriverRuntime::status() const { return s_->status; }
+
+void DriverRuntime::submit(const vn::reg_request_t& request) {
+  if (auto full = s_->service.submit(request)) s_->publishReply(*full);
+}
+
+void DriverRuntime::run(const std::atomic<bool>& stop) {
+  s_->stop = &stop;
+  s_->run();
+  s_->stop = nullptr;
+}
+
+}  // namespace vn::driver
