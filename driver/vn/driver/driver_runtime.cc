@@ -235,6 +235,7 @@ struct DriverRuntime::State {
   void run() {
     Backoff backoff(options.initial_backoff, milliseconds(options.config.max_backoff_ms));
     bool first_connection = true;
+    publishStatus();  // DISCONNECTED, before the first attempt
     while (!stopping()) {
       setLink(vn::status_t::LINK_DISCONNECTED);
       auto opened = SerialPort::open(options.config.port, options.config.baud);

@@ -1,0 +1,471 @@
+// DriverRuntime (driver_runtime.h) in-process against vn-sim on a pty, seen
+// through a recording Transport instead of LCM: the state sequence of a
+// start-up, the clock-offset mapping against the receive jitter, a port that
+// appears late, an unplugged cable (vn-sim --unplug), a factory restore
+// mid-stream, corrupted bytes (vn-sim --corrupt) and an accelerated soak
+// (vn-sim --speed).  No packet that failed its check may be published: every
+// published IMU sample must sit on the output's time grid and read what a
+// static device measures, and every gap in the grid must be explained by a
+// corruption the parser counted.
+#include "vn/driver/driver_runtime.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "sim_process.h"
+#include "vn/imu_t.hpp"
+#include "vn/reg_reply_t.hpp"
+
+namespace vn::driver {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Process;
+using Clock = testing::Clock;
+
+const std::string kSim = VN_BINARY_DIR "/tools/vn-sim";
+
+// Default IMU output: 400 Hz (RateDivisor 2 of 800 Hz) -> 2.5 ms between TimeStartups.
+constexpr std::int64_t kImuPeriodNs = 2'500'000;
+
+struct ImuSample {
+  std::int64_t utime = 0;
+  std::int64_t startup_ns = 0;
+  bool has_host_time = false;
+  std::int64_t host_time_us = 0;
+  float accel[3] = {0, 0, 0};
+  float gyro[3] = {0, 0, 0};
+};
+
+// Decodes what the runtime publishes; feeds it requests from the test.
+class Recorder : public Transport {
+ public:
+  bool publish(const std::string& channel, std::span<const std::uint8_t> bytes) override {
+    const int n = static_cast<int>(bytes.size());
+    std::lock_guard lock(mutex_);
+    if (channel.ends_with("_STATUS")) {
+      status_t s;
+      if (s.decode(bytes.data(), 0, n) != n) return false;
+      statuses_.push_back(s);
+    } else if (channel.ends_with("_IMU")) {
+      imu_t m;
+      if (m.decode(bytes.data(), 0, n) != n) return false;
+      ImuSample x;
+      x.utime = m.utime;
+      x.startup_ns = m.time.time_startup_ns;
+      x.has_host_time = m.time.has_host_time;
+      x.host_time_us = m.time.host_time_us;
+      for (int i = 0; i < 3; ++i) {
+        x.accel[i] = m.accel_mps2[i];
+        x.gyro[i] = m.angular_rate_radps[i];
+      }
+      imu_.push_back(x);
+    } else if (channel.ends_with("_REG_REPLY")) {
+      reg_reply_t r;
+      if (r.decode(bytes.data(), 0, n) != n) return false;
+      replies_[r.request_id] = r;
+    }
+    changed_.notify_all();
+    return true;
+  }
+  void poll(std::chrono::milliseconds timeout) override {
+    std::unique_lock lock(mutex_);
+    if (requests_.empty() && timeout.count() > 0) wakeup_.wait_for(lock, timeout);
+    while (!requests_.empty()) {
+      reg_request_t r = requests_.front();
+      requests_.pop_front();
+      lock.unlock();
+      runtime_->submit(r);
+      lock.lock();
+    }
+  }
+  void bind(DriverRuntime* runtime) { runtime_ = runtime; }
+  void request(const reg_request_t& r) {
+    std::lock_guard lock(mutex_);
+    requests_.push_back(r);
+    wakeup_.notify_all();
+  }
+  // Waits until `pred` holds, at most `timeout`.  `pred` runs with the lock
+  // held: it reads the members directly, never through the locking getters.
+  bool await(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, pred);
+  }
+  bool awaitLink(std::int8_t state, std::size_t after, std::chrono::milliseconds timeout) {
+    return await(
+        [&] {
+          for (std::size_t i = after; i < statuses_.size(); ++i)
+            if (statuses_[i].link_state == state) return true;
+          return false;
+        },
+        timeout);
+  }
+  bool awaitImu(std::size_t count, std::chrono::milliseconds timeout) {
+    return await([&] { return imu_.size() >= count; }, timeout);
+  }
+  bool awaitReply(std::int64_t id, std::chrono::milliseconds timeout) {
+    return await([&] { return replies_.count(id) > 0; }, timeout);
+  }
+  std::size_t statusCount() {
+    std::lock_guard lock(mutex_);
+    return statuses_.size();
+  }
+  std::vector<status_t> statuses() {
+    std::lock_guard lock(mutex_);
+    return statuses_;
+  }
+  status_t lastStatus() {
+    std::lock_guard lock(mutex_);
+    return statuses_.empty() ? status_t{} : statuses_.back();
+  }
+  std::vector<ImuSample> imu() {
+    std::lock_guard lock(mutex_);
+    return imu_;
+  }
+  std::size_t imuCount() {
+    std::lock_guard lock(mutex_);
+    return imu_.size();
+  }
+  std::optional<reg_reply_t> reply(std::int64_t id) {
+    std::lock_guard lock(mutex_);
+    auto it = replies_.find(id);
+    if (it == replies_.end()) return std::nullopt;
+    return it->second;
+  }
+
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_, wakeup_;
+  std::vector<status_t> statuses_;
+  std::vector<ImuSample> imu_;
+  std::map<std::int64_t, reg_reply_t> replies_;
+  std::deque<reg_request_t> requests_;
+  DriverRuntime* runtime_ = nullptr;
+};
+
+// The runtime on its own thread; stopped and joined when the object goes,
+// also when an ASSERT returned early.
+class RuntimeThread {
+ public:
+  RuntimeThread(DriverRuntimeOptions options, Recorder& recorder) {
+    auto created = DriverRuntime::create(std::move(options), recorder);
+    if (!created) {
+      error_ = created.message();
+      return;
+    }
+    runtime_.emplace(std::move(*created));
+    recorder.bind(&*runtime_);
+    thread_ = std::thread([this] { runtime_->run(stop_); });
+  }
+  ~RuntimeThread() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  bool ok() const { return runtime_.has_value(); }
+  const std::string& error() const { return error_; }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::optional<DriverRuntime> runtime_;
+  std::thread thread_;
+  std::string error_;
+};
+
+DriverRuntimeOptions optionsFor(const std::string& port) {
+  DriverRuntimeOptions o;
+  o.config.port = port;
+  o.status_period = 200ms;
+  return o;
+}
+
+std::vector<std::string> simArgs(const std::string& port, int offset, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = testing::simArgs(port, offset);
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// What a static device measures: gravity (about 9.8 m/s^2) and nearly no rate.
+// A packet corrupted yet accepted would read anything.
+void expectPlausibleStatic(const std::vector<ImuSample>& imu) {
+  int bad = 0;
+  for (const auto& x : imu) {
+    const double g = std::sqrt(double{x.accel[0]} * x.accel[0] + double{x.accel[1]} * x.accel[1] +
+                               double{x.accel[2]} * x.accel[2]);
+    const double w = std::sqrt(double{x.gyro[0]} * x.gyro[0] + double{x.gyro[1]} * x.gyro[1] +
+                               double{x.gyro[2]} * x.gyro[2]);
+    if (std::abs(g - 9.8) > 0.5 || w > 0.1) {
+      if (++bad <= 5) ADD_FAILURE() << "implausible sample at " << x.startup_ns << " ns: |a| " << g << " |w| " << w;
+    }
+  }
+  EXPECT_EQ(bad, 0);
+}
+
+struct GridCheck {
+  std::int64_t missing = 0;      // grid slots without a sample
+  std::int64_t off_grid = 0;     // samples not on the grid or not increasing
+  std::int64_t device_resets = 0;
+};
+// Counts the 2.5 ms slots between consecutive samples that carry none.  A
+// device reset (TimeStartup back near 0) starts a new grid.
+GridCheck checkGrid(const std::vector<ImuSample>& imu) {
+  GridCheck c;
+  for (std::size_t i = 1; i < imu.size(); ++i) {
+    const std::int64_t d = imu[i].startup_ns - imu[i - 1].startup_ns;
+    if (d < 0) {
+      ++c.device_resets;
+      continue;
+    }
+    if (d == 0 || d % kImuPeriodNs != 0) {
+      ++c.off_grid;
+      continue;
+    }
+    c.missing += d / kImuPeriodNs - 1;
+  }
+  return c;
+}
+
+TEST(Backoff, DoublesUpToTheMaximumAndResets) {
+  Backoff b(250ms, 2000ms);
+  EXPECT_EQ(b.next(), 250ms);
+  EXPECT_EQ(b.next(), 500ms);
+  EXPECT_FALSE(b.atMax());
+  EXPECT_EQ(b.next(), 1000ms);
+  EXPECT_TRUE(b.atMax()) << "the next wait is the longest";
+  EXPECT_EQ(b.next(), 2000ms);
+  EXPECT_EQ(b.next(), 2000ms);
+  b.reset();
+  EXPECT_EQ(b.current(), 250ms);
+  Backoff odd(300ms, 1000ms);
+  odd.next();
+  odd.next();
+  EXPECT_EQ(odd.next(), 1000ms) << "capped, not 1200 ms";
+}
+
+TEST(DriverRuntime, CreateRefusesOutputsTheBaudCannotCarryNamingTheMinimum) {
+  Recorder rec;
+  auto o = optionsFor("/tmp/none");
+  o.config.baud = 115200;
+  auto r = DriverRuntime::create(o, rec);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("921600"), std::string::npos) << r.message();
+  o.config.baud = 921600;
+  o.config.port.clear();
+  auto no_port = DriverRuntime::create(o, rec);
+  ASSERT_FALSE(no_port.ok());
+  EXPECT_NE(no_port.message().find("--port"), std::string::npos) << no_port.message();
+}
+
+TEST(DriverRuntime, ConnectsConfiguresAndStreamsInThatOrder) {
+  const std::string port = testing::uniquePath("rt_order");
+  Process sim(kSim, simArgs(port, 20));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  RuntimeThread rt(optionsFor(port), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  const std::size_t start = rec.imuCount();
+  std::this_thread::sleep_for(1s);
+  const auto statuses = rec.statuses();
+  // The first appearance of each state, in order.
+  std::vector<std::int8_t> order;
+  for (const auto& s : statuses)
+    if (order.empty() || order.back() != s.link_state) order.push_back(s.link_state);
+  ASSERT_GE(order.size(), 4u);
+  EXPECT_EQ(order[0], status_t::LINK_DISCONNECTED);
+  EXPECT_EQ(order[1], status_t::LINK_CONNECTING);
+  EXPECT_EQ(order[2], status_t::LINK_CONFIGURING);
+  EXPECT_EQ(order[3], status_t::LINK_STREAMING);
+  EXPECT_EQ(rec.lastStatus().baud, 921600);
+  EXPECT_NE(rec.lastStatus().model.find("VN-200"), std::string::npos);
+  // About a second of 400 Hz IMU, every sample with its mapped host time.
+  const auto imu = rec.imu();
+  EXPECT_NEAR(static_cast<double>(imu.size() - start), 400, 80);
+  for (std::size_t i = start; i < imu.size(); ++i) ASSERT_TRUE(imu[i].has_host_time) << i;
+  expectPlausibleStatic(imu);
+  EXPECT_EQ(checkGrid(imu).off_grid, 0);
+}
+
+// Residual RMS of y against device time after removing the best line (the
+// oscillators' offset and drift): what is left is the scatter.
+double detrendedRms(const std::vector<ImuSample>& imu, bool mapped) {
+  const double n = static_cast<double>(imu.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double x0 = static_cast<double>(imu.front().startup_ns) * 1e-3;
+  const double y0 = static_cast<double>(mapped ? imu.front().host_time_us : imu.front().utime);
+  for (const auto& s : imu) {
+    const double x = static_cast<double>(s.startup_ns) * 1e-3 - x0;
+    const double y = static_cast<double>(mapped ? s.host_time_us : s.utime) - y0 - x;
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double intercept = (sy - slope * sx) / n;
+  double ss = 0;
+  for (const auto& s : imu) {
+    const double x = static_cast<double>(s.startup_ns) * 1e-3 - x0;
+    const double y = static_cast<double>(mapped ? s.host_time_us : s.utime) - y0 - x;
+    const double r = y - (intercept + slope * x);
+    ss += r * r;
+  }
+  return std::sqrt(ss / n);
+}
+
+TEST(DriverRuntime, MappedHostTimeScatterIsFarBelowTheReceiveJitter) {
+  const std::string port = testing::uniquePath("rt_jitter");
+  Process sim(kSim, simArgs(port, 21));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  RuntimeThread rt(optionsFor(port), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  // Let the envelope fill (several 0.5 s buckets), then measure 8 s.
+  std::this_thread::sleep_for(3s);
+  const std::size_t from = rec.imuCount();
+  std::this_thread::sleep_for(8s);
+  auto all = rec.imu();
+  ASSERT_GT(all.size(), from + 2000);
+  std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
+  for (const auto& s : window) ASSERT_TRUE(s.has_host_time);
+  const double receive = detrendedRms(window, false);
+  const double mapped = detrendedRms(window, true);
+  std::printf("receive-time scatter %.1f us rms, mapped host-time scatter %.1f us rms over %zu samples\n", receive,
+              mapped, window.size());
+  ::testing::Test::RecordProperty("receive_scatter_us", std::to_string(receive));
+  ::testing::Test::RecordProperty("mapped_scatter_us", std::to_string(mapped));
+  EXPECT_GT(receive, 0.0);
+  EXPECT_LT(mapped, receive / 5) << "receive " << receive << " us, mapped " << mapped << " us";
+}
+
+TEST(DriverRuntime, PortThatAppearsLateIsFound) {
+  const std::string port = testing::uniquePath("rt_late");
+  Recorder rec;
+  RuntimeThread rt(optionsFor(port), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  std::this_thread::sleep_for(1500ms);  // several attempts, backing off
+  const status_t before = rec.lastStatus();
+  EXPECT_EQ(before.link_state, status_t::LINK_DISCONNECTED);
+  EXPECT_NE(before.last_error.find(port), std::string::npos) << before.last_error;
+  Process sim(kSim, simArgs(port, 22));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  EXPECT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  EXPECT_EQ(rec.lastStatus().reconnects, 0) << "the first connection is not a reconnect";
+}
+
+TEST(DriverRuntime, UnpluggedCableReconnectsReconfiguresAndStreamsAgain) {
+  const std::string port = testing::uniquePath("rt_unplug");
+  // The cable is out from 4 s to 6 s of simulated (= real) time.
+  Process sim(kSim, simArgs(port, 23, {"--unplug", "4:2"}));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  RuntimeThread rt(optionsFor(port), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  const std::size_t streaming = rec.statusCount();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_DISCONNECTED, streaming, 10s)) << "the unplug was not noticed";
+  const std::size_t gone = rec.statusCount();
+  EXPECT_FALSE(rec.lastStatus().last_error.empty());
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, gone, 20s)) << "not streaming after the replug";
+  const status_t back = rec.lastStatus();
+  EXPECT_GE(back.reconnects, 1);
+  EXPECT_EQ(back.baud, 921600);
+  const std::size_t n = rec.imuCount();
+  EXPECT_TRUE(rec.awaitImu(n + 200, 3s)) << "IMU did not flow again";
+}
+
+TEST(DriverRuntime, FactoryRestoreMidStreamIsDetectedAndReconfigured) {
+  const std::string port = testing::uniquePath("rt_factory");
+  Process sim(kSim, simArgs(port, 24));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  auto o = optionsFor(port);
+  o.allow_writes = true;
+  RuntimeThread rt(o, rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  const std::size_t streaming = rec.statusCount();
+  reg_request_t restore{};
+  restore.request_id = 77;
+  restore.op = reg_request_t::OP_RESTORE_FACTORY;
+  restore.client = "driver_runtime_test";
+  rec.request(restore);
+  ASSERT_TRUE(rec.awaitReply(77, 10s));
+  EXPECT_TRUE(rec.reply(77)->ok) << rec.reply(77)->message;
+  // Factory settings: 115200 baud, ASCII output on, binary outputs off.
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_CONNECTING, streaming, 10s)) << "the restore was not noticed";
+  const std::size_t left = rec.statusCount();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, left, 20s));
+  EXPECT_EQ(rec.lastStatus().baud, 921600);
+  const std::size_t n = rec.imuCount();
+  EXPECT_TRUE(rec.awaitImu(n + 200, 3s)) << "IMU did not flow again";
+  expectPlausibleStatic(rec.imu());
+}
+
+// Runs vn-sim (static scenario, `speed`, `corrupt` rate) until the IMU
+// published since STREAMING covers `device_s` of device time (or `wall`
+// passes), then checks every published sample: on the 2.5 ms grid, what a
+// static device reads, and every missing slot explained by a corruption the
+// parser counted (a corrupted packet fails its CRC or is discarded as
+// garbage: at least one CRC failure or one resync per lost packet).
+void soak(const std::string& tag, int offset, double speed, double corrupt, double device_s,
+          std::chrono::seconds wall) {
+  const std::string port = testing::uniquePath(tag);
+  std::vector<std::string> args = {"--port", port, "--scenario", "static", "--speed", std::to_string(speed),
+                                   "--lcm-url", testing::uniqueLcm(offset), "--duration",
+                                   std::to_string(device_s + 60), "--seed", "7"};
+  if (corrupt > 0) args.insert(args.end(), {"--corrupt", std::to_string(corrupt)});
+  Process sim(kSim, args);
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  auto o = optionsFor(port);
+  o.status_period = 1000ms;
+  RuntimeThread rt(o, rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  const std::size_t from = rec.imuCount();
+  const auto covered = [&](const std::vector<ImuSample>& imu) {
+    return imu.size() > from + 1 ? static_cast<double>(imu.back().startup_ns - imu[from].startup_ns) * 1e-9 : 0.0;
+  };
+  const auto deadline = Clock::now() + wall;
+  while (Clock::now() < deadline && covered(rec.imu()) < device_s) std::this_thread::sleep_for(500ms);
+  rt.stop();  // publishes the final counters
+  const auto all = rec.imu();
+  const status_t last = rec.lastStatus();
+  std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
+  const GridCheck grid = checkGrid(window);
+  std::printf("%s: %.1f s of device time, %zu IMU samples published, %lld missing from the grid; parser: %lld CRC "
+              "failures, %lld resyncs, %lld bytes discarded of %lld\n",
+              tag.c_str(), covered(all), window.size(), static_cast<long long>(grid.missing),
+              static_cast<long long>(last.crc_failures), static_cast<long long>(last.resyncs),
+              static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
+  EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
+  EXPECT_EQ(grid.off_grid, 0) << "a sample off the 2.5 ms grid: a bad packet was published";
+  EXPECT_EQ(grid.device_resets, 0);
+  expectPlausibleStatic(window);
+  if (corrupt > 0) {
+    EXPECT_GT(last.crc_failures, 0) << "no corruption reached the parser";
+    EXPECT_LE(grid.missing, last.crc_failures + last.resyncs) << "intact packets were lost";
+  } else {
+    EXPECT_EQ(grid.missing, 0) << "intact packets were lost";
+    EXPECT_EQ(last.crc_failures, 0);
+  }
+}
+
+TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
+  soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
+}
+
+// Ten minutes of device time at ten times real time, with rare corruption.
+TEST(DriverRuntime, TenMinuteAcceleratedSoak) {
+  soak("rt_soak", 26, 10, 0.00002, 600, 150s);
+}
+
+}  // namespace
+}  // namespace vn::driver
