@@ -11,8 +11,7 @@ Failure replyFailure(const reg_reply_t& reply, const std::string& what) {
     case reg_reply_t::RESULT_DEVICE_ERROR: {
       char code[8];
       std::snprintf(code, sizeof code, "0x%02X", static_cast<unsigned>(reply.error_code));
-      return {Exit::kDeviceError, what + ": the device answered error " + code + " " + reply.error_name +
-                                      (reply.message.empty() ? "" : " (" + reply.message + ")")};
+      return {Exit::kDeviceError, what + ": the device answered error " + code + " " + reply.error_name};
     }
     case reg_reply_t::RESULT_TIMEOUT:
       return {Exit::kNoDevice, what + ": the device did not answer: " + reply.message};

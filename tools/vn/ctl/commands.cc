@@ -60,7 +60,7 @@ Outcome listRegisters() {
 
 Outcome info(Client& client) {
   std::string s;
-  auto line = [&s](const std::string& key, const std::string& value) { s += padded(key + ":", 20) + value + "\n"; };
+  auto line = [&s](const std::string& key, const std::string& value) { s += padded(key + ":", 24) + value + "\n"; };
   auto get = [&client](int id) { return client.read(*protocol::findRegister(id)); };
   auto model = get(1), revision = get(2), serial = get(3), firmware = get(4);
   for (auto* v : {&model, &revision, &serial, &firmware})

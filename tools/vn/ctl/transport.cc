@@ -101,14 +101,13 @@ Expected<std::unique_ptr<PortTransport>> PortTransport::open(const PortOptions& 
   driver::SessionOptions session_options;
   session_options.response_timeout = options.response_timeout;
   auto session = std::make_unique<driver::DeviceSession>(std::move(*port), session_options);
-  auto baud = session->autobaud(first);
-  if (!baud)
-    return Failure{Exit::kNoDevice, "no VN-200 answered on " + options.port + ": " + baud.message()};
   driver::RegisterServiceOptions service_options;
   service_options.allow_writes = true;
   service_options.default_timeout = options.response_timeout;
-  return std::unique_ptr<PortTransport>(
+  auto transport = std::unique_ptr<PortTransport>(
       new PortTransport(std::move(session), std::make_unique<driver::RegisterService>(service_options)));
+  transport->first_baud_ = first;
+  return transport;
 }
 
 std::string PortTransport::describe() const {
@@ -120,6 +119,13 @@ Expected<reg_reply_t> PortTransport::exchange(reg_request_t request) {
   request.client = "vnctl";
   request.utime = driver::hostMicros();
   request.n_values = static_cast<std::int16_t>(request.values.size());
+  if (!found_) {
+    // Found at the first request, so a command refused before sending sends nothing at all.
+    auto baud = session_->autobaud(first_baud_);
+    if (!baud)
+      return Failure{Exit::kNoDevice, "no VN-200 answered on " + session_->port().path() + ": " + baud.message()};
+    found_ = true;
+  }
   return service_->serve(request, session_.get());
 }
 

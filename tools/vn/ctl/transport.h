@@ -91,6 +91,8 @@ class PortTransport : public Transport {
   std::unique_ptr<driver::DeviceSession> session_;
   std::unique_ptr<driver::RegisterService> service_;
   std::int64_t next_id_ = 0;
+  std::uint32_t first_baud_ = 115200;
+  bool found_ = false;
 };
 
 }  // namespace vn::ctl
