@@ -65,9 +65,22 @@ std::string closestRegisterName(std::string_view text) {
 }
 
 std::string closestFieldName(const protocol::RegisterSpec& spec, std::string_view text) {
-  std::vector<std::string_view> names;
-  for (const auto& f : spec.fields) names.push_back(f.name);
-  return closest(text, names);
+  // Every field as near as the nearest: "bl" is as close to b0 as to b1.
+  const std::string want = folded(text);
+  std::size_t best_distance = want.size() / 3 + 1;
+  std::vector<std::string_view> best;
+  for (const auto& f : spec.fields) {
+    std::size_t d = editDistance(want, folded(f.name));
+    if (d < best_distance) {
+      best_distance = d;
+      best.clear();
+    }
+    if (d == best_distance) best.push_back(f.name);
+  }
+  std::string s;
+  for (std::size_t i = 0; i < best.size(); ++i)
+    s += std::string(i == 0 ? "" : i + 1 == best.size() ? " or " : ", ") + std::string(best[i]);
+  return s;
 }
 
 Expected<const protocol::RegisterSpec*> resolveRegister(std::string_view text) {

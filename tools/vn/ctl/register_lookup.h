@@ -19,10 +19,11 @@ Expected<const protocol::RegisterSpec*> resolveRegister(std::string_view text);
 // "23 MagnetometerCompensation (Magnetometer Compensation)".
 std::string registerTitle(const protocol::RegisterSpec& spec);
 
-// The catalogue name closest to `text` (short names and field names are
-// compared the same way: case-insensitive edit distance), or "" when nothing
-// is within a third of the length.
+// The register short name closest to `text` (case-insensitive edit
+// distance, separators ignored), or "" when nothing is within a third of the
+// length.
 std::string closestRegisterName(std::string_view text);
+// The same for a field; every field equally close is named ("b0, b1 or b2").
 std::string closestFieldName(const protocol::RegisterSpec& spec, std::string_view text);
 
 }  // namespace vn::ctl
