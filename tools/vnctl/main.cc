@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "vn/ctl/commands.h"
+#include "vn/ctl/decode.h"
 #include "vn/ctl/monitor.h"
 #include "vn/ctl/transport.h"
 #include "vn/driver/device_session.h"
@@ -99,6 +100,13 @@ int main(int argc, char** argv) {
   auto* monitor = app.add_subcommand("monitor", "Live view of the driver's channels (~2 Hz) and status; Ctrl-C exits");
   monitor->add_flag("--once", once, "Print one frame and exit");
 
+  vn::ctl::DecodeOptions decode_options;
+  auto* decode = app.add_subcommand("decode", "Decode a raw serial capture (vn-driver --raw-log): one line per message");
+  decode->add_option("CAPTURE", path, "File of raw serial bytes")->required();
+  decode->add_flag("--stats", decode_options.stats_only,
+                   "Only the counts per message type, checksum failures and bytes discarded (full parser speed)");
+  decode->add_option("--out", decode_options.lcm_log, "Also write the driver's LCM messages to this new LCM log");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,6 +115,12 @@ int main(int argc, char** argv) {
   lcm_options.timeout = std::chrono::milliseconds(timeout_ms);
 
   if (list->parsed()) return finish(vn::ctl::listRegisters());
+  if (decode->parsed()) {
+    decode_options.prefix = lcm_options.prefix;
+    Outcome o = vn::ctl::decodeCapture(path, stdout, decode_options);
+    std::fflush(stdout);
+    return finish(o);
+  }
 
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
