@@ -237,3 +237,52 @@ TEST(VnctlProcess, DirectToThePortWithoutADriver) {
 
 }  // namespace
 }  // namespace vn::ctl
+
+namespace vn::ctl {
+namespace {
+
+TEST(VnctlProcess, SaveResetAndFactoryResetThroughTheDriver) {
+  Rig rig("cmds", 44, true, {"--allow-writes"});
+  ASSERT_TRUE(rig.ready) << "vn-sim + vn-driver did not reach STREAMING";
+  ASSERT_EQ(rig.vnctl(with({"write", "23"}, kMag)).exit, 0);
+  ProgramRun save = rig.vnctl({"save"});
+  EXPECT_EQ(save.exit, 0) << save.err;
+  EXPECT_NE(save.out.find("saved"), std::string::npos) << save.out;
+  ProgramRun sgb = rig.vnctl({"set-gyro-bias"});
+  EXPECT_EQ(sgb.exit, 0) << sgb.err;
+  ProgramRun sfb = rig.vnctl({"set-filter-bias"});
+  EXPECT_EQ(sfb.exit, 0) << sfb.err;
+
+  ProgramRun factory = rig.vnctl({"factory-reset", "--yes"});
+  ASSERT_EQ(factory.exit, 0) << factory.err;
+  // The driver sees the reset and configures the device again; register 23 is
+  // back at its factory identity (manual 6.2.1: 1,0,0,0,1,0,0,0,1,0,0,0).
+  ProgramRun read;
+  auto deadline = std::chrono::steady_clock::now() + 20s;
+  do {
+    std::this_thread::sleep_for(500ms);
+    read = rig.vnctl({"read", "23"});
+  } while ((read.exit != 0 || read.out.find("1.5") != std::string::npos) && std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(read.exit, 0) << read.err;
+  EXPECT_EQ(read.out.find("1.5"), std::string::npos) << read.out;
+  EXPECT_NE(read.out.find("c00                    1 "), std::string::npos) << read.out;
+  ProgramRun reset = rig.vnctl({"reset"});
+  EXPECT_EQ(reset.exit, 0) << reset.err;
+}
+
+TEST(VnctlProcess, HelpListsEveryCommandAndTheExitCodes) {
+  ProgramRun help = testing::runProgram(kVnctl, {"--help"});
+  ASSERT_EQ(help.exit, 0);
+  for (const char* command : {"info", "read", "write", "dump", "load", "save", "reset", "factory-reset", "kmd", "kad",
+                              "set-gyro-bias", "set-filter-bias", "apply-cal", "monitor", "decode", "list"})
+    EXPECT_NE(help.out.find(std::string("  ") + command + " "), std::string::npos) << command;
+  for (const char* code : {"0 ok", "1 bad usage", "2 no driver", "3 the device answered with an error", "4 a write reads back"})
+    EXPECT_NE(help.out.find(code), std::string::npos) << code;
+  ProgramRun none = testing::runProgram(kVnctl, {});
+  EXPECT_EQ(none.exit, 1);
+  ProgramRun bogus = testing::runProgram(kVnctl, {"frobnicate"});
+  EXPECT_EQ(bogus.exit, 1);
+}
+
+}  // namespace
+}  // namespace vn::ctl
