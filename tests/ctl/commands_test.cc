@@ -79,9 +79,20 @@ TEST(Commands, EveryFailureHasItsExitCode) {
   device.device_error = 0;
 
   device.silent = true;
+  device.attempts = 0;
   Outcome none = info(client);
   EXPECT_EQ(none.exit, Exit::kNoDevice);
   EXPECT_EQ(exitCode(none.exit), 2);
+  EXPECT_EQ(device.attempts, 1) << "info stops at the first unanswered request (each would wait its timeout)";
+  device.attempts = 0;
+  EXPECT_EQ(dump(client).exit, Exit::kNoDevice);
+  EXPECT_EQ(device.attempts, 1) << "so does dump";
+  device.attempts = 0;
+  const std::string missing_path = tempPath("none.yaml");
+  std::ofstream(missing_path) << "registers:\n  AsyncDataOutputFrequency: {Adof: 10}\n  AsyncDataOutputType: {Ador: 0}\n";
+  EXPECT_EQ(load(client, missing_path).exit, Exit::kNoDevice);
+  EXPECT_EQ(device.attempts, 1) << "and load";
+  std::filesystem::remove(missing_path);
 }
 
 TEST(Commands, InfoDecodesTheConfiguredOutputs) {

@@ -24,7 +24,8 @@ class FakeDevice : public Transport {
   int corrupt_register = -1;     // a write to it is stored with its first field + 1
   std::uint8_t device_error = 0; // every request answered $VNERR with this code
 
-  // What was asked.
+  // What was asked (answered or not).
+  int attempts = 0;
   std::vector<reg_request_t> requests;
   int writes() const {
     int n = 0;
@@ -40,6 +41,7 @@ class FakeDevice : public Transport {
   }
 
   Expected<reg_reply_t> exchange(reg_request_t request) override {
+    ++attempts;
     if (silent) return Failure{Exit::kNoDevice, "no driver answered (fake)"};
     requests.push_back(request);
     reg_reply_t reply{};

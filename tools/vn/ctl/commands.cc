@@ -62,9 +62,15 @@ Outcome info(Client& client) {
   std::string s;
   auto line = [&s](const std::string& key, const std::string& value) { s += padded(key + ":", 24) + value + "\n"; };
   auto get = [&client](int id) { return client.read(*protocol::findRegister(id)); };
-  auto model = get(1), revision = get(2), serial = get(3), firmware = get(4);
-  for (auto* v : {&model, &revision, &serial, &firmware})
-    if (!*v) return Outcome::fail(v->failure());
+  // Stop at the first failure: with no driver each read would wait its timeout.
+  auto model = get(1);
+  if (!model) return Outcome::fail(model.failure());
+  auto revision = get(2);
+  if (!revision) return Outcome::fail(revision.failure());
+  auto serial = get(3);
+  if (!serial) return Outcome::fail(serial.failure());
+  auto firmware = get(4);
+  if (!firmware) return Outcome::fail(firmware.failure());
   line("Model", std::string(model->text()));
   line("Hardware revision", std::to_string(revision->integer(std::size_t{0})));
   line("Serial number", devicePrint(*serial));
@@ -75,8 +81,9 @@ Outcome info(Client& client) {
   auto baud = get(5);
   if (!baud) return Outcome::fail(baud.failure());
   line("Baud (5)", std::to_string(baud->integer(std::size_t{0})));
-  auto ador = get(6), adof = get(7);
+  auto ador = get(6);
   if (!ador) return Outcome::fail(ador.failure());
+  auto adof = get(7);
   if (!adof) return Outcome::fail(adof.failure());
   std::string ascii = outputSummary(*ador);
   if (ador->integer(std::size_t{0}) != 0) ascii += " at " + std::to_string(adof->integer(std::size_t{0})) + " Hz";
