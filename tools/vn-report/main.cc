@@ -1,0 +1,147 @@
+// vn-report: an LCM log to one HTML page of plots and an accuracy table, or
+// (--live) a one-line status of the running stack against the simulator's truth.
+#include <lcm/lcm-cpp.hpp>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <optional>
+
+#include "vn/report/html_report.h"
+#include "vn/report/live_status.h"
+#include "vn/report/nav_error.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+// Collects the newest solutions and a few seconds of truth from the bus.
+class LiveState {
+ public:
+  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    vn::report::LogData one;
+    vn::report::addMessage(one, rbuf->data, static_cast<int>(rbuf->data_size));
+    if (!one.estimator.empty()) estimator = one.estimator.back();
+    if (!one.device.empty()) device = one.device.back();
+    if (!one.truth.empty()) {
+      truth.push_back(one.truth.back());
+      // Two seconds of truth at any speed-up covers the solutions' latency.
+      while (truth.size() > 2 && truth.back().time_startup_ns - truth.front().time_startup_ns > 2'000'000'000)
+        truth.pop_front();
+    }
+  }
+  std::optional<vn::report::TruthSample> truthAt(const std::optional<vn::report::NavSample>& s) const {
+    if (!s || truth.empty()) return std::nullopt;
+    const std::vector<vn::report::TruthSample> v(truth.begin(), truth.end());
+    return vn::report::interpolateTruth(v, s->time_startup_ns);
+  }
+  std::optional<vn::report::NavSample> estimator, device;
+  std::deque<vn::report::TruthSample> truth;
+};
+
+int runLive(const std::string& prefix, const std::string& url, double interval_s, double duration_s) {
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::fprintf(stderr, "vn-report: cannot reach LCM at '%s'; check --lcm-url (e.g. udpm://239.255.76.67:7667?ttl=0)\n",
+                 url.c_str());
+    return 2;
+  }
+  LiveState state;
+  const std::string p = prefix.empty() ? "" : prefix + "_";
+  lcm.subscribe(".*INS_STATE|" + p + "INS|.*SIM_TRUTH", &LiveState::onMessage, &state);
+  const bool tty = ::isatty(1);
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto next = start;
+  while (!g_stop) {
+    lcm.handleTimeout(50);
+    const auto now = Clock::now();
+    if (now < next) continue;
+    next = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_s));
+    std::string line;
+    if (!state.truth.empty()) {
+      char t[32];
+      std::snprintf(t, sizeof t, "sim t %7.1f s | ",
+                    static_cast<double>(state.truth.back().time_startup_ns) * 1e-9);
+      line = t;
+    }
+    if (state.estimator)
+      line += vn::report::formatLiveStatus("vn-estimator", state.estimator, state.truthAt(state.estimator)) + " | ";
+    line += vn::report::formatLiveStatus("device", state.device, state.truthAt(state.device));
+    if (tty) std::printf("\r\033[K%s", line.c_str());
+    else std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+    if (duration_s > 0 && std::chrono::duration<double>(now - start).count() >= duration_s) break;
+  }
+  if (tty) std::printf("\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "vn-report: turns an LCM log (lcm-logger) of the stack into one HTML page with gnuplot plots -\n"
+      "trajectory, attitude, velocity, errors against SIM_TRUTH with the 1-sigma the solutions claim, heave,\n"
+      "driver health (VN200_STATUS), calibration results (CALIBRATION) - and prints the accuracy table (RMS\n"
+      "errors against SIM_TRUTH) on stdout.  With --live it prints a status line of the running stack instead.\n\n"
+      "Exit codes: 0 done; 1 bad flags, unreadable log or gnuplot failure; 2 cannot reach LCM (--live)."};
+  std::string log_path, out_dir, prefix = "VN200", lcm_url, gnuplot = "gnuplot";
+  bool live = false;
+  double interval = 0.5, duration = 0;
+  app.add_option("log", log_path, "LCM log file to report on")->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "Folder for index.html and the plots (default: LOG's name + .report)");
+  app.add_option("--gnuplot", gnuplot, "gnuplot program")->capture_default_str();
+  app.add_flag("--live", live, "Print a live status line from the bus instead of reading a log");
+  app.add_option("--prefix", prefix, "--live: the driver's channel prefix (<prefix>_INS)")->capture_default_str();
+  app.add_option("--lcm-url", lcm_url, "--live: LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
+  app.add_option("--interval", interval, "--live: seconds between status lines")
+      ->check(CLI::Range(0.05, 60.0))
+      ->capture_default_str();
+  app.add_option("--duration", duration, "--live: stop after this many seconds (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  if (live) {
+    if (!log_path.empty()) {
+      std::fprintf(stderr, "vn-report: give either LOG.lcm or --live, not both\n");
+      return 1;
+    }
+    return runLive(prefix, lcm_url, interval, duration);
+  }
+  if (log_path.empty()) {
+    std::fprintf(stderr, "vn-report: give an LCM log (vn-report LOG.lcm) or --live; see --help\n");
+    return 1;
+  }
+  auto data = vn::report::readLog(log_path);
+  if (!data) {
+    std::fprintf(stderr, "vn-report: %s\n", data.message().c_str());
+    return 1;
+  }
+  vn::report::sortByTime(*data);
+  vn::report::ReportOptions options;
+  options.out_dir = out_dir.empty() ? log_path + ".report" : out_dir;
+  options.source = log_path;
+  options.gnuplot = gnuplot;
+  options.title = "vnstack report: " + std::filesystem::path(log_path).filename().string();
+  auto files = vn::report::writeReport(*data, options);
+  if (!files) {
+    std::fprintf(stderr, "vn-report: %s\n", files.message().c_str());
+    return 1;
+  }
+  if (files->accuracy.empty())
+    std::printf("no SIM_TRUTH (or no solution) in %s: no accuracy table\n", log_path.c_str());
+  else
+    std::printf("%s", vn::report::formatAccuracyTable(files->accuracy).c_str());
+  std::printf("report: %s\n", files->html.c_str());
+  return 0;
+}
