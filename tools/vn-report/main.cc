@@ -27,8 +27,8 @@ class LiveState {
   void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     vn::report::LogData one;
     vn::report::addMessage(one, rbuf->data, static_cast<int>(rbuf->data_size));
-    if (!one.estimator.empty()) estimator = one.estimator.back();
-    if (!one.device.empty()) device = one.device.back();
+    if (!one.estimator.empty()) keep(estimator, one.estimator.back());
+    if (!one.device.empty()) keep(device, one.device.back());
     if (!one.truth.empty()) {
       truth.push_back(one.truth.back());
       // Two seconds of truth at any speed-up covers the solutions' latency.
@@ -36,13 +36,35 @@ class LiveState {
         truth.pop_front();
     }
   }
-  std::optional<vn::report::TruthSample> truthAt(const std::optional<vn::report::NavSample>& s) const {
-    if (!s || truth.empty()) return std::nullopt;
+  // The newest solution the truth received so far covers (truth may lag the
+  // solutions by a few messages), with the truth at its time; the newest
+  // solution alone when there is no truth.
+  struct Pair {
+    std::optional<vn::report::NavSample> solution;
+    std::optional<vn::report::TruthSample> truth;
+  };
+  Pair latest(const std::deque<vn::report::NavSample>& solutions) const {
+    Pair p;
+    if (solutions.empty()) return p;
+    p.solution = solutions.back();
+    if (truth.empty()) return p;
     const std::vector<vn::report::TruthSample> v(truth.begin(), truth.end());
-    return vn::report::interpolateTruth(v, s->time_startup_ns);
+    for (auto it = solutions.rbegin(); it != solutions.rend(); ++it)
+      if (auto t = vn::report::interpolateTruth(v, it->time_startup_ns)) {
+        p.solution = *it;
+        p.truth = t;
+        break;
+      }
+    return p;
   }
-  std::optional<vn::report::NavSample> estimator, device;
+  std::deque<vn::report::NavSample> estimator, device;
   std::deque<vn::report::TruthSample> truth;
+
+ private:
+  static void keep(std::deque<vn::report::NavSample>& q, const vn::report::NavSample& s) {
+    q.push_back(s);
+    if (q.size() > 64) q.pop_front();
+  }
 };
 
 int runLive(const std::string& prefix, const std::string& url, double interval_s, double duration_s) {
@@ -71,9 +93,12 @@ int runLive(const std::string& prefix, const std::string& url, double interval_s
                     static_cast<double>(state.truth.back().time_startup_ns) * 1e-9);
       line = t;
     }
-    if (state.estimator)
-      line += vn::report::formatLiveStatus("vn-estimator", state.estimator, state.truthAt(state.estimator)) + " | ";
-    line += vn::report::formatLiveStatus("device", state.device, state.truthAt(state.device));
+    if (!state.estimator.empty()) {
+      const auto e = state.latest(state.estimator);
+      line += vn::report::formatLiveStatus("vn-estimator", e.solution, e.truth) + " | ";
+    }
+    const auto d = state.latest(state.device);
+    line += vn::report::formatLiveStatus("device", d.solution, d.truth);
     if (tty) std::printf("\r\033[K%s", line.c_str());
     else std::printf("%s\n", line.c_str());
     std::fflush(stdout);
@@ -107,7 +132,12 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "--live: stop after this many seconds (0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help is 0; every bad flag is the documented 1 (CLI11's own codes vary by error).
+    return app.exit(e) == 0 ? 0 : 1;
+  }
 
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -1,0 +1,356 @@
+// vn-report: errors against truth, the accuracy table, the log reader, the
+// HTML page and the live status line.  Expected values are computed here
+// from the WGS-84 definition and plain trigonometry, not by the code under test.
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "../driver/sim_process.h"
+#include "vn/calibration_t.hpp"
+#include "vn/heave_t.hpp"
+#include "vn/ins_state_t.hpp"
+#include "vn/report/accuracy.h"
+#include "vn/report/html_report.h"
+#include "vn/report/live_status.h"
+#include "vn/report/log_data.h"
+#include "vn/report/nav_error.h"
+#include "vn/sim_truth_t.hpp"
+#include "vn/status_t.hpp"
+
+namespace {
+
+using namespace vn::report;
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// WGS-84 radii straight from a and f.
+double meridianRadius(double lat) {
+  const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2 - f);
+  const double s = std::sin(lat);
+  return a * (1 - e2) / std::pow(1 - e2 * s * s, 1.5);
+}
+double primeRadius(double lat) {
+  const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2 - f);
+  const double s = std::sin(lat);
+  return a / std::sqrt(1 - e2 * s * s);
+}
+
+// Yaw-only attitude as x, y, z, w.
+void yawQuat(double yaw_deg, double q[4]) {
+  q[0] = 0;
+  q[1] = 0;
+  q[2] = std::sin(yaw_deg * kDeg / 2);
+  q[3] = std::cos(yaw_deg * kDeg / 2);
+}
+
+TruthSample truthAt(int64_t t_ns, double lat, double lon, double alt, double yaw) {
+  TruthSample s;
+  s.time_startup_ns = t_ns;
+  s.lat_deg = lat;
+  s.lon_deg = lon;
+  s.alt_m = alt;
+  s.ypr_deg[0] = yaw;
+  yawQuat(yaw, s.quat_xyzw);
+  return s;
+}
+
+// A solution displaced by (dn, de, dd) metres from `truth`, to first order.
+NavSample displaced(const TruthSample& t, double dn, double de, double dd, double dyaw, int mode = 2) {
+  NavSample s;
+  s.time_startup_ns = t.time_startup_ns;
+  s.mode = mode;
+  const double lat = t.lat_deg * kDeg;
+  s.lat_deg = t.lat_deg + dn / (meridianRadius(lat) + t.alt_m) / kDeg;
+  s.lon_deg = t.lon_deg + de / ((primeRadius(lat) + t.alt_m) * std::cos(lat)) / kDeg;
+  s.alt_m = t.alt_m - dd;
+  s.ypr_deg[0] = t.ypr_deg[0] + dyaw;
+  yawQuat(s.ypr_deg[0], s.quat_xyzw);
+  return s;
+}
+
+TEST(NavError, PositionOffsetComesOutInNed) {
+  const TruthSample t = truthAt(1'000'000'000, 45.0, 7.5, 300.0, 30.0);
+  const NavError e = navError(displaced(t, 10.0, -5.0, 2.0, 0.0), t);
+  // First-order displacement: second-order terms are below a millimetre at 10 m.
+  EXPECT_NEAR(e.pos_ned_m[0], 10.0, 1e-3);
+  EXPECT_NEAR(e.pos_ned_m[1], -5.0, 1e-3);
+  EXPECT_NEAR(e.pos_ned_m[2], 2.0, 1e-3);
+  EXPECT_NEAR(e.att_angle_deg, 0.0, 1e-6);
+}
+
+TEST(NavError, YawErrorWrapsAcross180) {
+  const TruthSample t = truthAt(0, 10.0, 20.0, 0.0, -179.0);
+  NavSample s = displaced(t, 0, 0, 0, 0);
+  s.ypr_deg[0] = 179.0;
+  yawQuat(179.0, s.quat_xyzw);
+  const NavError e = navError(s, t);
+  EXPECT_NEAR(e.ypr_deg[0], -2.0, 1e-9);
+  EXPECT_NEAR(e.att_angle_deg, 2.0, 1e-6);
+}
+
+TEST(InterpolateTruth, LinearBetweenSamplesNoneOutsideOrAcrossGaps) {
+  std::vector<TruthSample> truth = {truthAt(0, 45.0, 7.0, 100.0, 10.0), truthAt(10'000'000, 45.001, 7.002, 110.0, 20.0),
+                                    truthAt(500'000'000, 45.002, 7.004, 120.0, 30.0)};
+  auto mid = interpolateTruth(truth, 5'000'000);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->lat_deg, 45.0005, 1e-12);
+  EXPECT_NEAR(mid->lon_deg, 7.001, 1e-12);
+  EXPECT_NEAR(mid->alt_m, 105.0, 1e-9);
+  EXPECT_NEAR(mid->ypr_deg[0], 15.0, 1e-6);  // slerp of two yaw-only attitudes: halfway in yaw
+  EXPECT_FALSE(interpolateTruth(truth, -1).has_value());
+  EXPECT_FALSE(interpolateTruth(truth, 500'000'001).has_value());
+  EXPECT_FALSE(interpolateTruth(truth, 200'000'000).has_value()) << "a 490 ms gap is longer than 100 ms";
+  EXPECT_TRUE(interpolateTruth(truth, 200'000'000, 600'000'000).has_value());
+}
+
+TEST(Accuracy, RmsOverTrackingSolutionsOnly) {
+  std::vector<NavError> errors(4);
+  for (int i = 0; i < 4; ++i) {
+    errors[i].mode = 2;
+    errors[i].pos_ned_m[0] = 3.0;
+    errors[i].pos_ned_m[1] = (i % 2) ? 4.0 : -4.0;
+    errors[i].pos_ned_m[2] = (i < 2) ? 1.0 : -3.0;
+    errors[i].vel_ned_mps[2] = 0.5;
+    errors[i].ypr_deg[0] = (i % 2) ? 2.0 : -2.0;
+    errors[i].att_angle_deg = 2.0 + i;
+    errors[i].has_sigma = true;
+    for (double& s : errors[i].pos_sigma_ned_m) s = 1.1;  // 3 sigma = 3.3
+  }
+  NavError aligning;
+  aligning.mode = 1;
+  aligning.pos_ned_m[0] = 1000.0;
+  errors.push_back(aligning);
+  const Accuracy a = accuracy("x", errors);
+  EXPECT_EQ(a.samples, 4);
+  EXPECT_TRUE(a.tracking_only);
+  EXPECT_NEAR(a.horizontal_rms_m, 5.0, 1e-12);
+  EXPECT_NEAR(a.horizontal_max_m, 5.0, 1e-12);
+  EXPECT_NEAR(a.vertical_rms_m, std::sqrt((1.0 + 1.0 + 9.0 + 9.0) / 4.0), 1e-12);
+  EXPECT_NEAR(a.velocity_rms_mps, 0.5, 1e-12);
+  EXPECT_NEAR(a.yaw_rms_deg, 2.0, 1e-12);
+  EXPECT_NEAR(a.attitude_max_deg, 5.0, 1e-12);
+  // Per sample: north 3.0 in, east 4.0 out, down 1.0 in or -3.0 in: 8 of 12 within 3.3.
+  EXPECT_NEAR(a.position_within_3sigma, 8.0 / 12.0, 1e-12);
+  const std::string table = formatAccuracyTable({a});
+  EXPECT_NE(table.find("horiz RMS"), std::string::npos) << table;
+  EXPECT_NE(table.find("5.000"), std::string::npos) << table;
+}
+
+TEST(Accuracy, NoTrackingComparesEverySolutionAndSaysSo) {
+  std::vector<NavError> errors(2);
+  errors[0].pos_ned_m[0] = 1.0;
+  errors[1].pos_ned_m[0] = 1.0;
+  const Accuracy a = accuracy("aligning", errors);
+  EXPECT_EQ(a.samples, 2);
+  EXPECT_FALSE(a.tracking_only);
+  EXPECT_LT(a.position_within_3sigma, 0) << "no sigma given";
+  EXPECT_NE(formatAccuracyTable({a}).find("never reached TRACKING"), std::string::npos);
+}
+
+TEST(LiveStatus, NamesModeAndErrors) {
+  const TruthSample t = truthAt(0, 45.0, 7.5, 300.0, 30.0);
+  const std::string line = formatLiveStatus("vn-estimator", displaced(t, 3.0, 4.0, 0.0, 1.5), t);
+  EXPECT_NE(line.find("TRACKING"), std::string::npos) << line;
+  EXPECT_NE(line.find("h  5.00"), std::string::npos) << line;
+  EXPECT_NE(line.find("att err  1.50"), std::string::npos) << line;
+  EXPECT_NE(formatLiveStatus("device", std::nullopt, std::nullopt).find("no solution yet"), std::string::npos);
+  EXPECT_STREQ(insModeName(3), "LOSS_OF_GNSS");
+}
+
+// A 10 s drive north at 10 m/s in a recorded log: truth at 100 Hz, an
+// estimator 1 m north of it and 0.5 deg off in yaw at 50 Hz, heave, status, a calibration.
+void writeSyntheticLog(const std::string& path) {
+  lcm::LogFile log(path, "w");
+  ASSERT_TRUE(log.good());
+  int64_t n = 0;
+  auto put = [&](const std::string& channel, auto& msg) {
+    std::vector<uint8_t> buf(static_cast<size_t>(msg.getEncodedSize()));
+    msg.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    lcm::LogEvent ev;
+    ev.eventnum = n++;
+    ev.timestamp = 1'700'000'000'000'000 + n;
+    ev.channel = channel;
+    ev.datalen = static_cast<int32_t>(buf.size());
+    ev.data = buf.data();
+    log.writeEvent(&ev);
+  };
+  const double lat0 = 45.0, rm = meridianRadius(lat0 * kDeg) + 300.0;
+  for (int i = 0; i <= 1000; ++i) {
+    const int64_t t = 5'000'000'000 + i * 10'000'000LL;
+    const double north = 10.0 * i * 0.01;
+    vn::sim_truth_t truth{};
+    truth.time_startup_ns = t;
+    truth.scenario = "drive";
+    truth.lat_deg = lat0 + north / rm / kDeg;
+    truth.lon_deg = 7.5;
+    truth.alt_m = 300.0;
+    truth.vel_ned_mps[0] = 10.0;
+    yawQuat(0.0, truth.quat_xyzw);
+    truth.heave_m = 0.0;
+    put("SIM_TRUTH", truth);
+    if (i % 2 == 0) {
+      vn::ins_state_t s{};
+      s.time_startup_ns = t;
+      s.ins_status = vn::ins_state_t::INS_MODE_TRACKING | vn::ins_state_t::INS_GNSS_FIX;
+      s.lat_deg = lat0 + (north + 1.0) / rm / kDeg;
+      s.lon_deg = 7.5;
+      s.alt_m = 300.0;
+      s.vel_ned_mps[0] = 10.0;
+      s.ypr_deg[0] = 0.5;
+      yawQuat(0.5, s.quat_xyzw);
+      for (int k = 0; k < 3; ++k) {
+        s.pos_sigma_ned_m[k] = 2.0;
+        s.vel_sigma_ned_mps[k] = 0.1;
+        s.att_sigma_deg[k] = 1.0;
+      }
+      put("INS_STATE", s);
+      vn::heave_t h{};
+      h.time_startup_ns = t;
+      h.valid = true;
+      h.heave_m = 0.1 * std::sin(i * 0.05);
+      put("HEAVE", h);
+    }
+    if (i % 100 == 0) {
+      vn::status_t st{};
+      st.utime = 1'700'000'000'000'000 + i * 10'000;
+      st.link_state = vn::status_t::LINK_STREAMING;
+      st.n_rates = 1;
+      st.rate_names = {"VN200_IMU"};
+      st.rates_hz = {400.0f};
+      put("VN200_STATUS", st);
+    }
+  }
+  vn::calibration_t c{};
+  c.kind = vn::calibration_t::KIND_MAG;
+  c.register_id = 23;
+  c.c[0][0] = c.c[1][1] = c.c[2][2] = 1.0;
+  c.reason = "synthetic";
+  put("CALIBRATION", c);
+}
+
+std::string run(const std::string& command, int* status = nullptr) {
+  std::string out;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = p ? ::pclose(p) : -1;
+  if (status) *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return out;
+}
+
+const std::string kReport = std::string(VN_BINARY_DIR) + "/tools/vn-report";
+
+TEST(ReadLog, FindsEachMessageByItsType) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_read";
+  fs::create_directories(dir);
+  writeSyntheticLog((dir / "a.lcm").string());
+  auto data = readLog((dir / "a.lcm").string());
+  ASSERT_TRUE(data.ok()) << data.message();
+  EXPECT_EQ(data->truth.size(), 1001u);
+  EXPECT_EQ(data->estimator.size(), 501u);
+  EXPECT_EQ(data->heave.size(), 501u);
+  EXPECT_EQ(data->status.size(), 11u);
+  EXPECT_EQ(data->calibration.size(), 1u);
+  EXPECT_FLOAT_EQ(static_cast<float>(data->status.front().imu_rate_hz), 400.0f);
+  EXPECT_EQ(data->undecoded, 0);
+}
+
+TEST(ReadLog, BadFilesSayWhatIsWrong) {
+  auto missing = readLog("/nonexistent/x.lcm");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.message().find("cannot open"), std::string::npos) << missing.message();
+  const fs::path junk = fs::path(::testing::TempDir()) / "vn_report_junk.lcm";
+  std::ofstream(junk) << "this is not an LCM log\n";
+  auto bad = readLog(junk.string());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("LCM"), std::string::npos) << bad.message();
+}
+
+TEST(VnReportProgram, WritesPageAndPrintsAccuracy) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_prog";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  writeSyntheticLog((dir / "drive.lcm").string());
+  int status = -1;
+  const std::string out = run("'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" +
+                                  (dir / "rep").string() + "'",
+                              &status);
+  ASSERT_EQ(status, 0) << out;
+  // 1 m north, nothing else: horizontal RMS and max 1 m, yaw 0.5 deg, all within 3 sigma = 6 m.
+  EXPECT_NE(out.find("vn-estimator (INS_STATE)"), std::string::npos) << out;
+  const auto row = out.substr(out.find("vn-estimator (INS_STATE)"));
+  EXPECT_NE(row.find(" 501 "), std::string::npos) << row;
+  EXPECT_NE(row.find("    1.000     1.000     0.000     0.000    0.500"), std::string::npos) << row;
+  EXPECT_NE(row.find("100.0"), std::string::npos) << row;
+  EXPECT_NE(out.find("report: " + (dir / "rep" / "index.html").string()), std::string::npos) << out;
+
+  std::ifstream html(dir / "rep" / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  for (const char* png : {"trajectory.png", "attitude.png", "velocity.png", "error_position.png",
+                          "error_velocity.png", "error_attitude.png", "heave.png", "driver_health.png"}) {
+    EXPECT_NE(page.find(std::string("src=\"") + png + "\""), std::string::npos) << png;
+    std::ifstream f(dir / "rep" / png, std::ios::binary);
+    char sig[8] = {};
+    f.read(sig, 8);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG") << png << " is not a PNG";
+  }
+  EXPECT_NE(page.find("Calibration results"), std::string::npos);
+  EXPECT_NE(page.find("synthetic"), std::string::npos);
+}
+
+TEST(VnReportProgram, BadInputExitsOneWithOneLine) {
+  int status = -1;
+  std::string out = run("'" + kReport + "' /nonexistent.lcm", &status);
+  EXPECT_EQ(status, 1) << out;
+  out = run("'" + kReport + "'", &status);
+  EXPECT_EQ(status, 1) << out;
+  EXPECT_NE(out.find("--live"), std::string::npos) << out;
+}
+
+TEST(VnReportProgram, LiveLinePrintsErrorsAgainstTruthOnTheBus) {
+  const std::string url = vn::driver::testing::uniqueLcm(10);
+  lcm::LCM lcm(url);
+  ASSERT_TRUE(lcm.good());
+  std::string out;
+  std::thread reader([&] {
+    out = run("'" + kReport + "' --live --lcm-url '" + url + "' --interval 0.2 --duration 3");
+  });
+  const double lat0 = 45.0, rm = meridianRadius(lat0 * kDeg) + 300.0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(3500);
+  for (int i = 0; std::chrono::steady_clock::now() < until; ++i) {
+    const int64_t t = 1'000'000'000 + i * 20'000'000LL;
+    vn::sim_truth_t truth{};
+    truth.time_startup_ns = t;
+    truth.lat_deg = lat0;
+    truth.lon_deg = 7.5;
+    truth.alt_m = 300.0;
+    yawQuat(10.0, truth.quat_xyzw);
+    truth.ypr_deg[0] = 10.0;
+    lcm.publish("SIM_TRUTH", &truth);
+    vn::ins_state_t s{};
+    s.time_startup_ns = t - 20'000'000;  // one step behind: the truth covers it
+    s.ins_status = vn::ins_state_t::INS_MODE_TRACKING;
+    s.lat_deg = lat0 + 2.0 / rm / kDeg;
+    s.lon_deg = 7.5;
+    s.alt_m = 300.0;
+    s.ypr_deg[0] = 11.0;
+    yawQuat(11.0, s.quat_xyzw);
+    lcm.publish("INS_STATE", &s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  reader.join();
+  EXPECT_NE(out.find("vn-estimator TRACKING"), std::string::npos) << out;
+  EXPECT_NE(out.find("pos err   2.00 m"), std::string::npos) << out;
+  EXPECT_NE(out.find("att err  1.00 deg"), std::string::npos) << out;
+}
+
+}  // namespace
