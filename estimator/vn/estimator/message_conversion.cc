@@ -1,0 +1,212 @@
+#include "vn/estimator/message_conversion.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "vn/nav/rotations.h"
+
+namespace vn::estimator {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+template <typename T>
+bool finite3(const T (&v)[3]) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+template <typename T>
+Eigen::Vector3d vec3(const T (&v)[3]) {
+  return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
+}
+void put3(const Eigen::Vector3d& v, double (&out)[3], double scale = 1.0) {
+  for (int i = 0; i < 3; ++i) out[i] = v[i] * scale;
+}
+Status nonFinite(const char* field) {
+  return Status::Error(std::string(field) + " is not finite (NaN or infinity); expected a finite number");
+}
+
+}  // namespace
+
+Result<nav::ImuSample> imuSampleFromMessage(const vn::imu_t& msg, double fallback_dt) {
+  if (!msg.time.has_time_startup) {
+    return Status::Error("imu_t without TimeStartup (time.has_time_startup false); the estimator runs on device "
+                         "time: add Time.TimeStartup to the IMU output");
+  }
+  nav::ImuSample s;
+  s.time = static_cast<double>(msg.time.time_startup_ns) * 1e-9;
+
+  const bool device_increments = msg.has_delta_theta && msg.has_delta_vel && msg.has_delta_time &&
+                                 msg.delta_frame == vn::imu_t::DELTA_FRAME_BODY;
+  if (device_increments) {
+    if (!std::isfinite(msg.delta_time_s) || !(msg.delta_time_s > 0.0f)) {
+      return Status::Error("imu_t delta_time_s is " + std::to_string(msg.delta_time_s) +
+                           "; expected a finite interval > 0 s");
+    }
+    if (!finite3(msg.delta_theta_deg)) return nonFinite("imu_t delta_theta_deg");
+    if (!finite3(msg.delta_vel_mps)) return nonFinite("imu_t delta_vel_mps");
+    s.dt = static_cast<double>(msg.delta_time_s);
+    s.delta_theta = vec3(msg.delta_theta_deg) * kDegToRad;
+    s.delta_v = vec3(msg.delta_vel_mps);
+  } else {
+    double dt = msg.has_delta_time && msg.delta_time_s > 0.0f ? static_cast<double>(msg.delta_time_s) : fallback_dt;
+    if (!std::isfinite(dt) || !(dt > 0.0)) {
+      return Status::Error("imu_t has no delta_time_s and the interval since the previous sample is " +
+                           std::to_string(dt) + " s; expected > 0 s");
+    }
+    const float (*rate)[3] = msg.has_angular_rate ? &msg.angular_rate_radps
+                             : msg.has_uncomp_gyro ? &msg.uncomp_gyro_radps
+                                                   : nullptr;
+    const float (*accel)[3] = msg.has_accel ? &msg.accel_mps2 : msg.has_uncomp_accel ? &msg.uncomp_accel_mps2 : nullptr;
+    if (rate == nullptr || accel == nullptr) {
+      return Status::Error(
+          "imu_t carries neither body-frame delta theta + delta velocity (with delta_frame BODY) nor an angular rate "
+          "and acceleration; expected Imu.DeltaTheta + Imu.DeltaVel, or Imu.AngularRate + Imu.Accel");
+    }
+    if (!finite3(*rate)) return nonFinite("imu_t angular rate");
+    if (!finite3(*accel)) return nonFinite("imu_t acceleration");
+    s.dt = dt;
+    s.delta_theta = vec3(*rate) * dt;
+    s.delta_v = vec3(*accel) * dt;
+  }
+  if (msg.has_mag && finite3(msg.mag_gauss)) {
+    s.has_mag = true;
+    s.mag = vec3(msg.mag_gauss);
+  }
+  if (msg.has_pres && std::isfinite(msg.pres_kpa) && msg.pres_kpa > 0.0f) {
+    s.has_pressure = true;
+    s.pressure = static_cast<double>(msg.pres_kpa);
+  }
+  return s;
+}
+
+std::optional<std::int64_t> gnssLatencyNs(const vn::gnss_t& msg, std::optional<std::int64_t> gps_minus_startup_ns,
+                                          double max_latency_s) {
+  if (!msg.has_tow) return std::nullopt;
+  if (msg.has_time_info && !(msg.time_info_status & vn::gnss_t::TIME_INFO_TIME_OK)) return std::nullopt;
+  // The packet's GPS time of week: its own Time group if valid, else TimeStartup + the learnt offset.
+  const bool time_status_ok =
+      !msg.time.has_time_status || (msg.time.time_status & vn::device_time_t::TIME_STATUS_TIME_OK);
+  std::optional<std::int64_t> packet_tow;
+  if (msg.time.has_gps_tow && time_status_ok) {
+    packet_tow = msg.time.gps_tow_ns;
+  } else if (msg.time.has_time_gps && time_status_ok) {
+    packet_tow = msg.time.time_gps_ns % kNanosPerGpsWeek;
+  } else if (gps_minus_startup_ns && msg.time.has_time_startup) {
+    packet_tow = (msg.time.time_startup_ns + *gps_minus_startup_ns) % kNanosPerGpsWeek;
+  }
+  if (!packet_tow) return std::nullopt;
+  std::int64_t latency = (*packet_tow - msg.tow_ns) % kNanosPerGpsWeek;
+  if (latency > kNanosPerGpsWeek / 2) latency -= kNanosPerGpsWeek;
+  if (latency < -kNanosPerGpsWeek / 2) latency += kNanosPerGpsWeek;
+  if (latency < 0 || static_cast<double>(latency) > max_latency_s * 1e9) return std::nullopt;
+  return latency;
+}
+
+Result<nav::GnssSample> gnssSampleFromMessage(const vn::gnss_t& msg,
+                                              std::optional<std::int64_t> gps_minus_startup_ns,
+                                              double max_latency_s) {
+  if (!msg.time.has_time_startup) {
+    return Status::Error("gnss_t without TimeStartup (time.has_time_startup false); expected Time.TimeStartup in "
+                         "the GNSS output");
+  }
+  if (!msg.has_pos_lla) {
+    return Status::Error("gnss_t without PosLla (has_pos_lla false); expected Gnss.PosLla in the GNSS output");
+  }
+  if (!std::isfinite(msg.lat_deg) || !std::isfinite(msg.lon_deg) || !std::isfinite(msg.alt_m)) {
+    return nonFinite("gnss_t lat_deg/lon_deg/alt_m");
+  }
+  if (std::abs(msg.lat_deg) > 90.0 || std::abs(msg.lon_deg) > 360.0) {
+    return Status::Error("gnss_t lat_deg " + std::to_string(msg.lat_deg) + " / lon_deg " +
+                         std::to_string(msg.lon_deg) + " out of range; expected |lat| <= 90, |lon| <= 360");
+  }
+  nav::GnssSample g;
+  const auto latency = gnssLatencyNs(msg, gps_minus_startup_ns, max_latency_s);
+  g.time = static_cast<double>(msg.time.time_startup_ns - latency.value_or(0)) * 1e-9;
+  g.fix = msg.has_fix ? msg.fix : 0;
+  g.num_sats = msg.has_num_sats ? msg.num_sats : 0;
+  g.latitude = msg.lat_deg * kDegToRad;
+  g.longitude = msg.lon_deg * kDegToRad;
+  g.height = msg.alt_m;
+  if (msg.has_pos_u && finite3(msg.pos_u_ned_m) && msg.pos_u_ned_m[0] > 0 && msg.pos_u_ned_m[1] > 0 &&
+      msg.pos_u_ned_m[2] > 0) {
+    g.position_sigma = vec3(msg.pos_u_ned_m);
+  }
+  if (msg.has_vel_ned && finite3(msg.vel_ned_mps)) {
+    g.has_velocity = true;
+    g.velocity_ned = vec3(msg.vel_ned_mps);
+    if (msg.has_vel_u && std::isfinite(msg.vel_u_mps) && msg.vel_u_mps > 0.0f) {
+      g.velocity_sigma = static_cast<double>(msg.vel_u_mps);
+    }
+  }
+  const bool date_ok = !msg.has_time_info || (msg.time_info_status & vn::gnss_t::TIME_INFO_DATE_OK);
+  if (msg.has_week && msg.has_tow && date_ok) {
+    g.gps_time = static_cast<double>(msg.week) * 604800.0 + static_cast<double>(msg.tow_ns) * 1e-9;
+  } else if (msg.time.has_time_gps) {
+    g.gps_time = static_cast<double>(msg.time.time_gps_ns - latency.value_or(0)) * 1e-9;
+  } else if (gps_minus_startup_ns) {
+    g.gps_time = static_cast<double>(msg.time.time_startup_ns + *gps_minus_startup_ns - latency.value_or(0)) * 1e-9;
+  }
+  return g;
+}
+
+void toMessage(const nav::NavSolution& s, std::int64_t utime, const DeviceStamp& stamp, vn::ins_state_t& out) {
+  out.utime = utime;
+  out.time_startup_ns = stamp.time_startup_ns;
+  out.has_time_gps = stamp.has_time_gps ? 1 : 0;
+  out.time_gps_ns = stamp.has_time_gps ? stamp.time_gps_ns : 0;
+  out.ins_status = static_cast<std::int32_t>((s.ins_status & ~0x0003u) | static_cast<unsigned>(s.mode));
+
+  const Eigen::Vector4d xyzw = nav::xyzwFromQuaternion(s.q_nb);
+  for (int i = 0; i < 4; ++i) out.quat_xyzw[i] = xyzw[i];
+  put3(s.ypr, out.ypr_deg, kRadToDeg);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.dcm_ned_to_body[r][c] = s.C_bn(r, c);
+
+  out.lat_deg = s.latitude * kRadToDeg;
+  out.lon_deg = s.longitude * kRadToDeg;
+  out.alt_m = s.height;
+  put3(s.position_ecef, out.pos_ecef_m);
+
+  put3(s.velocity_ned, out.vel_ned_mps);
+  put3(s.velocity_body, out.vel_body_mps);
+  put3(s.velocity_ecef, out.vel_ecef_mps);
+
+  put3(s.accel_body, out.accel_body_mps2);
+  put3(s.accel_ned, out.accel_ned_mps2);
+  put3(s.linear_accel_body, out.linear_accel_body_mps2);
+  put3(s.linear_accel_ned, out.linear_accel_ned_mps2);
+  put3(s.angular_rate, out.angular_rate_radps);
+
+  put3(s.gyro_bias, out.gyro_bias_radps);
+  put3(s.accel_bias, out.accel_bias_mps2);
+  out.baro_bias_m = s.baro_bias;
+
+  put3(s.attitude_sigma, out.att_sigma_deg, kRadToDeg);
+  put3(s.position_sigma, out.pos_sigma_ned_m);
+  put3(s.velocity_sigma, out.vel_sigma_ned_mps);
+}
+
+void toMessage(const nav::HeaveOutput& h, std::int64_t utime, const DeviceStamp& stamp, vn::heave_t& out) {
+  out.utime = utime;
+  out.time_startup_ns = stamp.time_startup_ns;
+  out.has_time_gps = stamp.has_time_gps ? 1 : 0;
+  out.time_gps_ns = stamp.has_time_gps ? stamp.time_gps_ns : 0;
+  out.valid = h.valid ? 1 : 0;
+  out.heave_m = h.heave;
+  out.heave_rate_mps = h.heave_rate;
+  out.wave_period_s = h.wave_period;
+  out.has_delayed = h.has_delayed ? 1 : 0;
+  out.delayed_heave_m = h.has_delayed ? h.delayed_heave : 0.0;
+  if (h.has_delayed) {
+    // The delay is relative to the real-time sample, so it carries over to both clocks exactly.
+    const auto delay_ns = static_cast<std::int64_t>(std::llround((h.time - h.delayed_time) * 1e9));
+    out.delayed_time_startup_ns = stamp.time_startup_ns - delay_ns;
+    out.delayed_time_gps_ns = stamp.has_time_gps ? stamp.time_gps_ns - delay_ns : 0;
+  } else {
+    out.delayed_time_startup_ns = 0;
+    out.delayed_time_gps_ns = 0;
+  }
+}
+
+}  // namespace vn::estimator
