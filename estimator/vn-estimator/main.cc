@@ -1,0 +1,225 @@
+// vn-estimator: the host INS/heave process.  Flags, LCM wiring and signals
+// only; everything else is vn::estimator::EstimatorPipeline and its offline
+// front ends (log_processing.h).
+#include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "vn/estimator/estimator_config.h"
+#include "vn/estimator/estimator_pipeline.h"
+#include "vn/estimator/i2nav_format.h"
+#include "vn/estimator/log_processing.h"
+#include "vn/nav/wmm.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitConfig = 1;
+constexpr int kExitRuntime = 2;
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+std::int64_t nowMicros() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+void logStats(const vn::estimator::PipelineStats& s) {
+  spdlog::info(
+      "imu {} accepted, {} duplicate, {} out of order, {} rejected; gnss {} accepted, {} duplicate, {} out of order, "
+      "{} rejected, {} other time base; {} device restarts, {} navigator resets; {} INS_STATE, {} HEAVE{}{}",
+      s.imu_accepted, s.imu_duplicates, s.imu_out_of_order, s.imu_rejected, s.gnss_accepted, s.gnss_duplicates,
+      s.gnss_out_of_order, s.gnss_rejected, s.gnss_other_time_base, s.device_restarts, s.navigator_resets,
+      s.ins_state_outputs, s.heave_outputs, s.last_error.empty() ? "" : "; last error: ", s.last_error);
+}
+
+// Live: decodes into kept messages and publishes from a kept buffer, so a
+// message costs no allocation beyond LCM's own.
+class LiveNode {
+ public:
+  LiveNode(lcm::LCM& lcm, vn::estimator::EstimatorPipeline& pipeline, vn::estimator::ChannelNames channels)
+      : lcm_(lcm), pipeline_(pipeline), channels_(std::move(channels)), buffer_(4096) {}
+
+  void subscribe() {
+    lcm_.subscribe(channels_.imu, &LiveNode::onImu, this);
+    lcm_.subscribe(channels_.gnss, &LiveNode::onGnss, this);
+    lcm_.subscribe(channels_.reg_request, &LiveNode::onRegRequest, this);
+  }
+
+ private:
+  void onImu(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (imu_.decode(rbuf->data, 0, rbuf->data_size) < 0) return;
+    const auto out = pipeline_.addImu(imu_, nowMicros());
+    if (out.ins_state) publish(channels_.ins_state, pipeline_.insState());
+    if (out.heave) publish(channels_.heave, pipeline_.heave());
+  }
+  void onGnss(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (gnss_.decode(rbuf->data, 0, rbuf->data_size) >= 0) pipeline_.addGnss(gnss_);
+  }
+  void onRegRequest(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (request_.decode(rbuf->data, 0, rbuf->data_size) >= 0) pipeline_.addRegRequest(request_);
+  }
+  template <typename Msg>
+  void publish(const std::string& channel, const Msg& msg) {
+    const int size = msg.getEncodedSize();
+    if (buffer_.size() < static_cast<std::size_t>(size)) buffer_.resize(static_cast<std::size_t>(size));
+    if (msg.encode(buffer_.data(), 0, size) == size) lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(size));
+  }
+
+  lcm::LCM& lcm_;
+  vn::estimator::EstimatorPipeline& pipeline_;
+  vn::estimator::ChannelNames channels_;
+  std::vector<std::uint8_t> buffer_;
+  vn::imu_t imu_;
+  vn::gnss_t gnss_;
+  vn::reg_request_t request_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "vn-estimator: the host GNSS/INS filter and heave filter for the VN-200.\n"
+      "Live (default): subscribes <prefix>_IMU, <prefix>_GNSS and <prefix>_REG_REQ (KMD/KAD requests), publishes\n"
+      "INS_STATE and HEAVE (or <output-prefix>_INS_STATE, <output-prefix>_HEAVE).\n"
+      "--log IN.lcm [--out OUT.lcm]: the same from an LCM log, as fast as the CPU allows; OUT has the inputs and\n"
+      "the outputs.  --imu FILE.txt --gnss FILE.pos --out FILE.nav: the i2Nav/KF-GINS text formats.\n\n"
+      "Exit codes: 0 finished, or stopped by SIGINT/SIGTERM; 1 bad flags, configuration or input files;\n"
+      "2 runtime error (LCM unavailable, an output that cannot be written)."};
+  std::string prefix = "VN200", output_prefix, lcm_url, config_path, data_dir = VN_DATA_DIR;
+  std::string log_path, out_path, imu_path, gnss_path;
+  double stats_interval = 10.0;
+  app.add_option("--prefix", prefix, "Input channel prefix: <prefix>_IMU, <prefix>_GNSS, <prefix>_REG_REQ")
+      ->capture_default_str();
+  app.add_option("--output-prefix", output_prefix,
+                 "Output channel prefix: <P>_INS_STATE, <P>_HEAVE (default none: INS_STATE, HEAVE)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
+  app.add_option("--config", config_path, "Estimator YAML (docs/vn-estimator-example.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--data-dir", data_dir, "Folder with wmm/WMM2025.COF (magnetometer reference field)")
+      ->capture_default_str();
+  auto* log_opt = app.add_option("--log", log_path, "Process this LCM log instead of the live bus")
+                      ->check(CLI::ExistingFile);
+  app.add_option("--out", out_path, "With --log: output LCM log; with --imu/--gnss: the .nav result (required)");
+  auto* imu_opt = app.add_option("--imu", imu_path, "i2Nav IMU increments file (t dtheta[3] rad dv[3] m/s)")
+                      ->check(CLI::ExistingFile);
+  auto* gnss_opt = app.add_option("--gnss", gnss_path, "i2Nav GNSS .pos file (t lat lon h sigmaN sigmaE sigmaD)")
+                       ->check(CLI::ExistingFile);
+  app.add_option("--stats-interval", stats_interval, "Live: seconds between statistics log lines (0: never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  log_opt->excludes(imu_opt)->excludes(gnss_opt);
+  imu_opt->needs(gnss_opt);
+  gnss_opt->needs(imu_opt);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitConfig;  // --help is 0; every flag error is 1
+  }
+  const bool i2nav = !imu_path.empty();
+  if (i2nav && out_path.empty()) {
+    spdlog::error("--imu/--gnss need --out FILE.nav for the result");
+    return kExitConfig;
+  }
+  if (!i2nav && log_path.empty() && !out_path.empty()) {
+    spdlog::error("--out needs --log (an LCM log) or --imu/--gnss (i2Nav files)");
+    return kExitConfig;
+  }
+
+  auto config = config_path.empty() ? vn::estimator::estimatorConfigFromYamlText("{}")
+                                    : vn::estimator::loadEstimatorConfig(config_path);
+  if (!config) {
+    spdlog::error("{}", config.message());
+    return kExitConfig;
+  }
+  auto wmm = vn::nav::MagneticModel::load(data_dir + "/wmm/WMM2025.COF");
+  if (!wmm) {
+    spdlog::error("{} (set --data-dir to the folder holding wmm/)", wmm.message());
+    return kExitConfig;
+  }
+  auto pipeline = vn::estimator::EstimatorPipeline::create(*config, &*wmm);
+  if (!pipeline) {
+    spdlog::error("{}", pipeline.message());
+    return kExitConfig;
+  }
+  const auto channels = vn::estimator::channelNames(prefix, output_prefix);
+
+  if (i2nav) {
+    auto imu = vn::estimator::readI2navImuFile(imu_path);
+    if (!imu) {
+      spdlog::error("{}", imu.message());
+      return kExitConfig;
+    }
+    auto gnss = vn::estimator::readI2navGnssFile(gnss_path, config->i2nav_num_sats);
+    if (!gnss) {
+      spdlog::error("{}", gnss.message());
+      return kExitConfig;
+    }
+    std::ofstream nav(out_path);
+    if (!nav) {
+      spdlog::error("{}: cannot open for writing", out_path);
+      return kExitRuntime;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    auto stats = vn::estimator::processI2nav(*imu, *gnss, **pipeline, nav);
+    nav.close();
+    if (!stats || !nav) {
+      spdlog::error("{}: {}", out_path, stats ? "writing failed" : stats.message());
+      return kExitRuntime;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    spdlog::info("{} IMU records, {} fixes -> {} .nav lines in {:.2f} s", stats->imu, stats->gnss,
+                 stats->records_written, seconds);
+    logStats((*pipeline)->stats());
+    return kExitOk;
+  }
+
+  if (!log_path.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    auto stats = vn::estimator::processLog(log_path, out_path, channels, **pipeline);
+    if (!stats) {
+      spdlog::error("{}", stats.message());
+      return stats.message().rfind(log_path, 0) == 0 ? kExitConfig : kExitRuntime;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    spdlog::info("{}: {} events ({} IMU, {} GNSS, {} requests, {} undecodable) -> {} INS_STATE, {} HEAVE in {:.2f} s",
+                 log_path, stats->events, stats->imu, stats->gnss, stats->reg_requests, stats->decode_errors,
+                 stats->ins_state_written, stats->heave_written, seconds);
+    logStats((*pipeline)->stats());
+    return kExitOk;
+  }
+
+  lcm::LCM lcm(lcm_url);
+  if (!lcm.good()) {
+    spdlog::error("cannot open LCM{}", lcm_url.empty() ? "" : " at " + lcm_url);
+    return kExitRuntime;
+  }
+  LiveNode node(lcm, **pipeline, channels);
+  node.subscribe();
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  spdlog::info("vn-estimator: {} -> {}, {}", channels.imu, channels.ins_state, channels.heave);
+  auto next_stats = std::chrono::steady_clock::now() + std::chrono::duration<double>(stats_interval);
+  while (!g_stop) {
+    // Bounded wait: the loop notices a signal within 100 ms and never spins.
+    if (lcm.handleTimeout(100) < 0) {
+      spdlog::error("LCM receive failed");
+      return kExitRuntime;
+    }
+    if (stats_interval > 0 && std::chrono::steady_clock::now() >= next_stats) {
+      logStats((*pipeline)->stats());
+      next_stats += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(stats_interval));
+    }
+  }
+  logStats((*pipeline)->stats());
+  spdlog::info("vn-estimator: stopped");
+  return kExitOk;
+}
