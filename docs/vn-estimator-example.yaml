@@ -1,0 +1,17 @@
+# vn-estimator configuration (vn-estimator --config FILE).  Every key is
+# optional; the values below are the defaults.  Unknown keys are refused.
+# navigator:                   # the INS filter's options: see estimator/vn/nav/navigator.h
+#   antenna_offset: [0, 0, 0]  #   m, body (register 57)
+#   gnss_loss_timeout: 45      #   s without fixes -> Loss of GNSS
+# heave:                       # register 116's parameters: see estimator/vn/nav/heave_filter.h
+#   delay: 50                  #   s
+heave_enabled: true            # run the heave filter, publish HEAVE
+output_divisor: 1              # INS_STATE/HEAVE every Nth IMU sample (1-800; 1 = the IMU rate)
+publish_invalid: true          # publish INS_STATE also while Not tracking (as the device does)
+restart_backward_s: 0.5        # TimeStartup back by more = a restarted device: filters start over
+navigator_reset_gap_s: 5.0     # an IMU gap longer than this restarts the navigator
+heave_reset_gap_s: 0.5         # an IMU gap longer than this restarts the heave filter
+gnss_max_latency_s: 2.0        # a GNSS latency above this is taken as unknown (not corrected)
+gnss_time_window_s: 2.0        # a GNSS packet this far from the newest IMU time is from another time base
+i2nav_gps_week: 0              # --imu/--gnss: the week written in the .nav file (KF-GINS writes 0)
+i2nav_num_sats: 0              # --imu/--gnss: satellites reported with each .pos fix (0 = unknown)
