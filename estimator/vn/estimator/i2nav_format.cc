@@ -248,9 +248,11 @@ I2navNavRecord navRecordFromSolution(const nav::NavSolution& s, int week) {
   r.longitude_deg = s.longitude * kRadToDeg;
   r.height = s.height;
   r.velocity_ned = s.velocity_ned;
-  r.yaw_deg = nav::wrapPi(s.ypr.x()) * kRadToDeg;
+  // Wrapping only what is out of range: wrapPi's arithmetic would cost an ulp or two of every angle.
+  auto inRange = [](double a) { return a >= -std::numbers::pi && a < std::numbers::pi ? a : nav::wrapPi(a); };
+  r.yaw_deg = inRange(s.ypr.x()) * kRadToDeg;
   r.pitch_deg = s.ypr.y() * kRadToDeg;
-  r.roll_deg = nav::wrapPi(s.ypr.z()) * kRadToDeg;
+  r.roll_deg = inRange(s.ypr.z()) * kRadToDeg;
   return r;
 }
 
