@@ -145,12 +145,16 @@ TEST(Accuracy, RmsOverTrackingSolutionsOnly) {
   EXPECT_NE(table.find("5.000"), std::string::npos) << table;
 }
 
-TEST(Accuracy, NoTrackingComparesEverySolutionAndSaysSo) {
-  std::vector<NavError> errors(2);
+TEST(Accuracy, NoTrackingComparesAligningSolutionsAndSaysSo) {
+  std::vector<NavError> errors(3);
+  errors[0].mode = errors[1].mode = 1;
   errors[0].pos_ned_m[0] = 1.0;
   errors[1].pos_ned_m[0] = 1.0;
+  errors[2].mode = 0;  // not tracking: no solution at all
+  errors[2].pos_ned_m[0] = 5e6;
   const Accuracy a = accuracy("aligning", errors);
   EXPECT_EQ(a.samples, 2);
+  EXPECT_NEAR(a.horizontal_rms_m, 1.0, 1e-12);
   EXPECT_FALSE(a.tracking_only);
   EXPECT_LT(a.position_within_3sigma, 0) << "no sigma given";
   EXPECT_NE(formatAccuracyTable({a}).find("never reached TRACKING"), std::string::npos);
@@ -160,9 +164,17 @@ TEST(LiveStatus, NamesModeAndErrors) {
   const TruthSample t = truthAt(0, 45.0, 7.5, 300.0, 30.0);
   const std::string line = formatLiveStatus("vn-estimator", displaced(t, 3.0, 4.0, 0.0, 1.5), t);
   EXPECT_NE(line.find("TRACKING"), std::string::npos) << line;
-  EXPECT_NE(line.find("h  5.00"), std::string::npos) << line;
-  EXPECT_NE(line.find("att err  1.50"), std::string::npos) << line;
+  EXPECT_NE(line.find("pos err 5.00 m (h 5.00 v 0.00)"), std::string::npos) << line;
+  EXPECT_NE(line.find("att err 1.50 deg"), std::string::npos) << line;
   EXPECT_NE(formatLiveStatus("device", std::nullopt, std::nullopt).find("no solution yet"), std::string::npos);
+  EXPECT_NE(formatLiveStatus("x", displaced(t, 0, 0, 0, 0, 0), t).find("NOT_TRACKING, no solution"),
+            std::string::npos);
+  HeaveSample h;
+  h.valid = true;
+  h.heave_m = 0.42;
+  TruthSample th = t;
+  th.heave_m = 0.40;
+  EXPECT_EQ(formatHeaveStatus(h, th), "heave +0.42 m (true +0.40, err 0.02)");
   EXPECT_STREQ(insModeName(3), "LOSS_OF_GNSS");
 }
 
@@ -348,9 +360,8 @@ TEST(VnReportProgram, LiveLinePrintsErrorsAgainstTruthOnTheBus) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   reader.join();
-  EXPECT_NE(out.find("vn-estimator TRACKING"), std::string::npos) << out;
-  EXPECT_NE(out.find("pos err   2.00 m"), std::string::npos) << out;
-  EXPECT_NE(out.find("att err  1.00 deg"), std::string::npos) << out;
+  EXPECT_NE(out.find("vn-estimator TRACKING: pos err 2.00 m"), std::string::npos) << out;
+  EXPECT_NE(out.find("att err 1.00 deg"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ class LiveState {
     vn::report::addMessage(one, rbuf->data, static_cast<int>(rbuf->data_size));
     if (!one.estimator.empty()) keep(estimator, one.estimator.back());
     if (!one.device.empty()) keep(device, one.device.back());
+    if (!one.heave.empty()) heave = one.heave.back();
     if (!one.truth.empty()) {
       truth.push_back(one.truth.back());
       // Two seconds of truth at any speed-up covers the solutions' latency.
@@ -59,6 +60,7 @@ class LiveState {
   }
   std::deque<vn::report::NavSample> estimator, device;
   std::deque<vn::report::TruthSample> truth;
+  std::optional<vn::report::HeaveSample> heave;
 
  private:
   static void keep(std::deque<vn::report::NavSample>& q, const vn::report::NavSample& s) {
@@ -76,7 +78,7 @@ int runLive(const std::string& prefix, const std::string& url, double interval_s
   }
   LiveState state;
   const std::string p = prefix.empty() ? "" : prefix + "_";
-  lcm.subscribe(".*INS_STATE|" + p + "INS|.*SIM_TRUTH", &LiveState::onMessage, &state);
+  lcm.subscribe(".*INS_STATE|" + p + "INS|.*SIM_TRUTH|.*HEAVE", &LiveState::onMessage, &state);
   const bool tty = ::isatty(1);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
@@ -99,6 +101,14 @@ int runLive(const std::string& prefix, const std::string& url, double interval_s
     }
     const auto d = state.latest(state.device);
     line += vn::report::formatLiveStatus("device", d.solution, d.truth);
+    if (state.heave) {
+      std::optional<vn::report::TruthSample> t;
+      if (!state.truth.empty()) {
+        const std::vector<vn::report::TruthSample> v(state.truth.begin(), state.truth.end());
+        t = vn::report::interpolateTruth(v, state.heave->time_startup_ns);
+      }
+      line += " | " + vn::report::formatHeaveStatus(*state.heave, t);
+    }
     if (tty) std::printf("\r\033[K%s", line.c_str());
     else std::printf("%s\n", line.c_str());
     std::fflush(stdout);

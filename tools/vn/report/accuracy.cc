@@ -9,13 +9,14 @@ namespace vn::report {
 Accuracy accuracy(std::string name, const std::vector<NavError>& errors) {
   Accuracy a;
   a.name = std::move(name);
+  // NOT_TRACKING (mode 0) solutions are no solutions: never compared.
   const bool any_tracking =
       std::any_of(errors.begin(), errors.end(), [](const NavError& e) { return e.mode >= 2; });
   a.tracking_only = any_tracking;
   double h2 = 0, v2 = 0, vel2 = 0, y2 = 0, p2 = 0, r2 = 0;
   int sigma_axes = 0, within = 0;
   for (const NavError& e : errors) {
-    if (any_tracking && e.mode < 2) continue;
+    if (e.mode == 0 || (any_tracking && e.mode < 2)) continue;
     ++a.samples;
     const double h = e.pos_ned_m[0] * e.pos_ned_m[0] + e.pos_ned_m[1] * e.pos_ned_m[1];
     h2 += h;
@@ -65,7 +66,7 @@ std::string formatAccuracyTable(const std::vector<Accuracy>& rows) {
     out += line;
   }
   if (std::any_of(rows.begin(), rows.end(), [](const Accuracy& a) { return !a.tracking_only; }))
-    out += "* never reached TRACKING mode: every solution compared\n";
+    out += "* never reached TRACKING mode: its ALIGNING solutions compared (NOT_TRACKING ones never are)\n";
   return out;
 }
 

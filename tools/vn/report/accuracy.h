@@ -10,7 +10,7 @@ namespace vn::report {
 struct Accuracy {
   std::string name;           // e.g. "vn-estimator (INS_STATE)"
   int samples = 0;            // solutions compared (those in TRACKING or LOSS_OF_GNSS mode, see below)
-  bool tracking_only = true;  // false when no solution was tracking, so every one was compared
+  bool tracking_only = true;  // false when no solution was tracking, so the ALIGNING ones were compared
   double horizontal_rms_m = 0, horizontal_max_m = 0, vertical_rms_m = 0;
   double velocity_rms_mps = 0;  // of the 3-D velocity error
   double yaw_rms_deg = 0, pitch_rms_deg = 0, roll_rms_deg = 0;
@@ -19,7 +19,8 @@ struct Accuracy {
   double position_within_3sigma = -1;
 };
 
-// RMS over the solutions that were tracking (INS mode 2 or 3); over all when none was.
+// RMS over the solutions that were tracking (INS mode 2 or 3); over the aligning ones (mode 1) when
+// none was.  NOT_TRACKING solutions (mode 0) are never compared: the filter has no solution then.
 Accuracy accuracy(std::string name, const std::vector<NavError>& errors);
 
 // A fixed-width text table, one row per solution, with a header.

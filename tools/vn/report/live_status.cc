@@ -19,8 +19,9 @@ const char* insModeName(int mode) {
 std::string formatLiveStatus(const char* name, const std::optional<NavSample>& solution,
                              const std::optional<TruthSample>& truth) {
   char line[256];
-  if (!solution) {
-    std::snprintf(line, sizeof line, "%s: no solution yet", name);
+  if (!solution || solution->mode == 0) {
+    // NOT_TRACKING: the filter has no solution; its numbers mean nothing yet.
+    std::snprintf(line, sizeof line, "%s: %s", name, solution ? "NOT_TRACKING, no solution yet" : "no solution yet");
     return line;
   }
   if (!truth) {
@@ -31,9 +32,24 @@ std::string formatLiveStatus(const char* name, const std::optional<NavSample>& s
   }
   const NavError e = navError(*solution, *truth);
   const double h = std::hypot(e.pos_ned_m[0], e.pos_ned_m[1]);
-  std::snprintf(line, sizeof line, "%s %-12s  pos err %6.2f m (h %5.2f v %5.2f)  att err %5.2f deg (yaw %+.2f)",
-                name, insModeName(solution->mode), std::hypot(h, e.pos_ned_m[2]), h, std::abs(e.pos_ned_m[2]),
-                e.att_angle_deg, e.ypr_deg[0]);
+  std::snprintf(line, sizeof line, "%s %s: pos err %.2f m (h %.2f v %.2f), att err %.2f deg", name,
+                insModeName(solution->mode), std::hypot(h, e.pos_ned_m[2]), h, std::abs(e.pos_ned_m[2]),
+                e.att_angle_deg);
+  return line;
+}
+
+}  // namespace vn::report
+
+namespace vn::report {
+
+std::string formatHeaveStatus(const HeaveSample& heave, const std::optional<TruthSample>& truth) {
+  char line[128];
+  if (!heave.valid) return "heave: initializing";
+  if (truth)
+    std::snprintf(line, sizeof line, "heave %+.2f m (true %+.2f, err %.2f)", heave.heave_m, truth->heave_m,
+                  std::abs(heave.heave_m - truth->heave_m));
+  else
+    std::snprintf(line, sizeof line, "heave %+.2f m", heave.heave_m);
   return line;
 }
 
