@@ -1,0 +1,86 @@
+// Logging and playback with LCM's tools: lcm-logger records vn-driver's
+// channels, lcm-logplayer replays them into a live vn-estimator, and its
+// INS_STATE sequence equals `vn-estimator --log` on the same recording
+// (the estimator runs on device time, so replay and offline agree).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <thread>
+
+#include "ops_support.h"
+#include "vn/ins_state_t.hpp"
+
+namespace {
+using namespace vn::ops::testing;
+namespace fs = std::filesystem;
+
+std::vector<vn::ins_state_t> insStates(const std::vector<Event>& events) {
+  std::vector<vn::ins_state_t> out;
+  for (const Event& e : events) {
+    if (e.channel != "INS_STATE") continue;
+    vn::ins_state_t m;
+    if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) >= 0) out.push_back(m);
+  }
+  return out;
+}
+
+// Everything but utime (the host's publication time) must agree.
+::testing::AssertionResult sameState(const vn::ins_state_t& a, const vn::ins_state_t& b) {
+  vn::ins_state_t x = a, y = b;
+  x.utime = y.utime = 0;
+  std::vector<uint8_t> ex(static_cast<size_t>(x.getEncodedSize())), ey(static_cast<size_t>(y.getEncodedSize()));
+  x.encode(ex.data(), 0, static_cast<int>(ex.size()));
+  y.encode(ey.data(), 0, static_cast<int>(ey.size()));
+  if (ex == ey) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "states at time_startup_ns " << a.time_startup_ns << " / "
+                                       << b.time_startup_ns << " differ (lat " << a.lat_deg << " vs " << b.lat_deg
+                                       << ", yaw " << a.ypr_deg[0] << " vs " << b.ypr_deg[0] << ")";
+}
+
+TEST(LoggingPlayback, ReplayIntoEstimatorEqualsOfflineProcessing) {
+  if (!fs::exists(kEstimator)) GTEST_SKIP() << "vn-estimator is not built (" << kEstimator << ")";
+  const fs::path dir = tempDir("logging");
+  const std::string port = uniquePath("ops_log");
+  const std::string live_url = uniqueLcm(62), replay_url = uniqueLcm(63);
+  const std::string recorded = (dir / "driver.lcm").string();
+
+  {  // 1. Record the driver's channels while vn-sim drives.
+    Process sim(kSim, {"--port", port, "--scenario", "drive", "--speed", "1", "--lcm-url", live_url, "--duration",
+                       "300"});
+    ASSERT_TRUE(waitForPath(port, std::chrono::seconds(10)));
+    Process driver(kDriver, {"--port", port, "--lcm-url", live_url});
+    Process logger("/usr/bin/lcm-logger", {"--lcm-url=" + live_url, "-q", "-c", "VN200_.*", recorded});
+    std::this_thread::sleep_for(std::chrono::seconds(12));
+    logger.stop();
+  }
+  const auto rec = countByChannel(readEvents(recorded));
+  ASSERT_GT(rec.count("VN200_IMU") ? rec.at("VN200_IMU") : 0, 1000) << describe(rec);
+  ASSERT_GT(rec.count("VN200_GNSS") ? rec.at("VN200_GNSS") : 0, 20) << describe(rec);
+  EXPECT_EQ(rec.count("SIM_TRUTH"), 0u) << "-c VN200_.* records only the driver's channels";
+
+  // 2. Offline.
+  const std::string offline = (dir / "offline.lcm").string();
+  int status = -1;
+  const std::string out = run(quote(kEstimator) + " --log " + quote(recorded) + " --out " + quote(offline), &status);
+  ASSERT_EQ(status, 0) << out;
+  const auto expected = insStates(readEvents(offline));
+  ASSERT_GT(expected.size(), 10u) << "vn-estimator --log made no INS_STATE: " << out;
+
+  // 3. Replay at recorded speed into a live estimator, recording what it publishes.
+  const std::string replayed = (dir / "replayed.lcm").string();
+  {
+    Process estimator(kEstimator, {"--lcm-url", replay_url});
+    Process logger("/usr/bin/lcm-logger", {"--lcm-url=" + replay_url, "-q", "-c", "INS_STATE", replayed});
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // both subscribed before the first message
+    Process player("/usr/bin/lcm-logplayer", {"--lcm-url=" + replay_url, recorded});
+    EXPECT_EQ(player.waitExit(std::chrono::seconds(60)), 0) << "lcm-logplayer did not finish the log";
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    estimator.stop();
+    logger.stop();
+  }
+  const auto got = insStates(readEvents(replayed));
+  ASSERT_EQ(got.size(), expected.size()) << "replay and offline gave different numbers of INS_STATE";
+  for (size_t i = 0; i < got.size(); ++i) ASSERT_TRUE(sameState(got[i], expected[i])) << "message " << i;
+}
+
+}  // namespace
