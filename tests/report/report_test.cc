@@ -21,6 +21,7 @@
 #include "vn/report/html_report.h"
 #include "vn/report/live_status.h"
 #include "vn/report/log_data.h"
+#include "vn/report/mag_check.h"
 #include "vn/report/nav_error.h"
 #include "vn/sim_truth_t.hpp"
 #include "vn/status_t.hpp"
@@ -176,6 +177,46 @@ TEST(LiveStatus, NamesModeAndErrors) {
   th.heave_m = 0.40;
   EXPECT_EQ(formatHeaveStatus(h, th), "heave +0.42 m (true +0.40, err 0.02)");
   EXPECT_STREQ(insModeName(3), "LOSS_OF_GNSS");
+}
+
+// |B| wobbling +/-5 % with orientation before a magnetometer calibration at 20 s, then steady.
+LogData magLog(double after_wobble) {
+  LogData d;
+  CalibrationSample cal;
+  cal.kind = 0;
+  cal.reference_norm = 0.5;
+  for (int i = 0; i < 4000; ++i) {
+    const int64_t t = i * 10'000'000LL;  // 100 Hz for 40 s
+    if (i == 2000) d.calibration.push_back(cal);
+    MagSample s;
+    s.time_startup_ns = t;
+    s.calibrations_before = static_cast<int>(d.calibration.size());
+    const double wobble = i < 2000 ? 0.05 : after_wobble;
+    s.norm_gauss = 0.5 * (1.0 + wobble * std::sin(i * 0.01));
+    d.mag.push_back(s);
+  }
+  return d;
+}
+
+TEST(MagCheck, SpreadFallsAfterTheCalibration) {
+  const auto ok = checkMagCalibration(magLog(0.002));
+  ASSERT_TRUE(ok.has_value());
+  // The sine's RMS is amplitude / sqrt(2): 5 % -> 3.5 %, 0.2 % -> 0.14 %.
+  EXPECT_NEAR(ok->before.relativeSpread(), 0.05 / std::sqrt(2.0), 0.004);
+  EXPECT_NEAR(ok->after.relativeSpread(), 0.002 / std::sqrt(2.0), 0.0004);
+  EXPECT_EQ(ok->before.samples, 2000);
+  EXPECT_EQ(ok->after.samples, 1900) << "the first second after the calibration is settling time";
+  EXPECT_TRUE(ok->undistorted) << ok->summary;
+  EXPECT_NE(ok->summary.find("UNDISTORTED"), std::string::npos);
+
+  const auto bad = checkMagCalibration(magLog(0.04));
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_FALSE(bad->undistorted) << bad->summary;
+  EXPECT_NE(bad->summary.find("STILL DISTORTED"), std::string::npos);
+
+  LogData none = magLog(0.0);
+  none.calibration.clear();
+  EXPECT_FALSE(checkMagCalibration(none).has_value());
 }
 
 // A 10 s drive north at 10 m/s in a recorded log: truth at 100 Hz, an

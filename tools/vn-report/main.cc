@@ -14,6 +14,7 @@
 
 #include "vn/report/html_report.h"
 #include "vn/report/live_status.h"
+#include "vn/report/mag_check.h"
 #include "vn/report/nav_error.h"
 
 namespace {
@@ -87,6 +88,8 @@ int runLive(const std::string& prefix, const std::string& url, double interval_s
     lcm.handleTimeout(50);
     const auto now = Clock::now();
     if (now < next) continue;
+    // Only a ship moves up and down: other scenarios' truth heave is 0 and not worth a column.
+    const bool show_true_heave = !state.truth.empty() && state.truth.back().heave_m != 0.0;
     next = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_s));
     std::string line;
     if (!state.truth.empty()) {
@@ -108,6 +111,10 @@ int runLive(const std::string& prefix, const std::string& url, double interval_s
         t = vn::report::interpolateTruth(v, state.heave->time_startup_ns);
       }
       line += " | " + vn::report::formatHeaveStatus(*state.heave, t);
+    } else if (show_true_heave && !state.truth.empty()) {
+      char h[64];
+      std::snprintf(h, sizeof h, " | true heave %+.2f m (no HEAVE yet)", state.truth.back().heave_m);
+      line += h;
     }
     if (tty) std::printf("\r\033[K%s", line.c_str());
     else std::printf("%s\n", line.c_str());
@@ -182,6 +189,7 @@ int main(int argc, char** argv) {
     std::printf("no SIM_TRUTH (or no solution) in %s: no accuracy table\n", log_path.c_str());
   else
     std::printf("%s", vn::report::formatAccuracyTable(files->accuracy).c_str());
+  if (auto check = vn::report::checkMagCalibration(*data)) std::printf("%s\n", check->summary.c_str());
   std::printf("report: %s\n", files->html.c_str());
   return 0;
 }

@@ -58,6 +58,11 @@ std::string formatAccuracyTable(const std::vector<Accuracy>& rows) {
   out += line;
   for (const Accuracy& a : rows) {
     std::string name = a.name + (a.tracking_only ? "" : " *");
+    if (a.samples == 0) {
+      std::snprintf(line, sizeof line, "%-28s %7d   no solution: never left NOT_TRACKING\n", a.name.c_str(), 0);
+      out += line;
+      continue;
+    }
     char sigma[16] = "-";
     if (a.position_within_3sigma >= 0) std::snprintf(sigma, sizeof sigma, "%.1f", 100.0 * a.position_within_3sigma);
     std::snprintf(line, sizeof line, "%-28s %7d %9.3f %9.3f %9.3f %9.3f %8.3f %8.3f %8.3f %9.3f %8s\n",
@@ -65,7 +70,7 @@ std::string formatAccuracyTable(const std::vector<Accuracy>& rows) {
                   a.velocity_rms_mps, a.yaw_rms_deg, a.pitch_rms_deg, a.roll_rms_deg, a.attitude_max_deg, sigma);
     out += line;
   }
-  if (std::any_of(rows.begin(), rows.end(), [](const Accuracy& a) { return !a.tracking_only; }))
+  if (std::any_of(rows.begin(), rows.end(), [](const Accuracy& a) { return !a.tracking_only && a.samples > 0; }))
     out += "* never reached TRACKING mode: its ALIGNING solutions compared (NOT_TRACKING ones never are)\n";
   return out;
 }

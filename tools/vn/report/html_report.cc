@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "vn/nav/wgs84.h"
+#include "vn/report/mag_check.h"
 
 namespace vn::report {
 namespace fs = std::filesystem;
@@ -191,6 +192,14 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
                static_cast<double>(s.reconnects), static_cast<double>(s.device_errors)});
   }
 
+  const bool mag_plot = !data.mag.empty() && !data.calibration.empty();
+  if (mag_plot) {
+    Csv csv(dir / "mag.csv");
+    if (!csv.ok()) return Status::Error("cannot write " + csv.path().string());
+    for (const MagSample& s : data.mag)
+      csv.row({tb(s.time_startup_ns), s.norm_gauss, static_cast<double>(s.calibrations_before)});
+  }
+
   // The gnuplot script.
   std::string gp =
       "set terminal pngcairo size 1000,700 noenhanced\n"
@@ -262,6 +271,13 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
           "steps title 'resyncs', 'status.csv' using 1:6 with steps title 'reconnects', 'status.csv' using 1:7 "
           "with steps title 'device errors'\nunset multiplot\n";
   }
+  if (mag_plot) {
+    plot("magnetometer.png");
+    gp += "set title 'Compensated magnetometer |B| (constant once hard/soft iron are removed)'\n"
+          "set xlabel 'time [s]'\nset ylabel '|B| [Gauss]'\nset y2label 'CALIBRATION messages so far'\n"
+          "set y2tics\nplot 'mag.csv' using 1:2 with dots title '|B|', 'mag.csv' using 1:3 axes x1y2 with steps "
+          "title 'calibrations'\nunset y2tics\nunset y2label\nunset title\n";
+  }
   {
     std::ofstream out(dir / "report.gp");
     if (!out) return Status::Error("cannot write " + (dir / "report.gp").string());
@@ -317,6 +333,7 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
            << "</td><td style=\"text-align:left\">" << htmlEscape(c.reason) << "</td></tr>\n";
     }
     html << "</table>\n";
+    if (auto check = checkMagCalibration(data)) html << "<p>" << htmlEscape(check->summary) << "</p>\n";
   }
   if (!data.status.empty() && !data.status.back().last_error.empty())
     html << "<p>Driver's last error: <code>" << htmlEscape(data.status.back().last_error) << "</code></p>\n";

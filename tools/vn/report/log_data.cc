@@ -3,6 +3,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -10,6 +11,7 @@
 #include "vn/calibration_t.hpp"
 #include "vn/heave_t.hpp"
 #include "vn/ins_state_t.hpp"
+#include "vn/imu_t.hpp"
 #include "vn/ins_t.hpp"
 #include "vn/sim_truth_t.hpp"
 #include "vn/status_t.hpp"
@@ -159,12 +161,24 @@ void addMessage(LogData& data, const void* bytes, int size) {
         for (int c = 0; c < 3; ++c) s.c[r][c] = m.c[r][c];
       }
       s.n_samples = m.n_samples;
+      s.reference_norm = m.reference_norm;
       s.residual_rms_before = m.residual_rms_before;
       s.residual_rms_after = m.residual_rms_after;
       s.coverage = m.coverage;
       s.verdict = m.verdict;
       s.reason = m.reason;
       data.calibration.push_back(std::move(s));
+    }
+  } else if (hash == vn::imu_t::getHash()) {
+    vn::imu_t m;
+    if (decode(bytes, size, m) && m.has_mag && m.time.has_time_startup) {
+      used = true;
+      MagSample s;
+      s.time_startup_ns = m.time.time_startup_ns;
+      s.norm_gauss = std::sqrt(double(m.mag_gauss[0]) * m.mag_gauss[0] + double(m.mag_gauss[1]) * m.mag_gauss[1] +
+                               double(m.mag_gauss[2]) * m.mag_gauss[2]);
+      s.calibrations_before = static_cast<int>(data.calibration.size());
+      data.mag.push_back(s);
     }
   }
   if (!used) ++data.undecoded;

@@ -56,12 +56,21 @@ struct StatusSample {
   std::string last_error;
 };
 
+// The compensated magnetometer field strength (VN200_IMU Mag), for the
+// before/after check of a magnetometer calibration.
+struct MagSample {
+  int64_t time_startup_ns = 0;
+  double norm_gauss = 0;
+  int calibrations_before = 0;  // CALIBRATION messages earlier in the log
+};
+
 struct CalibrationSample {
   int kind = 0;  // 0 mag, 1 accel, 2 gyro (vn.calibration_t KIND_*)
   int register_id = 0;
   double c[3][3] = {};
   double b[3] = {};
   int n_samples = 0;
+  double reference_norm = 0;  // the field magnitude fitted to [Gauss | m/s^2 | rad/s]
   double residual_rms_before = 0, residual_rms_after = 0, coverage = 0;
   int verdict = 0;
   std::string reason;
@@ -74,6 +83,7 @@ struct LogData {
   std::vector<HeaveSample> heave;    // HEAVE
   std::vector<StatusSample> status;  // VN200_STATUS
   std::vector<CalibrationSample> calibration;
+  std::vector<MagSample> mag;        // VN200_IMU packets with the compensated Mag field
   int64_t events = 0;                // every event in the log
   int64_t undecoded = 0;             // events of other types (IMU, GNSS, ...) or that did not decode
 };
