@@ -80,23 +80,37 @@ class Csv {
   std::ofstream out_;
 };
 
+// Every n-th sample, so a plot has at most about kMaxPoints of them: a 10x demo log
+// holds 10^5-10^6 per channel, which gnuplot draws slowly and no PNG can show.
+constexpr size_t kMaxPoints = 4000;
+size_t stride(size_t n) { return std::max<size_t>(1, n / kMaxPoints); }
+
+// NOT_TRACKING solutions are left out of the plots: they carry no solution (zeros).
 Status writeNav(const fs::path& path, const std::vector<NavSample>& nav, const TimeBase& tb, const LocalFrame& lf) {
   Csv csv(path);
   if (!csv.ok()) return Status::Error("cannot write " + path.string());
-  for (const NavSample& s : nav)
+  const size_t step = stride(nav.size());
+  for (size_t i = 0; i < nav.size(); i += step) {
+    const NavSample& s = nav[i];
+    if (s.mode == 0) continue;
     csv.row({tb(s.time_startup_ns), lf.north(s.lat_deg), lf.east(s.lon_deg), s.alt_m, s.ypr_deg[0], s.ypr_deg[1],
              s.ypr_deg[2], s.vel_ned_mps[0], s.vel_ned_mps[1], s.vel_ned_mps[2], static_cast<double>(s.mode)});
+  }
   return Status::Ok();
 }
 
 Status writeErrors(const fs::path& path, const std::vector<NavError>& errors, const TimeBase& tb) {
   Csv csv(path);
   if (!csv.ok()) return Status::Error("cannot write " + path.string());
-  for (const NavError& e : errors)
+  const size_t step = stride(errors.size());
+  for (size_t i = 0; i < errors.size(); i += step) {
+    const NavError& e = errors[i];
+    if (e.mode == 0) continue;
     csv.row({tb(e.time_startup_ns), e.pos_ned_m[0], e.pos_ned_m[1], e.pos_ned_m[2], e.vel_ned_mps[0],
              e.vel_ned_mps[1], e.vel_ned_mps[2], e.ypr_deg[0], e.ypr_deg[1], e.ypr_deg[2], e.pos_sigma_ned_m[0],
              e.pos_sigma_ned_m[1], e.pos_sigma_ned_m[2], e.vel_sigma_ned_mps[0], e.vel_sigma_ned_mps[1],
              e.vel_sigma_ned_mps[2], e.att_sigma_deg[0], e.att_sigma_deg[1], e.att_sigma_deg[2]});
+  }
   return Status::Ok();
 }
 
@@ -150,9 +164,12 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
   if (!data.truth.empty()) {
     Csv csv(dir / "truth.csv");
     if (!csv.ok()) return Status::Error("cannot write " + csv.path().string());
-    for (const TruthSample& s : data.truth)
+    const size_t step = stride(data.truth.size());
+    for (size_t i = 0; i < data.truth.size(); i += step) {
+      const TruthSample& s = data.truth[i];
       csv.row({tb(s.time_startup_ns), lf.north(s.lat_deg), lf.east(s.lon_deg), s.alt_m, s.ypr_deg[0], s.ypr_deg[1],
                s.ypr_deg[2], s.vel_ned_mps[0], s.vel_ned_mps[1], s.vel_ned_mps[2], s.heave_m});
+    }
     nav.push_back({"truth.csv", "truth (SIM\\_TRUTH)"});
   }
   std::vector<Series> err;
@@ -177,7 +194,9 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     Csv csv(dir / "heave.csv");
     Csv delayed(dir / "heave_delayed.csv");
     if (!csv.ok() || !delayed.ok()) return Status::Error("cannot write heave CSVs in " + dir.string());
-    for (const HeaveSample& s : data.heave) {
+    const size_t step = stride(data.heave.size());
+    for (size_t i = 0; i < data.heave.size(); i += step) {
+      const HeaveSample& s = data.heave[i];
       if (s.valid) csv.row({tb(s.time_startup_ns), s.heave_m, s.heave_rate_mps});
       if (s.has_delayed) delayed.row({tb(s.delayed_time_startup_ns), s.delayed_heave_m});
     }
@@ -196,8 +215,10 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
   if (mag_plot) {
     Csv csv(dir / "mag.csv");
     if (!csv.ok()) return Status::Error("cannot write " + csv.path().string());
-    for (const MagSample& s : data.mag)
-      csv.row({tb(s.time_startup_ns), s.norm_gauss, static_cast<double>(s.calibrations_before)});
+    const size_t step = stride(data.mag.size());
+    for (size_t i = 0; i < data.mag.size(); i += step)
+      csv.row({tb(data.mag[i].time_startup_ns), data.mag[i].norm_gauss,
+               static_cast<double>(data.mag[i].calibrations_before)});
   }
 
   // The gnuplot script.
