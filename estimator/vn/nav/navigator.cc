@@ -1,29 +1,808 @@
-// PLACEHOLDER until the INS/AHRS implementation lands: never reports a
-// solution.  Exists only so that users of navigator.h build.
+// The navigator: alignment, the 16-state error-state EKF around the strapdown
+// mechanisation, GNSS/baro/magnetometer aiding and the manual's INS mode logic.
 #include "vn/nav/navigator.h"
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include "vn/nav/alignment.h"
+#include "vn/nav/baro_update.h"
+#include "vn/nav/gnss_update.h"
+#include "vn/nav/gravity.h"
+#include "vn/nav/ins_error_model.h"
+#include "vn/nav/ins_mechanization.h"
+#include "vn/nav/ins_state.h"
+#include "vn/nav/kalman_filter.h"
+#include "vn/nav/mag_heading_update.h"
+#include "vn/nav/rotations.h"
+#include "vn/nav/wgs84.h"
 
 namespace vn::nav {
 namespace {
-class PlaceholderNavigator final : public Navigator {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kMg = 9.80665e-3;              // m/s^2 per mg
+constexpr double kGaussMarkovAllanPeak = 0.617364;  // Allan peak of a unit Gauss-Markov process
+constexpr double kGpsEpochDecimalYear = 1980.0 + 5.0 / 366.0;  // 1980-01-06 00:00
+constexpr double kSecondsPerYear = 365.2425 * 86400.0;
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+// ------------------------------------------------------------------ YAML
+Status readNumber(const YAML::Node& n, const std::string& key, double& out) {
+  try {
+    out = n.as<double>();
+  } catch (const YAML::Exception&) {
+    return Status::Error("navigator." + key + ": expected a number, got '" + YAML::Dump(n) + "'");
+  }
+  if (!std::isfinite(out)) return Status::Error("navigator." + key + ": must be finite");
+  return Status::Ok();
+}
+
+Status readPositive(const YAML::Node& n, const std::string& key, double& out) {
+  if (Status s = readNumber(n, key, out); !s) return s;
+  if (!(out > 0.0)) return Status::Error("navigator." + key + ": must be > 0, got " + std::to_string(out));
+  return Status::Ok();
+}
+
+Status readNonNegative(const YAML::Node& n, const std::string& key, double& out) {
+  if (Status s = readNumber(n, key, out); !s) return s;
+  if (out < 0.0) return Status::Error("navigator." + key + ": must be >= 0, got " + std::to_string(out));
+  return Status::Ok();
+}
+
+Status readBool(const YAML::Node& n, const std::string& key, bool& out) {
+  try {
+    out = n.as<bool>();
+  } catch (const YAML::Exception&) {
+    return Status::Error("navigator." + key + ": expected true or false, got '" + YAML::Dump(n) + "'");
+  }
+  return Status::Ok();
+}
+
+Status readVector3(const YAML::Node& n, const std::string& key, Eigen::Vector3d& out) {
+  if (!n.IsSequence() || n.size() != 3) {
+    return Status::Error("navigator." + key + ": expected a list of 3 numbers, got '" + YAML::Dump(n) + "'");
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (Status s = readNumber(n[i], key, out[static_cast<Eigen::Index>(i)]); !s) return s;
+  }
+  return Status::Ok();
+}
+
+Status readInt(const YAML::Node& n, const std::string& key, int& out) {
+  try {
+    out = n.as<int>();
+  } catch (const YAML::Exception&) {
+    return Status::Error("navigator." + key + ": expected an integer, got '" + YAML::Dump(n) + "'");
+  }
+  if (out < 1) return Status::Error("navigator." + key + ": must be >= 1");
+  return Status::Ok();
+}
+
+// ------------------------------------------------------------------ the navigator
+class InsNavigator final : public Navigator {
  public:
+  InsNavigator(const NavigatorOptions& o, const MagneticModel* wmm)
+      : o_(o),
+        wmm_(wmm),
+        align_(AlignmentOptions{o.alignment_level_time, 0.02, 0.2, o.alignment_min_speed,
+                                o.alignment_position_fit_time}),
+        mag_variance_(std::pow(o.mag_heading_sigma * kDeg, 2), 50.0) {
+    const double gyro_bias_sigma = o.gyro_bias_instability * kDeg / 3600.0 / kGaussMarkovAllanPeak;
+    const double accel_bias_sigma = o.accel_bias_instability * kMg / kGaussMarkovAllanPeak;
+    noise_.angle_random_walk = o.gyro_noise_density * kDeg;
+    noise_.velocity_random_walk = o.accel_noise_density * kMg;
+    noise_.gyro_bias_drive = gyro_bias_sigma * std::sqrt(2.0 / o.bias_correlation_time);
+    noise_.accel_bias_drive = accel_bias_sigma * std::sqrt(2.0 / o.bias_correlation_time);
+    noise_.baro_bias_drive = o.baro_bias_drift;
+    qc_ = processNoiseDiagonal(noise_);
+    ErrorVector floor, ceiling;
+    floor << Eigen::Vector3d::Constant(1e-6), Eigen::Vector3d::Constant(1e-8), Eigen::Vector3d::Constant(1e-12),
+        Eigen::Vector3d::Constant(1e-16), Eigen::Vector3d::Constant(1e-12), 1e-6;
+    ceiling << Eigen::Vector3d::Constant(1e12), Eigen::Vector3d::Constant(1e6), Eigen::Vector3d::Constant(1.0),
+        Eigen::Vector3d::Constant(std::pow(5.0 * kDeg, 2)), Eigen::Vector3d::Constant(std::pow(0.5, 2)), 1e6;
+    kf_.setBounds(floor, ceiling);
+    reset();
+  }
+
+  void reset() override {
+    x_ = InsState{};
+    running_ = false;
+    have_imu_ = false;
+    last_imu_time_ = 0.0;
+    prev_raw_ = InertialIncrement{};
+    align_.reset();
+    have_position_ = false;
+    origin_lla_.setZero();
+    last_gnss_time_ = -1e300;
+    last_fix_time_ = -1e300;
+    last_fix_imu_time_ = -1e300;
+    ever_fix_ = false;
+    rejections_pos_ = rejections_vel_ = 0;
+    hist_count_ = hist_head_ = 0;
+    resetAccumulators();
+    mag_sum_.setZero();
+    mag_n_ = 0;
+    mag_t_ = 0.0;
+    mag_variance_.reset();
+    baro_sum_ = 0.0;
+    baro_n_ = 0;
+    baro_t_ = 0.0;
+    baro_initialized_ = false;
+    ref_valid_ = false;
+    ref_time_ = -1e300;
+    imu_error_ = mag_error_ = gnss_error_ = false;
+    mode_ = InsMode::kNotTracking;
+    sol_ = NavSolution{};
+    w_ib_.setZero();
+    f_b_.setZero();
+    gravity_ = gravityNed(0.0, 0.0);
+  }
+
+  void setKnownMagneticDisturbance(bool present) override { kmd_ = present; }
+  void setKnownAccelerationDisturbance(bool present) override { kad_ = present; }
+  const NavSolution& solution() const override { return sol_; }
+  Eigen::MatrixXd covariance() const override {
+    if (!running_) return Eigen::MatrixXd();
+    return kf_.covariance();
+  }
+
   bool addImu(const ImuSample& imu) override {
-    solution_.time = imu.time;
+    if (!std::isfinite(imu.time) || !(imu.dt > 0.0) || !(imu.dt <= 1.0) || !finite(imu.delta_theta) ||
+        !finite(imu.delta_v)) {
+      imu_error_ = true;
+      return false;
+    }
+    // A gyro beyond 2000 deg/s or an accelerometer beyond 16 g cannot be a VN-200 reading.
+    if (imu.delta_theta.norm() > 40.0 * imu.dt || imu.delta_v.norm() > 200.0 * imu.dt) {
+      imu_error_ = true;
+      return false;
+    }
+    imu_error_ = false;
+    double elapsed = imu.dt;
+    if (have_imu_) {
+      if (imu.time <= last_imu_time_) {
+        if (last_imu_time_ - imu.time > 1.0) {
+          reset();  // the device restarted or the log wrapped: start over
+        } else {
+          return false;  // duplicate or out of order
+        }
+      } else if (imu.time - last_imu_time_ > 5.0) {
+        reset();  // a gap the increments do not cover
+      } else {
+        elapsed = std::max(imu.dt, imu.time - last_imu_time_);
+      }
+    }
+    const bool first = !have_imu_;
+    have_imu_ = true;
+    last_imu_time_ = imu.time;
+
+    InertialIncrement raw{imu.delta_theta, imu.delta_v, imu.dt};
+    InertialIncrement inc = raw;
+    if (!o_.increments_coning_corrected && !first) inc = twoSampleCorrected(prev_raw_, raw);
+    prev_raw_ = raw;
+    inc.delta_theta -= x_.gyro_bias * inc.dt;
+    inc.delta_v -= x_.accel_bias * inc.dt;
+    w_ib_ = inc.delta_theta / inc.dt;
+    f_b_ = inc.delta_v / inc.dt;
+
+    if (imu.has_mag) {
+      if (finite(imu.mag)) {
+        mag_sum_ += imu.mag;
+        ++mag_n_;
+        mag_error_ = false;
+      } else {
+        mag_error_ = true;
+      }
+    }
+    if (imu.has_pressure) {
+      if (std::isfinite(imu.pressure) && imu.pressure > 1.0 && imu.pressure < 120.0) {
+        baro_sum_ += imu.pressure;
+        ++baro_n_;
+      } else {
+        mag_error_ = true;
+      }
+    }
+
+    if (!running_) {
+      if (first && o_.has_initial_state) {
+        startFromInitialState(imu.time);
+      } else {
+        align_.addImu(inc.delta_theta, inc.delta_v, inc.dt, gravity_.norm());
+        tryStartFromMagnetometer(imu.time);
+      }
+      if (!running_) {
+        x_.time = imu.time;
+        mag_t_ += imu.dt;
+        if (mag_t_ >= o_.mag_interval) {
+          mag_last_ = mag_n_ > 0 ? Eigen::Vector3d(mag_sum_ / mag_n_) : Eigen::Vector3d::Zero();
+          mag_last_valid_ = mag_n_ > 0;
+          mag_sum_.setZero();
+          mag_n_ = 0;
+          mag_t_ = 0.0;
+        }
+        baro_sum_ = 0.0;
+        baro_n_ = 0;
+        fillSolution();
+        return true;
+      }
+    }
+
+    // Strapdown, then the covariance bookkeeping of this step.
+    MechanizationOutput mech;
+    mechanize(inc, gravity_, x_, mech);
+    x_.time = imu.time;
+    acc_T_ += elapsed;
+    acc_C_ += x_.q_nb.toRotationMatrix() * elapsed;
+    acc_fn_ += mech.f_n * elapsed;
+    pushHistory();
+    if (acc_T_ >= o_.covariance_interval) propagateCovariance();
+
+    mag_t_ += imu.dt;
+    if (mag_t_ >= o_.mag_interval) magUpdate();
+    baro_t_ += imu.dt;
+    if (baro_t_ >= o_.baro_interval) baroUpdate();
+
+    updateMode();
+    fillSolution();
     return true;
   }
-  bool addGnss(const GnssSample&) override { return true; }
-  void setKnownMagneticDisturbance(bool) override {}
-  void setKnownAccelerationDisturbance(bool) override {}
-  void reset() override { solution_ = NavSolution{}; }
-  const NavSolution& solution() const override { return solution_; }
+
+  bool addGnss(const GnssSample& g) override {
+    if (!std::isfinite(g.time) || !std::isfinite(g.latitude) || !std::isfinite(g.longitude) ||
+        !std::isfinite(g.height) || !finite(g.position_sigma) || std::abs(g.latitude) > std::numbers::pi / 2 ||
+        std::abs(g.longitude) > 2.0 * std::numbers::pi || std::abs(g.height) > 1e6 ||
+        (g.has_velocity && (!finite(g.velocity_ned) || !std::isfinite(g.velocity_sigma)))) {
+      gnss_error_ = true;
+      return false;
+    }
+    gnss_error_ = false;
+    if (g.time <= last_gnss_time_) {
+      // A restarted receiver or driver: far in the past starts the GNSS history over.
+      if (last_gnss_time_ - g.time <= 1.0) return false;
+    }
+    last_gnss_time_ = g.time;
+    if (g.fix < 2) return true;  // no position: only the loss-of-GNSS clock runs
+    if (g.gps_time >= 0.0 && o_.decimal_year <= 0.0) {
+      decimal_year_ = kGpsEpochDecimalYear + g.gps_time / kSecondsPerYear;
+    }
+    last_fix_time_ = g.time;
+    last_fix_imu_time_ = have_imu_ ? last_imu_time_ : g.time;
+    ever_fix_ = true;
+    const Eigen::Vector3d lla(g.latitude, g.longitude, g.height);
+    const Eigen::Vector3d sigma_p = g.position_sigma.cwiseMax(o_.gnss_position_sigma_floor);
+    const double sigma_v = std::max(g.velocity_sigma, o_.gnss_velocity_sigma_floor);
+
+    if (!running_) {
+      if (!have_position_) {
+        origin_lla_ = lla;
+        have_position_ = true;
+        gravity_ = gravityNed(lla.x(), lla.z());
+      }
+      last_lla_ = lla;
+      last_sigma_p_ = sigma_p;
+      const Eigen::Vector3d ned = nedDifference(origin_lla_, lla);
+      align_.addPosition(g.time, ned, sigma_p.head<2>().maxCoeff());
+      if (g.has_velocity) align_.addVelocity(g.time, g.velocity_ned, sigma_v);
+      tryStartFromCourse(g, sigma_p);
+      if (!running_) tryStartFromMagnetometer(have_imu_ ? last_imu_time_ : g.time);
+      updateMode();
+      fillSolution();
+      return true;
+    }
+
+    // The fix is for an epoch shortly before the newest IMU sample (receiver
+    // latency): compare it with the state of that epoch from the history.
+    InsState at_epoch = x_;
+    if (!stateAt(g.time, at_epoch)) return false;
+    propagateCovariance();
+
+    bool used = false;
+    {
+      const Measurement<3> m = gnssPositionMeasurement(at_epoch, o_.antenna_offset, lla, sigma_p);
+      const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+      if (d2 >= 0.0 && d2 < o_.gnss_gate) {
+        applyUpdate(m);
+        rejections_pos_ = 0;
+        used = true;
+      } else if (++rejections_pos_ >= o_.gnss_max_rejections) {
+        reinitialiseFromGnss(lla, sigma_p, g);
+        return true;
+      }
+    }
+    if (g.has_velocity) {
+      stateAt(g.time, at_epoch);
+      const Measurement<3> m =
+          gnssVelocityMeasurement(at_epoch, o_.antenna_offset, w_ib_, g.velocity_ned, sigma_v);
+      const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+      if (d2 >= 0.0 && d2 < o_.gnss_gate) {
+        applyUpdate(m);
+        rejections_vel_ = 0;
+        used = true;
+      } else {
+        ++rejections_vel_;
+      }
+    }
+    updateMode();
+    fillSolution();
+    return used;
+  }
 
  private:
-  NavSolution solution_;
+  // ---------------------------------------------------------------- start-up
+  void initCovariance(const Eigen::Vector3d& pos_sigma, const Eigen::Vector3d& vel_sigma,
+                      const Eigen::Vector3d& att_sigma) {
+    using namespace ekf;
+    ErrorVector d;
+    d << pos_sigma, vel_sigma, att_sigma, Eigen::Vector3d::Constant(o_.initial_gyro_bias_sigma * kDeg),
+        Eigen::Vector3d::Constant(o_.initial_accel_bias_sigma * kMg), 10.0;
+    kf_.covariance() = d.cwiseProduct(d).asDiagonal();
+    resetAccumulators();
+    hist_count_ = hist_head_ = 0;
+    running_ = true;
+    baro_initialized_ = false;
+    baro_sum_ = 0.0;
+    baro_n_ = 0;
+    baro_t_ = 0.0;
+    mode_ = InsMode::kAligning;
+  }
+
+  void startFromInitialState(double time) {
+    x_.time = time;
+    x_.latitude = o_.initial_lla.x() * kDeg;
+    x_.longitude = o_.initial_lla.y() * kDeg;
+    x_.height = o_.initial_lla.z();
+    x_.v_n = o_.initial_velocity;
+    x_.q_nb = quaternionFromYpr(o_.initial_ypr * kDeg);
+    gravity_ = gravityNed(x_.latitude, x_.height);
+    have_position_ = true;
+    origin_lla_ = Eigen::Vector3d(x_.latitude, x_.longitude, x_.height);
+    initCovariance(o_.initial_position_sigma, o_.initial_velocity_sigma, o_.initial_attitude_sigma * kDeg);
+  }
+
+  void tryStartFromCourse(const GnssSample& g, const Eigen::Vector3d& sigma_p) {
+    if (!align_.levelled() || !align_.hasCourse() || !have_imu_) return;
+    // The antenna's course is the body's heading for a vehicle without sideslip.
+    align_.setHeading(align_.course());
+    x_.q_nb = align_.attitude();
+    x_.latitude = g.latitude;
+    x_.longitude = g.longitude;
+    x_.height = g.height;
+    x_.v_n = align_.velocity();
+    // Lever arm: the IMU is at the antenna minus C_nb l_b.
+    const Eigen::Vector3d l_n = x_.q_nb * o_.antenna_offset;
+    x_.latitude -= l_n.x() / (meridianRadius(x_.latitude) + x_.height);
+    x_.longitude -= l_n.y() / ((primeVerticalRadius(x_.latitude) + x_.height) * std::cos(x_.latitude));
+    x_.height += l_n.z();
+    x_.time = last_imu_time_;
+    // The fix is older than the newest IMU sample by the latency: move it on.
+    const double lag = std::max(0.0, last_imu_time_ - g.time);
+    x_.latitude += x_.v_n.x() * lag / (meridianRadius(x_.latitude) + x_.height);
+    x_.longitude += x_.v_n.y() * lag / ((primeVerticalRadius(x_.latitude) + x_.height) * std::cos(x_.latitude));
+    x_.height -= x_.v_n.z() * lag;
+    gravity_ = gravityNed(x_.latitude, x_.height);
+    const double tilt = std::max(align_.tiltSigma(), 0.5 * kDeg);
+    const double yaw = std::max(align_.courseSigma() * 2.0, 1.0 * kDeg);
+    const double vs = std::max(align_.velocitySigma(), 0.1);
+    initCovariance(sigma_p + Eigen::Vector3d::Constant(vs * lag), Eigen::Vector3d::Constant(vs),
+                   Eigen::Vector3d(tilt, tilt, yaw));
+  }
+
+  void tryStartFromMagnetometer(double time) {
+    if (running_ || !o_.use_mag || kmd_ || wmm_ == nullptr || !have_position_ || !align_.levelled() ||
+        !mag_last_valid_) {
+      return;
+    }
+    if (o_.decimal_year <= 0.0 && decimal_year_ <= 0.0) return;  // no date for the reference field
+    const Eigen::Vector3d ref = referenceField(last_lla_);
+    InsState probe;
+    probe.q_nb = align_.attitude();
+    Measurement<1> m;
+    if (!magHeadingMeasurement(probe, mag_last_, ref, 1.0, m)) return;
+    const double yaw = yprFromQuaternion(probe.q_nb).x() - m.dz(0);
+    align_.setHeading(wrapPi(yaw));
+    x_.q_nb = align_.attitude();
+    x_.latitude = last_lla_.x();
+    x_.longitude = last_lla_.y();
+    x_.height = last_lla_.z();
+    x_.v_n.setZero();
+    x_.time = time;
+    gravity_ = gravityNed(x_.latitude, x_.height);
+    const double tilt = std::max(align_.tiltSigma(), 0.5 * kDeg);
+    initCovariance(last_sigma_p_ + Eigen::Vector3d::Constant(1.0), Eigen::Vector3d::Constant(1.0),
+                   Eigen::Vector3d(tilt, tilt, 3.0 * kDeg));
+  }
+
+  void reinitialiseFromGnss(const Eigen::Vector3d& lla, const Eigen::Vector3d& sigma_p, const GnssSample& g) {
+    const double lag = std::max(0.0, last_imu_time_ - g.time);
+    const Eigen::Vector3d v = g.has_velocity ? g.velocity_ned : x_.v_n;
+    const Eigen::Vector3d l_n = x_.q_nb * o_.antenna_offset;
+    const double shift_n = v.x() * lag - l_n.x(), shift_e = v.y() * lag - l_n.y();
+    x_.latitude = lla.x() + shift_n / (meridianRadius(lla.x()) + lla.z());
+    x_.longitude = lla.y() + shift_e / ((primeVerticalRadius(lla.x()) + lla.z()) * std::cos(lla.x()));
+    x_.height = lla.z() - v.z() * lag + l_n.z();
+    x_.v_n = v;
+    using namespace ekf;
+    ErrorMatrix& P = kf_.covariance();
+    P.block<6, ekf::kStates>(kPos, 0).setZero();
+    P.block<ekf::kStates, 6>(0, kPos).setZero();
+    P.block<3, 3>(kPos, kPos) = (sigma_p.array() + 1.0).square().matrix().asDiagonal();
+    P.block<3, 3>(kVel, kVel) = Eigen::Matrix3d::Identity() * (g.has_velocity ? 0.25 : 4.0);
+    hist_count_ = hist_head_ = 0;
+    rejections_pos_ = rejections_vel_ = 0;
+  }
+
+  // ---------------------------------------------------------------- covariance
+  void resetAccumulators() {
+    acc_T_ = 0.0;
+    acc_C_.setZero();
+    acc_fn_.setZero();
+  }
+
+  void propagateCovariance() {
+    if (!(acc_T_ > 0.0)) return;
+    const Eigen::Matrix3d C = acc_C_ / acc_T_;
+    const Eigen::Vector3d f_n = acc_fn_ / acc_T_;
+    gravity_ = gravityNed(x_.latitude, x_.height);
+    const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm());
+    ErrorMatrix Phi, Qd;
+    discretize(F, qc_, acc_T_, Phi, Qd);
+    kf_.predict(Phi, Qd);
+    resetAccumulators();
+  }
+
+  template <int M>
+  void applyUpdate(const Measurement<M>& m) {
+    ErrorVector dx;
+    if (!kf_.update(m.H, m.dz, m.R, dx)) return;
+    if (!dx.allFinite()) return;
+    feedback(dx);
+  }
+
+  // Closes the loop: the error estimate moves into the nominal state.
+  void feedback(const ErrorVector& dx) {
+    using namespace ekf;
+    const double rm = meridianRadius(x_.latitude) + x_.height;
+    const double rn = (primeVerticalRadius(x_.latitude) + x_.height) * std::cos(x_.latitude);
+    const double dlat = -dx(kPos) / rm, dlon = -dx(kPos + 1) / rn, dh = dx(kPos + 2);
+    const Eigen::Vector3d dv = -dx.segment<3>(kVel);
+    x_.latitude += dlat;
+    x_.longitude += dlon;
+    x_.height += dh;
+    x_.v_n += dv;
+    x_.q_nb = (quaternionFromRotationVector(dx.segment<3>(kAtt)) * x_.q_nb).normalized();
+    x_.gyro_bias += dx.segment<3>(kGyroBias);
+    x_.accel_bias += dx.segment<3>(kAccelBias);
+    x_.baro_bias += dx(kBaroBias);
+    // The history stays consistent with the corrected state.
+    for (std::size_t i = 0; i < hist_count_; ++i) {
+      History& h = hist_[i];
+      h.lat += dlat;
+      h.lon += dlon;
+      h.h += dh;
+      h.v += dv;
+    }
+  }
+
+  // ---------------------------------------------------------------- history for latency
+  struct History {
+    double time = 0.0, lat = 0.0, lon = 0.0, h = 0.0;
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  };
+  void pushHistory() {
+    hist_[hist_head_] = History{x_.time, x_.latitude, x_.longitude, x_.height, x_.v_n};
+    hist_head_ = (hist_head_ + 1) % hist_.size();
+    hist_count_ = std::min(hist_count_ + 1, hist_.size());
+  }
+  const History& historyBack(std::size_t k) const {  // k = 0: newest
+    return hist_[(hist_head_ + hist_.size() - 1 - k) % hist_.size()];
+  }
+  // The state at time t (<= now): position and velocity interpolated from the
+  // history, attitude and biases the current ones.  False when t is older than
+  // the history (the fix is too late to use).
+  bool stateAt(double t, InsState& out) const {
+    out = x_;
+    if (t >= x_.time || hist_count_ == 0) {
+      const double dt = t - x_.time;  // a fix from the future (clock skew): extrapolate
+      if (dt > 0.5) return false;
+      out.latitude += x_.v_n.x() * dt / (meridianRadius(x_.latitude) + x_.height);
+      out.longitude += x_.v_n.y() * dt / ((primeVerticalRadius(x_.latitude) + x_.height) * std::cos(x_.latitude));
+      out.height -= x_.v_n.z() * dt;
+      return true;
+    }
+    for (std::size_t k = 0; k + 1 < hist_count_; ++k) {
+      const History& b = historyBack(k);
+      const History& a = historyBack(k + 1);
+      if (a.time <= t && t <= b.time) {
+        const double u = b.time > a.time ? (t - a.time) / (b.time - a.time) : 1.0;
+        out.latitude = a.lat + u * (b.lat - a.lat);
+        out.longitude = a.lon + u * (b.lon - a.lon);
+        out.height = a.h + u * (b.h - a.h);
+        out.v_n = a.v + u * (b.v - a.v);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // ---------------------------------------------------------------- aiding
+  Eigen::Vector3d referenceField(const Eigen::Vector3d& lla) {
+    const double year = o_.decimal_year > 0.0 ? o_.decimal_year : decimal_year_;
+    // The field changes by nT over kilometres and months: refresh every 10 s.
+    if (!ref_valid_ || std::abs(last_imu_time_ - ref_time_) > 10.0) {
+      ref_field_ = wmm_->field(lla.x(), lla.y(), lla.z(), year).ned_nT * 1e-5;  // Gauss
+      ref_valid_ = true;
+      ref_time_ = last_imu_time_;
+    }
+    return ref_field_;
+  }
+
+  void magUpdate() {
+    const bool have = mag_n_ > 0;
+    const Eigen::Vector3d m_b = have ? Eigen::Vector3d(mag_sum_ / mag_n_) : Eigen::Vector3d::Zero();
+    mag_sum_.setZero();
+    mag_n_ = 0;
+    mag_t_ = 0.0;
+    if (!have || !o_.use_mag || kmd_ || wmm_ == nullptr) return;
+    if (o_.decimal_year <= 0.0 && decimal_year_ <= 0.0) return;
+    const ErrorMatrix& P = kf_.covariance();
+    const double yaw_sigma = std::sqrt(P(ekf::kAtt + 2, ekf::kAtt + 2));
+    const double threshold = o_.mag_yaw_sigma_threshold * kDeg;
+    const bool weak = mode_ == InsMode::kAligning || yaw_sigma > threshold ||
+                      (x_.v_n.head<2>().norm() < o_.mag_low_speed && yaw_sigma > 0.5 * threshold);
+    if (!weak) return;
+    const Eigen::Vector3d ref = referenceField(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height));
+    // A field whose strength departs from the model's is disturbed: no heading from it.
+    if (std::abs(m_b.norm() / ref.norm() - 1.0) > o_.mag_field_tolerance) return;
+    propagateCovariance();
+    Measurement<1> m;
+    if (!magHeadingMeasurement(x_, m_b, ref, o_.mag_heading_sigma * kDeg, m)) return;
+    const double hph = (m.H * kf_.covariance() * m.H.transpose())(0, 0);
+    mag_variance_.add(m.dz(0), hph);
+    m.R(0, 0) = mag_variance_.variance();
+    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+    if (d2 < 0.0 || d2 > 10.83) return;  // chi-square 1 dof, 99.9 %
+    applyUpdate(m);
+  }
+
+  void baroUpdate() {
+    const bool have = baro_n_ > 0;
+    const double p = have ? baro_sum_ / baro_n_ : 0.0;
+    baro_sum_ = 0.0;
+    baro_n_ = 0;
+    baro_t_ = 0.0;
+    if (!have || !o_.use_baro) return;
+    const double h_baro = pressureAltitude(p);
+    if (!std::isfinite(h_baro)) return;
+    propagateCovariance();
+    using namespace ekf;
+    if (!baro_initialized_) {
+      // b = h_baro - h: its error is minus the height error plus the sensor noise.
+      x_.baro_bias = h_baro - x_.height;
+      ErrorMatrix& P = kf_.covariance();
+      const double sigma2 = o_.baro_sigma * o_.baro_sigma;
+      P.row(kBaroBias) = -P.row(kPos + 2);
+      P.col(kBaroBias) = -P.col(kPos + 2);
+      P(kBaroBias, kBaroBias) = P(kPos + 2, kPos + 2) + sigma2;
+      baro_initialized_ = true;
+      return;
+    }
+    const Measurement<1> m = baroMeasurement(x_, h_baro, o_.baro_sigma);
+    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+    if (d2 < 0.0 || d2 > 10.83) return;
+    applyUpdate(m);
+  }
+
+  // ---------------------------------------------------------------- modes and outputs
+  void updateMode() {
+    if (!running_) {
+      mode_ = InsMode::kNotTracking;
+      return;
+    }
+    const ErrorMatrix& P = kf_.covariance();
+    const double att_sigma = std::sqrt(P.diagonal().segment<3>(ekf::kAtt).maxCoeff());
+    const double now = have_imu_ ? last_imu_time_ : x_.time;
+    const bool gnss_lost = !ever_fix_ || now - last_fix_imu_time_ > o_.gnss_loss_timeout;
+    if (mode_ == InsMode::kAligning) {
+      if (att_sigma < o_.tracking_attitude_sigma * kDeg && ever_fix_) mode_ = InsMode::kTracking;
+    }
+    if (mode_ == InsMode::kTracking && gnss_lost) mode_ = InsMode::kLossOfGnss;
+    if (mode_ == InsMode::kLossOfGnss && !gnss_lost) mode_ = InsMode::kTracking;
+  }
+
+  void fillSolution() {
+    NavSolution& s = sol_;
+    s.time = have_imu_ ? last_imu_time_ : x_.time;
+    s.mode = mode_;
+    const double now = s.time;
+    std::uint16_t status = static_cast<std::uint16_t>(mode_);
+    if (ever_fix_ && now - last_fix_imu_time_ <= o_.gnss_fix_timeout) status |= kInsStatusGnssFix;
+    if (imu_error_) status |= kInsStatusImuError;
+    if (mag_error_) status |= kInsStatusMagPresError;
+    if (gnss_error_) status |= kInsStatusGnssError;
+    s.ins_status = status;
+    s.ahrs = false;
+    s.gyro_bias = x_.gyro_bias;
+    s.accel_bias = x_.accel_bias;
+    s.angular_rate = w_ib_;
+    s.accel_body = f_b_;
+    if (!running_) {
+      // Levelled but without heading there is no attitude yet.
+      s.valid = false;
+      return;
+    }
+    s.valid = true;
+    s.q_nb = x_.q_nb;
+    s.C_bn = x_.q_nb.toRotationMatrix().transpose();
+    s.ypr = yprFromDcm(s.C_bn);
+    s.latitude = x_.latitude;
+    s.longitude = x_.longitude;
+    s.height = x_.height;
+    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height));
+    s.velocity_ned = x_.v_n;
+    s.velocity_body = s.C_bn * x_.v_n;
+    s.velocity_ecef = rotationNedToEcef(x_.latitude, x_.longitude) * x_.v_n;
+    s.accel_ned = x_.q_nb * f_b_;
+    s.linear_accel_ned = s.accel_ned + gravity_;
+    s.linear_accel_body = s.C_bn * s.linear_accel_ned;
+    s.baro_bias = x_.baro_bias;
+    const ErrorMatrix& P = kf_.covariance();
+    s.position_sigma = P.diagonal().segment<3>(ekf::kPos).cwiseSqrt();
+    s.velocity_sigma = P.diagonal().segment<3>(ekf::kVel).cwiseSqrt();
+    // Tilt about the heading axes: roll about the body's forward direction,
+    // pitch about its right direction (level approximation).
+    const double yaw = s.ypr.x(), c = std::cos(yaw), sn = std::sin(yaw);
+    const Eigen::Matrix2d Pnh = P.block<2, 2>(ekf::kAtt, ekf::kAtt);
+    const Eigen::Vector2d fwd(c, sn), right(-sn, c);
+    s.attitude_sigma = Eigen::Vector3d(std::sqrt(P(ekf::kAtt + 2, ekf::kAtt + 2)),
+                                       std::sqrt(right.dot(Pnh * right)), std::sqrt(fwd.dot(Pnh * fwd)));
+    s.baro_bias = x_.baro_bias;
+  }
+
+  NavigatorOptions o_;
+  const MagneticModel* wmm_;
+  ProcessNoise noise_;
+  ErrorVector qc_;
+  InsState x_;
+  KalmanFilter<ekf::kStates> kf_;
+  Alignment align_;
+  bool running_ = false;
+  bool have_imu_ = false;
+  double last_imu_time_ = 0.0;
+  InertialIncrement prev_raw_;
+  Eigen::Vector3d w_ib_ = Eigen::Vector3d::Zero(), f_b_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
+
+  double acc_T_ = 0.0;
+  Eigen::Matrix3d acc_C_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d acc_fn_ = Eigen::Vector3d::Zero();
+  std::array<History, 1024> hist_{};
+  std::size_t hist_head_ = 0, hist_count_ = 0;
+
+  bool have_position_ = false;
+  Eigen::Vector3d origin_lla_ = Eigen::Vector3d::Zero(), last_lla_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_sigma_p_ = Eigen::Vector3d::Constant(5.0);
+  double last_gnss_time_ = -1e300, last_fix_time_ = -1e300, last_fix_imu_time_ = -1e300;
+  bool ever_fix_ = false;
+  int rejections_pos_ = 0, rejections_vel_ = 0;
+  double decimal_year_ = 0.0;
+
+  Eigen::Vector3d mag_sum_ = Eigen::Vector3d::Zero();
+  int mag_n_ = 0;
+  double mag_t_ = 0.0;
+  Eigen::Vector3d mag_last_ = Eigen::Vector3d::Zero();
+  bool mag_last_valid_ = false;
+  AdaptiveVariance mag_variance_;
+  Eigen::Vector3d ref_field_ = Eigen::Vector3d::Zero();
+  bool ref_valid_ = false;
+  double ref_time_ = -1e300;
+
+  double baro_sum_ = 0.0;
+  int baro_n_ = 0;
+  double baro_t_ = 0.0;
+  bool baro_initialized_ = false;
+
+  bool kmd_ = false, kad_ = false;
+  bool imu_error_ = false, mag_error_ = false, gnss_error_ = false;
+  InsMode mode_ = InsMode::kNotTracking;
+  NavSolution sol_;
 };
+
 }  // namespace
 
-Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node&) { return NavigatorOptions{}; }
-
-Result<std::unique_ptr<Navigator>> Navigator::create(const NavigatorOptions&, const MagneticModel*) {
-  return std::unique_ptr<Navigator>(new PlaceholderNavigator());
+Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
+  NavigatorOptions o;
+  if (!node || node.IsNull()) return o;
+  if (!node.IsMap()) return Status::Error("navigator: expected a mapping of options");
+  using Reader = std::function<Status(const YAML::Node&, const std::string&)>;
+  auto positive = [](double& f) { return Reader([&f](const YAML::Node& n, const std::string& k) { return readPositive(n, k, f); }); };
+  auto nonneg = [](double& f) { return Reader([&f](const YAML::Node& n, const std::string& k) { return readNonNegative(n, k, f); }); };
+  auto number = [](double& f) { return Reader([&f](const YAML::Node& n, const std::string& k) { return readNumber(n, k, f); }); };
+  auto boolean = [](bool& f) { return Reader([&f](const YAML::Node& n, const std::string& k) { return readBool(n, k, f); }); };
+  auto vec = [](Eigen::Vector3d& f) { return Reader([&f](const YAML::Node& n, const std::string& k) { return readVector3(n, k, f); }); };
+  auto integer = [](int& f) { return Reader([&f](const YAML::Node& n, const std::string& k) { return readInt(n, k, f); }); };
+  const std::map<std::string, Reader> readers = {
+      {"antenna_offset", vec(o.antenna_offset)},
+      {"gnss_loss_timeout", positive(o.gnss_loss_timeout)},
+      {"decimal_year", nonneg(o.decimal_year)},
+      {"gyro_noise_density", positive(o.gyro_noise_density)},
+      {"gyro_bias_instability", positive(o.gyro_bias_instability)},
+      {"accel_noise_density", positive(o.accel_noise_density)},
+      {"accel_bias_instability", positive(o.accel_bias_instability)},
+      {"bias_correlation_time", positive(o.bias_correlation_time)},
+      {"initial_gyro_bias_sigma", positive(o.initial_gyro_bias_sigma)},
+      {"initial_accel_bias_sigma", positive(o.initial_accel_bias_sigma)},
+      {"increments_coning_corrected", boolean(o.increments_coning_corrected)},
+      {"covariance_interval", positive(o.covariance_interval)},
+      {"gnss_position_sigma_floor", positive(o.gnss_position_sigma_floor)},
+      {"gnss_velocity_sigma_floor", positive(o.gnss_velocity_sigma_floor)},
+      {"gnss_gate", positive(o.gnss_gate)},
+      {"gnss_max_rejections", integer(o.gnss_max_rejections)},
+      {"gnss_fix_timeout", positive(o.gnss_fix_timeout)},
+      {"alignment_level_time", positive(o.alignment_level_time)},
+      {"alignment_min_speed", positive(o.alignment_min_speed)},
+      {"alignment_position_fit_time", positive(o.alignment_position_fit_time)},
+      {"tracking_attitude_sigma", positive(o.tracking_attitude_sigma)},
+      {"use_baro", boolean(o.use_baro)},
+      {"baro_sigma", positive(o.baro_sigma)},
+      {"baro_interval", positive(o.baro_interval)},
+      {"baro_bias_drift", nonneg(o.baro_bias_drift)},
+      {"use_mag", boolean(o.use_mag)},
+      {"mag_heading_sigma", positive(o.mag_heading_sigma)},
+      {"mag_interval", positive(o.mag_interval)},
+      {"mag_yaw_sigma_threshold", positive(o.mag_yaw_sigma_threshold)},
+      {"mag_low_speed", nonneg(o.mag_low_speed)},
+      {"mag_field_tolerance", positive(o.mag_field_tolerance)},
+      {"has_initial_state", boolean(o.has_initial_state)},
+      {"initial_time", number(o.initial_time)},
+      {"initial_lla", vec(o.initial_lla)},
+      {"initial_velocity", vec(o.initial_velocity)},
+      {"initial_ypr", vec(o.initial_ypr)},
+      {"initial_position_sigma", vec(o.initial_position_sigma)},
+      {"initial_velocity_sigma", vec(o.initial_velocity_sigma)},
+      {"initial_attitude_sigma", vec(o.initial_attitude_sigma)},
+  };
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const auto it = readers.find(key);
+    if (it == readers.end()) {
+      std::string known;
+      for (const auto& r : readers) known += (known.empty() ? "" : ", ") + r.first;
+      return Status::Error("navigator: unknown key '" + key + "' (known: " + known + ")");
+    }
+    if (Status s = it->second(kv.second, key); !s) return s;
+  }
+  return o;
 }
+
+Result<std::unique_ptr<Navigator>> Navigator::create(const NavigatorOptions& o, const MagneticModel* wmm) {
+  if (!o.antenna_offset.allFinite() || o.antenna_offset.norm() > 100.0) {
+    return Status::Error("navigator.antenna_offset: must be finite and within 100 m of the IMU");
+  }
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(o.gnss_loss_timeout)) return Status::Error("navigator.gnss_loss_timeout: must be > 0 s");
+  if (!positive(o.gyro_noise_density) || !positive(o.accel_noise_density) || !positive(o.gyro_bias_instability) ||
+      !positive(o.accel_bias_instability) || !positive(o.bias_correlation_time)) {
+    return Status::Error("navigator: sensor noise figures must all be > 0");
+  }
+  if (!positive(o.covariance_interval) || o.covariance_interval > 1.0) {
+    return Status::Error("navigator.covariance_interval: must be in (0, 1] s");
+  }
+  if (!positive(o.mag_interval) || !positive(o.baro_interval)) {
+    return Status::Error("navigator.mag_interval / baro_interval: must be > 0 s");
+  }
+  if (o.has_initial_state &&
+      (!o.initial_lla.allFinite() || std::abs(o.initial_lla.x()) > 90.0 || !o.initial_ypr.allFinite() ||
+       !(o.initial_position_sigma.minCoeff() > 0.0) || !(o.initial_velocity_sigma.minCoeff() > 0.0) ||
+       !(o.initial_attitude_sigma.minCoeff() > 0.0))) {
+    return Status::Error("navigator.initial_*: latitude within +-90 deg, finite values, sigmas > 0");
+  }
+  return std::unique_ptr<Navigator>(new InsNavigator(o, wmm));
+}
+
 }  // namespace vn::nav

@@ -24,6 +24,55 @@ struct NavigatorOptions {
   Eigen::Vector3d antenna_offset = Eigen::Vector3d::Zero();  // m, body (register 57)
   double gnss_loss_timeout = 45.0;                           // s without fixes -> Loss of GNSS (manual)
   double decimal_year = 0.0;   // date for the WMM reference field; 0: from GnssSample::gps_time
+
+  // Inertial sensor specification (datasheet units; defaults: VN-200, the
+  // figures vn-sim's imu_error_model.h uses).
+  double gyro_noise_density = 0.0035;       // deg/s/sqrt(Hz), angle random walk
+  double gyro_bias_instability = 10.0;      // deg/h, Allan deviation floor
+  double accel_noise_density = 0.14;        // mg/sqrt(Hz), velocity random walk
+  double accel_bias_instability = 0.04;     // mg
+  double bias_correlation_time = 100.0;     // s: the bias drives are 2 sigma^2 / T with sigma = instability / 0.617
+  double initial_gyro_bias_sigma = 0.03;    // deg/s, turn-on bias uncertainty (1 sigma)
+  double initial_accel_bias_sigma = 1.5;    // mg
+  bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
+  double covariance_interval = 0.01;        // s between covariance propagations (and always before an update)
+
+  // GNSS.
+  double gnss_position_sigma_floor = 0.1;   // m: the receiver's claimed sigma is never taken below this
+  double gnss_velocity_sigma_floor = 0.01;  // m/s
+  double gnss_gate = 16.27;                 // chi-square (3 dof, 99.9 %) on each position / velocity innovation
+  int gnss_max_rejections = 25;             // consecutive rejected fixes -> position/velocity re-initialised from GNSS
+  double gnss_fix_timeout = 1.0;            // s: the status word's GNSS fix bit clears after this without fixes
+
+  // Alignment and modes.
+  double alignment_level_time = 1.0;        // s of averaged specific force for levelling
+  double alignment_min_speed = 3.0;         // m/s: course over ground used for heading above this
+  double alignment_position_fit_time = 3.0; // s of positions fitted when the GNSS has no velocity
+  double tracking_attitude_sigma = 2.0;     // deg: Aligning -> Tracking when every attitude 1 sigma is below
+
+  // Barometer (used when samples carry pressure).
+  bool use_baro = true;
+  double baro_sigma = 0.5;                  // m, per averaged sample
+  double baro_interval = 0.1;               // s of pressure averaged per update
+  double baro_bias_drift = 0.02;            // m/sqrt(s), random walk of weather and sensor offset
+
+  // Magnetometer heading (when samples carry mag and the WMM is given).
+  bool use_mag = true;
+  double mag_heading_sigma = 2.0;           // deg, nominal; adapts upwards to the innovation statistics
+  double mag_interval = 0.1;                // s of field averaged per update
+  double mag_yaw_sigma_threshold = 1.0;     // deg: heading aiding once yaw 1 sigma exceeds this (weakly observable)
+  double mag_low_speed = 0.5;               // m/s: ...or below this speed when yaw 1 sigma exceeds half the threshold
+  double mag_field_tolerance = 0.15;        // relative |m| departure from the WMM magnitude taken as a disturbance
+
+  // Optional initial state (skips the self-alignment); sigmas are 1 sigma.
+  bool has_initial_state = false;
+  double initial_time = 0.0;                // s, ignored (the first IMU sample starts it)
+  Eigen::Vector3d initial_lla = Eigen::Vector3d::Zero();       // deg, deg, m
+  Eigen::Vector3d initial_velocity = Eigen::Vector3d::Zero();  // m/s NED
+  Eigen::Vector3d initial_ypr = Eigen::Vector3d::Zero();       // deg
+  Eigen::Vector3d initial_position_sigma = Eigen::Vector3d::Constant(1.0);  // m NED
+  Eigen::Vector3d initial_velocity_sigma = Eigen::Vector3d::Constant(0.1);  // m/s
+  Eigen::Vector3d initial_attitude_sigma = Eigen::Vector3d::Constant(1.0);  // deg, roll pitch yaw about N E D
 };
 
 // Reads the `navigator` mapping (unknown keys are an error naming the key).
@@ -47,6 +96,10 @@ class Navigator {
   virtual void reset() = 0;
 
   virtual const NavSolution& solution() const = 0;
+
+  // The full error covariance (16 x 16, order of ins_state.h), for
+  // consistency checks and smoothers.  Empty before the filter runs.
+  virtual Eigen::MatrixXd covariance() const = 0;
 };
 
 }  // namespace vn::nav

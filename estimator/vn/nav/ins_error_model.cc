@@ -1,0 +1,91 @@
+#include "vn/nav/ins_error_model.h"
+
+#include <cmath>
+
+#include "vn/nav/rotations.h"
+#include "vn/nav/wgs84.h"
+
+namespace vn::nav {
+
+ErrorMatrix errorDynamics(double lat, double h, const Eigen::Vector3d& v, const Eigen::Matrix3d& C_nb,
+                          const Eigen::Vector3d& f_n, double g) {
+  using namespace ekf;
+  const double rm = meridianRadius(lat), rn = primeVerticalRadius(lat);
+  const double rmh = rm + h, rnh = rn + h;
+  const double sl = std::sin(lat), cl = std::cos(lat), tl = sl / cl;
+  const double w = wgs84::kOmegaIe;
+  const double vn = v.x(), ve = v.y(), vd = v.z();
+  ErrorMatrix F = ErrorMatrix::Zero();
+
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  m(0, 0) = -vd / rmh;
+  m(0, 2) = vn / rmh;
+  m(1, 0) = ve * tl / rnh;
+  m(1, 1) = -(vd + vn * tl) / rnh;
+  m(1, 2) = ve / rnh;
+  F.block<3, 3>(kPos, kPos) = m;
+  F.block<3, 3>(kPos, kVel).setIdentity();
+
+  m.setZero();
+  m(0, 0) = -2.0 * ve * w * cl / rmh - ve * ve / (rmh * rnh * cl * cl);
+  m(0, 2) = vn * vd / (rmh * rmh) - ve * ve * tl / (rnh * rnh);
+  m(1, 0) = 2.0 * w * (vn * cl - vd * sl) / rmh + vn * ve / (rmh * rnh * cl * cl);
+  m(1, 2) = (ve * vd + vn * ve * tl) / (rnh * rnh);
+  m(2, 0) = 2.0 * w * ve * sl / rmh;
+  m(2, 2) = -ve * ve / (rnh * rnh) - vn * vn / (rmh * rmh) + 2.0 * g / (std::sqrt(rm * rn) + h);
+  F.block<3, 3>(kVel, kPos) = m;
+  m.setZero();
+  m(0, 0) = vd / rmh;
+  m(0, 1) = -2.0 * (w * sl + ve * tl / rnh);
+  m(0, 2) = vn / rmh;
+  m(1, 0) = 2.0 * w * sl + ve * tl / rnh;
+  m(1, 1) = (vd + vn * tl) / rnh;
+  m(1, 2) = 2.0 * w * cl + ve / rnh;
+  m(2, 0) = -2.0 * vn / rmh;
+  m(2, 1) = -2.0 * (w * cl + ve / rnh);
+  F.block<3, 3>(kVel, kVel) = m;
+  F.block<3, 3>(kVel, kAtt) = skew(f_n);
+  F.block<3, 3>(kVel, kAccelBias) = C_nb;
+
+  m.setZero();
+  m(0, 0) = -w * sl / rmh;
+  m(0, 2) = ve / (rnh * rnh);
+  m(1, 2) = -vn / (rmh * rmh);
+  m(2, 0) = -w * cl / rmh - ve / (rmh * rnh * cl * cl);
+  m(2, 2) = -ve * tl / (rnh * rnh);
+  F.block<3, 3>(kAtt, kPos) = m;
+  m.setZero();
+  m(0, 1) = 1.0 / rnh;
+  m(1, 0) = -1.0 / rmh;
+  m(2, 1) = -tl / rnh;
+  F.block<3, 3>(kAtt, kVel) = m;
+  const Eigen::Vector3d w_in = earthRateNed(lat) + transportRateNed(lat, h, v);
+  F.block<3, 3>(kAtt, kAtt) = -skew(w_in);
+  F.block<3, 3>(kAtt, kGyroBias) = -C_nb;
+  // Biases are random walks: no deterministic dynamics.
+  return F;
+}
+
+ErrorVector processNoiseDiagonal(const ProcessNoise& n) {
+  using namespace ekf;
+  ErrorVector q = ErrorVector::Zero();
+  q.segment<3>(kVel).setConstant(n.velocity_random_walk * n.velocity_random_walk);
+  q.segment<3>(kAtt).setConstant(n.angle_random_walk * n.angle_random_walk);
+  q.segment<3>(kGyroBias).setConstant(n.gyro_bias_drive * n.gyro_bias_drive);
+  q.segment<3>(kAccelBias).setConstant(n.accel_bias_drive * n.accel_bias_drive);
+  q(kBaroBias) = n.baro_bias_drive * n.baro_bias_drive;
+  return q;
+}
+
+void discretize(const ErrorMatrix& F, const ErrorVector& qc, double T, ErrorMatrix& Phi, ErrorMatrix& Qd) {
+  const ErrorMatrix FT = F * T;
+  Phi.noalias() = FT * FT * 0.5;
+  Phi += FT;
+  Phi.diagonal().array() += 1.0;
+  // F Qc scales the columns of F by qc; Qc F^T is its transpose.
+  const ErrorMatrix FQ = F * qc.asDiagonal();
+  Qd = (FQ + FQ.transpose()) * (0.5 * T * T);
+  Qd.diagonal() += qc * T;
+}
+
+}  // namespace vn::nav

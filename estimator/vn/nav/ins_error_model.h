@@ -1,0 +1,35 @@
+// The linearised INS error dynamics dx/dt = F dx + G w of the 16-state
+// phi-angle model (Shin 2001; KF-GINS): position dr (NED, m), velocity dv,
+// attitude phi, gyro bias, accelerometer bias (random walks driven by the
+// sensors' bias instability) and the barometer bias (a slow random walk).
+// Conventions in ins_state.h.
+#pragma once
+#include <Eigen/Core>
+
+#include "vn/nav/ins_state.h"
+
+namespace vn::nav {
+
+// Spectral densities of the continuous process noise, SI units.
+struct ProcessNoise {
+  double velocity_random_walk = 0.0;  // m/s^2/sqrt(Hz): accelerometer white noise
+  double angle_random_walk = 0.0;     // rad/s/sqrt(Hz): gyro white noise
+  double gyro_bias_drive = 0.0;       // rad/s/sqrt(s): gyro bias random-walk drive
+  double accel_bias_drive = 0.0;      // m/s^2/sqrt(s)
+  double baro_bias_drive = 0.0;       // m/sqrt(s)
+};
+
+// F at the linearisation point: position/velocity, the attitude C_nb and the
+// NED specific force f_n (averaged over the covariance step by the caller).
+ErrorMatrix errorDynamics(double latitude, double height, const Eigen::Vector3d& v_n, const Eigen::Matrix3d& C_nb,
+                          const Eigen::Vector3d& f_n, double gravity);
+
+// The diagonal of G Qc G^T.  Isotropic white sensor noise is unchanged by the
+// rotation C_nb that G carries, so the matrix is diagonal.
+ErrorVector processNoiseDiagonal(const ProcessNoise& noise);
+
+// Discretisation over T (s): Phi = I + F T + (F T)^2 / 2, and
+// Qd = Qc T + (F Qc + Qc F^T) T^2 / 2 (Qc diagonal).
+void discretize(const ErrorMatrix& F, const ErrorVector& qc_diagonal, double T, ErrorMatrix& Phi, ErrorMatrix& Qd);
+
+}  // namespace vn::nav

@@ -1,0 +1,43 @@
+// The nominal (whole-value) state of the strapdown INS, and the layout of the
+// error state the Kalman filter estimates around it.
+//
+// Error conventions (Shin / KF-GINS, phi-angle model): position, velocity
+// errors are "computed minus true" (dr in metres N, E, D); the attitude error
+// phi is the small rotation in NED with C_nb_true = (I + [phi x]) C_nb_computed;
+// the sensor-bias errors are "true minus estimated", so that the error of a
+// compensated gyro/accelerometer reading is +d_bg / +d_ba.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace vn::nav {
+
+struct InsState {
+  double time = 0.0;       // s, device time of the newest IMU sample
+  double latitude = 0.0;   // rad
+  double longitude = 0.0;  // rad
+  double height = 0.0;     // m above the ellipsoid
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();             // m/s, NED
+  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();  // body -> NED
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();       // rad/s, body
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();      // m/s^2, body
+  double baro_bias = 0.0;                                    // m, barometric minus ellipsoidal height
+};
+
+// Error-state indices: dr, dv, phi, d_bg, d_ba (3 each) and the barometer bias.
+namespace ekf {
+inline constexpr int kPos = 0;
+inline constexpr int kVel = 3;
+inline constexpr int kAtt = 6;
+inline constexpr int kGyroBias = 9;
+inline constexpr int kAccelBias = 12;
+inline constexpr int kBaroBias = 15;
+inline constexpr int kStates = 16;
+// Process noise inputs: accel white, gyro white, gyro/accel bias drive, baro bias drive.
+inline constexpr int kNoiseInputs = 13;
+}  // namespace ekf
+
+using ErrorVector = Eigen::Matrix<double, ekf::kStates, 1>;
+using ErrorMatrix = Eigen::Matrix<double, ekf::kStates, ekf::kStates>;
+
+}  // namespace vn::nav

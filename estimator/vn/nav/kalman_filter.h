@@ -1,0 +1,93 @@
+// The error-state Kalman filter's covariance algebra, fixed-size and
+// allocation-free: prediction P = Phi P Phi^T + Q, the measurement update in
+// Joseph form (P stays symmetric positive definite under rounding and under
+// suboptimal gains), innovation gating by the Mahalanobis distance, and the
+// conditioning that keeps P usable whatever the input.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace vn::nav {
+
+template <int N>
+class KalmanFilter {
+ public:
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+
+  Matrix& covariance() { return P_; }
+  const Matrix& covariance() const { return P_; }
+
+  void predict(const Matrix& Phi, const Matrix& Q) {
+    tmp_.noalias() = Phi * P_;
+    P_.noalias() = tmp_ * Phi.transpose();
+    P_ += Q;
+    condition();
+  }
+
+  // The innovation's covariance S = H P H^T + R and the squared Mahalanobis
+  // distance dz^T S^-1 dz.  Returns a negative distance when S is not
+  // positive definite (the update must then be skipped).
+  template <int M>
+  double mahalanobis2(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
+                      const Eigen::Matrix<double, M, M>& R) const {
+    const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + R;
+    const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+    if (llt.info() != Eigen::Success) return -1.0;
+    return dz.dot(llt.solve(dz));
+  }
+
+  // dz = h(x_hat) - z ~ H dx + v, v ~ N(0, R).  Writes the error estimate dx
+  // (the caller feeds it back into the nominal state and the error returns to
+  // zero) and updates P in Joseph form.  False (nothing changed) when S is
+  // not positive definite.
+  template <int M>
+  bool update(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
+              const Eigen::Matrix<double, M, M>& R, Vector& dx) {
+    const Eigen::Matrix<double, N, M> PHt = P_ * H.transpose();
+    const Eigen::Matrix<double, M, M> S = H * PHt + R;
+    const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+    if (llt.info() != Eigen::Success) return false;
+    const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
+    dx.noalias() = K * dz;
+    Matrix IKH = -K * H;
+    IKH.diagonal().array() += 1.0;
+    tmp_.noalias() = IKH * P_;
+    P_.noalias() = tmp_ * IKH.transpose();
+    P_.noalias() += K * R * K.transpose();
+    condition();
+    return true;
+  }
+
+  // Symmetrise and keep the variances inside [floor, ceiling]: rounding can
+  // otherwise make P indefinite over hours of updates.
+  void condition() {
+    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    for (int i = 0; i < N; ++i) {
+      double& d = P_(i, i);
+      if (!(d >= floor_(i))) d = floor_(i);  // also catches NaN
+      if (d > ceiling_(i)) {
+        // Scale the row and column so the correlations are kept.
+        const double s = std::sqrt(ceiling_(i) / d);
+        P_.row(i) *= s;
+        P_.col(i) *= s;
+      }
+    }
+  }
+
+  void setBounds(const Vector& variance_floor, const Vector& variance_ceiling) {
+    floor_ = variance_floor;
+    ceiling_ = variance_ceiling;
+  }
+
+ private:
+  Matrix P_ = Matrix::Identity();
+  Matrix tmp_;
+  Vector floor_ = Vector::Constant(0.0);
+  Vector ceiling_ = Vector::Constant(1e300);
+};
+
+}  // namespace vn::nav
