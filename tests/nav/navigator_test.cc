@@ -110,7 +110,9 @@ TEST(Navigator, ChiSquareGateRejectsAFiftyMetreJumpAndAcceptsAConsistentFix) {
   const NavSolution before = nav->solution();
   ASSERT_TRUE(before.valid);
   const double t = before.time;
-  EXPECT_FALSE(nav->addGnss(fixAt(t - 0.01, Eigen::Vector3d(50.0, 0.0, 0.0))));
+  GnssSample jump = fixAt(t - 0.01, Eigen::Vector3d(50.0, 0.0, 0.0));
+  jump.has_velocity = false;  // addGnss is true when any part of the fix was used
+  EXPECT_FALSE(nav->addGnss(jump));
   const NavSolution after = nav->solution();
   const double moved = nedDifference(Eigen::Vector3d(before.latitude, before.longitude, before.height),
                                      Eigen::Vector3d(after.latitude, after.longitude, after.height)).norm();

@@ -18,7 +18,7 @@ void Alignment::addImu(const Eigen::Vector3d& dtheta, const Eigen::Vector3d& dv,
   max_accel_dev_ = std::max(max_accel_dev_, std::abs(dv.norm() / dt - gravity));
   if (levelled_) q_nb_ = (q_nb_ * quaternionFromRotationVector(dtheta)).normalized();
 
-  if (sum_dt_ < options_.level_time) return;
+  if (sum_dt_ < options_.level_time - 1e-6) return;
   const Eigen::Vector3d f = sum_dv_ / sum_dt_;
   const bool quiet = sum_dtheta_abs_.norm() / sum_dt_ < options_.quiet_gyro &&
                      std::abs(f.norm() - gravity) < options_.quiet_accel;

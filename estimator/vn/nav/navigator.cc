@@ -156,11 +156,13 @@ class InsNavigator final : public Navigator {
     if (!std::isfinite(imu.time) || !(imu.dt > 0.0) || !(imu.dt <= 1.0) || !finite(imu.delta_theta) ||
         !finite(imu.delta_v)) {
       imu_error_ = true;
+      fillStatus();
       return false;
     }
     // A gyro beyond 2000 deg/s or an accelerometer beyond 16 g cannot be a VN-200 reading.
     if (imu.delta_theta.norm() > 40.0 * imu.dt || imu.delta_v.norm() > 200.0 * imu.dt) {
       imu_error_ = true;
+      fillStatus();
       return false;
     }
     imu_error_ = false;
@@ -259,6 +261,7 @@ class InsNavigator final : public Navigator {
         std::abs(g.longitude) > 2.0 * std::numbers::pi || std::abs(g.height) > 1e6 ||
         (g.has_velocity && (!finite(g.velocity_ned) || !std::isfinite(g.velocity_sigma)))) {
       gnss_error_ = true;
+      fillStatus();
       return false;
     }
     gnss_error_ = false;
@@ -615,17 +618,22 @@ class InsNavigator final : public Navigator {
     if (mode_ == InsMode::kLossOfGnss && !gnss_lost) mode_ = InsMode::kTracking;
   }
 
-  void fillSolution() {
+  void fillStatus() {
     NavSolution& s = sol_;
-    s.time = have_imu_ ? last_imu_time_ : x_.time;
-    s.mode = mode_;
-    const double now = s.time;
+    const double now = have_imu_ ? last_imu_time_ : x_.time;
     std::uint16_t status = static_cast<std::uint16_t>(mode_);
     if (ever_fix_ && now - last_fix_imu_time_ <= o_.gnss_fix_timeout) status |= kInsStatusGnssFix;
     if (imu_error_) status |= kInsStatusImuError;
     if (mag_error_) status |= kInsStatusMagPresError;
     if (gnss_error_) status |= kInsStatusGnssError;
     s.ins_status = status;
+  }
+
+  void fillSolution() {
+    NavSolution& s = sol_;
+    s.time = have_imu_ ? last_imu_time_ : x_.time;
+    s.mode = mode_;
+    fillStatus();
     s.ahrs = false;
     s.gyro_bias = x_.gyro_bias;
     s.accel_bias = x_.accel_bias;

@@ -1,0 +1,140 @@
+// Accuracy of the host INS against vn-sim's truth on the `drive` scenario with
+// the GNSS (white noise 1.5 m horizontal, 3 m vertical, 0.05 m/s),
+// scored after the first 60 s.  The targets are the issue's; a miss fails and
+// prints the measured figure.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "nav_sim_harness.h"
+
+namespace vn::nav::testing {
+namespace {
+
+struct Scores {
+  double h_pos = 0, v_pos = 0, h_vel = 0, pitch = 0, roll = 0, heading = 0;
+  double nees_pos = 0, nees_vel = 0, nees_att = 0;  // fraction inside the 95 % interval
+  int n = 0;
+};
+
+// Two-sided 95 % interval of chi-square with 3 degrees of freedom.
+constexpr double kChi3Low = 0.2158, kChi3High = 9.348;
+
+Scores score(const RunResult& r, double after, bool skip_outages = false) {
+  std::vector<double> hp, vp, hv, p, ro, y;
+  int in_pos = 0, in_vel = 0, in_att = 0;
+  for (const Epoch& e : r.epochs) {
+    if (e.time < after || (skip_outages && e.in_outage)) continue;
+    hp.push_back(e.pos_err.head<2>().norm());
+    vp.push_back(e.pos_err.z());
+    hv.push_back(e.vel_err.head<2>().norm());
+    y.push_back(e.att_err.x() / kDeg);
+    p.push_back(e.att_err.y() / kDeg);
+    ro.push_back(e.att_err.z() / kDeg);
+    in_pos += e.nees_pos > kChi3Low && e.nees_pos < kChi3High;
+    in_vel += e.nees_vel > kChi3Low && e.nees_vel < kChi3High;
+    in_att += e.nees_att > kChi3Low && e.nees_att < kChi3High;
+  }
+  Scores s;
+  s.n = static_cast<int>(hp.size());
+  s.h_pos = rms(hp);
+  s.v_pos = rms(vp);
+  s.h_vel = rms(hv);
+  s.pitch = rms(p);
+  s.roll = rms(ro);
+  s.heading = rms(y);
+  const double n = std::max(1, s.n);
+  s.nees_pos = in_pos / n;
+  s.nees_vel = in_vel / n;
+  s.nees_att = in_att / n;
+  return s;
+}
+
+void print(const char* name, const Scores& s) {
+  std::printf("%s: n=%d  horiz pos RMS %.3f m  vert %.3f m  horiz vel %.4f m/s  pitch %.4f deg  roll %.4f deg  "
+              "heading %.4f deg  NEES in 95%%: pos %.2f vel %.2f att %.2f\n",
+              name, s.n, s.h_pos, s.v_pos, s.h_vel, s.pitch, s.roll, s.heading, s.nees_pos, s.nees_vel, s.nees_att);
+  std::fflush(stdout);
+}
+
+void expectTargets(const Scores& s) {
+  EXPECT_GT(s.n, 100);
+  EXPECT_LE(s.h_pos, 0.35) << "target: horizontal position RMS <= 0.35 m";
+  EXPECT_LE(s.v_pos, 0.35) << "target: vertical position RMS <= 0.35 m";
+  EXPECT_LE(s.h_vel, 0.04) << "target: horizontal velocity RMS <= 0.04 m/s";
+  EXPECT_LE(s.pitch, 0.02) << "target: pitch RMS <= 0.02 deg";
+  EXPECT_LE(s.roll, 0.02) << "target: roll RMS <= 0.02 deg";
+  EXPECT_LE(s.heading, 0.15) << "target: heading RMS <= 0.15 deg";
+}
+
+vn::sim::SimConfig config(const std::string& yaml) {
+  auto c = vn::sim::simConfigFromYamlText(yaml);
+  EXPECT_TRUE(c.ok()) << c.message();
+  return c.ok() ? *c : vn::sim::SimConfig{};
+}
+
+NavigatorOptions navOptions(const vn::sim::SimConfig& c) {
+  NavigatorOptions o;
+  o.decimal_year = c.scenario_options.decimal_year;
+  o.antenna_offset = c.gnss.antenna_offset;
+  return o;
+}
+
+TEST(InsAccuracy, DriveWithGnssMagAndBaroMeetsTheTargets) {
+  const auto c = config(driveYaml(240.0, 1));
+  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+  EXPECT_FALSE(r.any_nan);
+  const Scores s = score(r, 60.0);
+  print("drive (GNSS pos+vel, mag, baro)", s);
+  expectTargets(s);
+  for (const Epoch& e : r.epochs) {
+    if (e.time >= 60.0) {
+      EXPECT_NE(e.mode, InsMode::kNotTracking) << "at " << e.time;
+    }
+  }
+}
+
+TEST(InsAccuracy, DriveFilterIsConsistent) {
+  const auto c = config(driveYaml(240.0, 2));
+  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+  const Scores s = score(r, 60.0);
+  print("drive consistency (seed 2)", s);
+  EXPECT_GE(s.nees_pos, 0.9) << "target: position NEES inside its 95 % interval >= 90 % of the run";
+  EXPECT_GE(s.nees_vel, 0.9) << "target: velocity NEES inside its 95 % interval >= 90 % of the run";
+  EXPECT_GE(s.nees_att, 0.9) << "target: attitude NEES inside its 95 % interval >= 90 % of the run";
+}
+
+TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
+  const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
+  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+  double worst_outage = 0.0, worst_after = 0.0;
+  for (const Epoch& e : r.epochs) {
+    const double h = e.pos_err.head<2>().norm();
+    if (e.in_outage) worst_outage = std::max(worst_outage, h);
+    // Re-converged: back within three times the steady-state target from 10 s after the return.
+    const bool settled = (e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0;
+    if (settled) worst_after = std::max(worst_after, h);
+  }
+  std::printf("outages: worst horizontal error during 30 s outages %.2f m, worst 10 s after return %.2f m\n",
+              worst_outage, worst_after);
+  EXPECT_LE(worst_outage, 5.0) << "target: horizontal error <= 5 m at every instant of a 30 s outage";
+  EXPECT_LE(worst_after, 1.05) << "target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
+}
+
+TEST(InsAccuracy, PositionsOnlyAt200HzSelfAlignsAndMeetsTheTargets) {
+  const auto c = config(driveYaml(240.0, 4));
+  HarnessOptions h;
+  h.imu_decimation = 4;
+  h.gnss_velocity = false;
+  h.use_mag = false;
+  h.use_baro = false;
+  const RunResult r = runNavigator(c, navOptions(c), h);
+  EXPECT_FALSE(r.any_nan);
+  const Scores s = score(r, 60.0);
+  print("drive positions only, 200 Hz, no mag/baro/initial state", s);
+  expectTargets(s);
+}
+
+}  // namespace
+}  // namespace vn::nav::testing
