@@ -34,7 +34,10 @@ struct AhrsInputs {
 
 struct AhrsErrors {
   double time = 0.0;
-  Eigen::Vector3d phi = Eigen::Vector3d::Zero();  // rad, q_true = exp(phi) q_est
+  Eigen::Vector3d phi = Eigen::Vector3d::Zero();  // rad, q_true = exp(phi) q_est; heading error = phi_D
+  // Estimated minus true direction of down in body axes: the tilt error
+  // (rad, small angle) independent of any heading error.
+  Eigen::Vector3d tilt_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d bias_error = Eigen::Vector3d::Zero();  // rad/s, estimate - truth (b + G f_b)
 };
 
@@ -121,6 +124,7 @@ inline AhrsRunResult runAhrs(const std::string& sim_yaml, AhrsFilter& ahrs, cons
       AhrsErrors e;
       e.time = truth.time;
       e.phi = rotationVectorFromQuaternion(truth.q_nb * ahrs.attitude().conjugate());
+      e.tilt_b = ahrs.attitude().conjugate() * Eigen::Vector3d::UnitZ() - truth.q_nb.conjugate() * Eigen::Vector3d::UnitZ();
       sim->fillTruth(record);
       e.bias_error = ahrs.gyroBias() - effectiveGyroBias(record);
       out.errors.push_back(e);
@@ -133,7 +137,7 @@ inline AhrsRunResult runAhrs(const std::string& sim_yaml, AhrsFilter& ahrs, cons
   return out;
 }
 
-// RMS over the errors with time >= from: (tilt = |phi_N, phi_E|, heading = phi_D), rad.
+// RMS over the errors with time in [from, to]: tilt = |tilt_b|, heading = |phi_D|, rad.
 struct AhrsRms {
   double tilt = 0.0, heading = 0.0, max_tilt = 0.0, max_heading = 0.0;
 };
@@ -142,7 +146,7 @@ inline AhrsRms rmsAfter(const std::vector<AhrsErrors>& errors, double from, doub
   int n = 0;
   for (const AhrsErrors& e : errors) {
     if (e.time < from || e.time > to) continue;
-    const double tilt = e.phi.head<2>().norm(), heading = std::abs(e.phi.z());
+    const double tilt = e.tilt_b.norm(), heading = std::abs(e.phi.z());
     r.tilt += tilt * tilt;
     r.heading += heading * heading;
     r.max_tilt = std::max(r.max_tilt, tilt);

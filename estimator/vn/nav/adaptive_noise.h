@@ -28,7 +28,7 @@ struct AdaptiveNoiseOptions {
   double base_sigma = 0.05;
   // R = base R * (1 + adaptive_gain * max(0, averaged e - threshold)).
   // 0 keeps R fixed (a statically tuned filter).
-  double adaptive_gain = 1.0;
+  double adaptive_gain = 10.0;
   // e below this counts as undisturbed (chi-square/m of a 3-vector stays under
   // 4 for 99% of undisturbed samples).
   double threshold = 4.0;

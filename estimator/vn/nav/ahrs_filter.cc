@@ -234,9 +234,13 @@ void AhrsFilter::updateMag(const Eigen::Vector3d& mag_b, const Eigen::Vector3d& 
   const double S = P_(2, 2) + R;
   if (!(S > 0.0) || !std::isfinite(S)) return;
   Vector6 K = P_.col(2) / S;
-  // No gain on roll and pitch: the magnetometer must never tilt the attitude.
+  // No gain on roll and pitch, and on the gyro bias only along the down axis
+  // (the bias that turns the heading): the magnetometer must never tilt the
+  // attitude, not even later through a corrupted bias.
   K(0) = 0.0;
   K(1) = 0.0;
+  const Eigen::Vector3d down_b = C_bn.col(2);
+  K.tail<3>() = down_b * down_b.dot(K.tail<3>());
   Matrix6 IKH = Matrix6::Identity();
   IKH.col(2) -= K;
   P_ = IKH * P_ * IKH.transpose() + R * K * K.transpose();

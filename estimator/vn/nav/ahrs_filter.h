@@ -10,8 +10,9 @@
 // An error-state Kalman filter with 6 states: the attitude error phi, a small
 // rotation in the NED frame (q_true = exp(phi) * q_est), and the gyro bias
 // error (body, rad/s).  The accelerometer observes roll and pitch only; the
-// magnetometer observes heading only: its gain on the roll/pitch errors is
-// removed, so a magnetic disturbance can never tilt the attitude.  Both
+// magnetometer observes heading only: its gain on the roll/pitch errors and on
+// the gyro bias across the down axis is removed, so a magnetic disturbance can
+// never tilt the attitude.  Both
 // measurement noises adapt to the innovation statistics (adaptive_noise.h).
 //
 // Units: SI and radians everywhere, also in the YAML (`ahrs:` mapping with the
@@ -44,11 +45,11 @@ struct AhrsOptions {
   double initial_heading_sigma = 0.087;
   // Accelerometer as gravity reference (m/s^2 per axis): the base noise covers
   // sensor noise and small vibration; accelerations inflate it.
-  AdaptiveNoiseOptions accel{0.05, 1.0, 4.0, 0.02, 2.0, 1e6};
+  AdaptiveNoiseOptions accel{0.05, 10.0, 4.0, 0.02, 2.0, 1e6};
   // Magnetometer (Gauss per axis, compensated field): noise plus the residual
   // of a hard/soft-iron calibration.  The heading sigma is base_sigma divided
   // by the horizontal reference field.
-  AdaptiveNoiseOptions mag{0.005, 1.0, 4.0, 0.02, 5.0, 1e6};
+  AdaptiveNoiseOptions mag{0.005, 10.0, 4.0, 0.02, 5.0, 1e6};
   // Below this horizontal reference field (Gauss) the magnetometer carries no
   // usable heading (near the magnetic poles) and is not used.
   double min_horizontal_field = 0.02;
