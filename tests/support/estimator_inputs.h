@@ -1,0 +1,183 @@
+// vn-estimator's inputs from vn-sim's physics run in-process: the driver
+// messages (imu_t, gnss_t) an ideal vn-driver would publish for each sample,
+// and the i2Nav/KF-GINS files (200 Hz increments, 5 Hz positions) with the
+// truth in the .nav layout.  For the estimator tests and benchmark.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "vn/estimator/i2nav_format.h"
+#include "vn/gnss_t.hpp"
+#include "vn/imu_t.hpp"
+#include "vn/nav/rotations.h"
+#include "vn/sim/physics.h"
+#include "vn/sim/sim_config.h"
+
+namespace vn::estimator::testing {
+
+inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// The simulated device booted 5 s before the scenario; GPS week 2400, tow 100000 s at scenario start.
+inline constexpr std::int64_t kBootOffsetNs = 5'000'000'000;
+inline constexpr std::int64_t kGpsWeek = 2400;
+inline constexpr double kTowAtStart = 100000.0;
+
+inline std::int64_t startupNs(double t) { return kBootOffsetNs + std::llround(t * 1e9); }
+inline std::int64_t gpsNs(double t) {
+  return kGpsWeek * 604'800'000'000'000 + std::llround((kTowAtStart + t) * 1e9);
+}
+
+// The issue's accuracy setup: `scenario` with VN-200-level sensors and 5 Hz
+// GNSS with WHITE noise 1.5 m horizontal, 3 m vertical, 0.05 m/s (the
+// Gauss-Markov correlation time at the minimum vn-sim accepts, 1 ms, is white
+// at 5 Hz: phi = exp(-200)).
+inline vn::sim::SimConfig issueConfig(const std::string& scenario, double duration, std::uint64_t seed) {
+  auto config = vn::sim::simConfigFromYamlText("{}");
+  vn::sim::SimConfig c = *config;
+  c.scenario = scenario;
+  c.scenario_options.duration = duration;
+  c.scenario_options.seed = seed;
+  c.gnss.horizontal_sigma = 1.5;
+  c.gnss.vertical_sigma = 3.0;
+  c.gnss.position_correlation_time = 1e-3;
+  c.gnss.velocity_noise = 0.05;
+  return c;
+}
+
+// imu_t as vn-driver publishes the default IMU output: TimeStartup, TimeGps,
+// TimeStatus, uncompensated and "compensated" (here equal: no user
+// compensation) accel / gyro, mag, pressure, delta theta / velocity in body.
+inline void toImuMessage(const vn::sim::PhysicsSample& s, vn::imu_t& m) {
+  const double t = s.truth.truth.time;
+  m.utime = 1'700'000'000'000'000 + std::llround(t * 1e6);
+  m.time.has_time_startup = 1;
+  m.time.time_startup_ns = startupNs(t);
+  m.time.has_time_gps = 1;
+  m.time.time_gps_ns = gpsNs(t);
+  m.time.has_time_status = 1;
+  m.time.time_status = vn::device_time_t::TIME_STATUS_TIME_OK | vn::device_time_t::TIME_STATUS_DATE_OK;
+  m.has_uncomp_accel = m.has_uncomp_gyro = m.has_accel = m.has_angular_rate = 1;
+  m.has_delta_time = m.has_delta_theta = m.has_delta_vel = 1;
+  m.delta_frame = vn::imu_t::DELTA_FRAME_BODY;
+  m.delta_time_s = static_cast<float>(s.imu.dt);
+  for (int i = 0; i < 3; ++i) {
+    m.uncomp_accel_mps2[i] = m.accel_mps2[i] = static_cast<float>(s.imu.accel[i]);
+    m.uncomp_gyro_radps[i] = m.angular_rate_radps[i] = static_cast<float>(s.imu.gyro[i]);
+    m.delta_theta_deg[i] = static_cast<float>(s.imu.delta_theta[i] * kRadToDeg);
+    m.delta_vel_mps[i] = static_cast<float>(s.imu.delta_v[i]);
+  }
+  m.has_mag = m.has_uncomp_mag = s.has_mag_baro ? 1 : 0;
+  m.has_pres = s.has_mag_baro ? 1 : 0;
+  for (int i = 0; i < 3; ++i) m.mag_gauss[i] = m.uncomp_mag_gauss[i] = static_cast<float>(s.mag[i]);
+  m.pres_kpa = static_cast<float>(s.baro.pressure);
+}
+
+// gnss_t for the fix delivered at this sample: the packet carries
+// TimeStartup only (as the default GNSS output), the fix its own Tow/Week.
+inline void toGnssMessage(const vn::sim::PhysicsSample& s, const vn::sim::GnssFix& fix, vn::gnss_t& m) {
+  const double t = s.truth.truth.time;
+  m.utime = 1'700'000'000'000'000 + std::llround(t * 1e6);
+  m.time = vn::device_time_t{};
+  m.time.has_time_startup = 1;
+  m.time.time_startup_ns = startupNs(t);
+  m.has_tow = m.has_week = 1;
+  m.tow_ns = std::llround((kTowAtStart + fix.time) * 1e9);
+  m.week = static_cast<std::int32_t>(kGpsWeek);
+  m.has_fix = m.has_num_sats = 1;
+  m.fix = static_cast<std::int8_t>(fix.fix);
+  m.num_sats = static_cast<std::int16_t>(fix.num_sats);
+  m.has_pos_lla = 1;
+  m.lat_deg = fix.latitude * kRadToDeg;
+  m.lon_deg = fix.longitude * kRadToDeg;
+  m.alt_m = fix.height;
+  m.has_vel_ned = m.has_pos_u = m.has_vel_u = 1;
+  for (int i = 0; i < 3; ++i) {
+    m.vel_ned_mps[i] = static_cast<float>(fix.velocity_ned[i]);
+    m.pos_u_ned_m[i] = static_cast<float>(fix.position_sigma_ned[i]);
+  }
+  m.vel_u_mps = static_cast<float>(fix.speed_sigma);
+}
+
+// The i2Nav export of a simulation.
+struct I2navData {
+  std::vector<nav::ImuSample> imu;     // increments at 800 / imu_divisor Hz
+  std::vector<nav::GnssSample> gnss;   // positions only, at the receiver's rate
+  std::vector<I2navNavRecord> truth;   // the true state at every IMU record's time
+};
+
+// Runs `config` to its end.  Consecutive 800 Hz increments are combined
+// exactly: attitude changes compose as quaternions, and each velocity
+// increment is rotated into the body frame at the start of the combined
+// interval.  Times are seconds of GPS week (kTowAtStart at scenario start).
+inline Result<I2navData> exportI2nav(const vn::sim::SimConfig& config, const std::string& data_dir,
+                                     int imu_divisor = 4) {
+  auto sim = vn::sim::PhysicsSimulation::create(config, data_dir);
+  if (!sim) return sim.status();
+  I2navData out;
+  Eigen::Quaterniond q_acc = Eigen::Quaterniond::Identity();  // b0 -> current body
+  Eigen::Vector3d dv_acc = Eigen::Vector3d::Zero();
+  double dt_acc = 0.0;
+  int count = 0;
+  while (!sim->done()) {
+    const vn::sim::PhysicsSample& s = sim->step();
+    if (s.gnss && s.gnss->fix != vn::sim::GnssFixType::kNoFix) {
+      nav::GnssSample g;
+      g.time = kTowAtStart + s.gnss->time;
+      g.fix = static_cast<int>(s.gnss->fix);
+      g.latitude = s.gnss->latitude;
+      g.longitude = s.gnss->longitude;
+      g.height = s.gnss->height;
+      g.position_sigma = s.gnss->position_sigma_ned;
+      out.gnss.push_back(g);
+    }
+    if (s.imu.dt <= 0.0) continue;  // the t = 0 sample has no increment
+    dv_acc += q_acc * s.imu.delta_v;
+    q_acc = (q_acc * nav::quaternionFromRotationVector(s.imu.delta_theta)).normalized();
+    dt_acc += s.imu.dt;
+    if (++count < imu_divisor) continue;
+    nav::ImuSample imu;
+    imu.time = kTowAtStart + s.truth.truth.time;
+    imu.dt = dt_acc;
+    imu.delta_theta = nav::rotationVectorFromQuaternion(q_acc);
+    imu.delta_v = dv_acc;
+    out.imu.push_back(imu);
+    const vn::sim::TruthState& t = s.truth.truth;
+    I2navNavRecord r;
+    r.week = static_cast<int>(kGpsWeek);
+    r.time = imu.time;
+    r.latitude_deg = t.latitude * kRadToDeg;
+    r.longitude_deg = t.longitude * kRadToDeg;
+    r.height = t.height;
+    r.velocity_ned = t.velocity_ned;
+    const Eigen::Vector3d ypr = nav::yprFromQuaternion(t.q_nb);
+    r.yaw_deg = ypr.x() * kRadToDeg;
+    r.pitch_deg = ypr.y() * kRadToDeg;
+    r.roll_deg = ypr.z() * kRadToDeg;
+    out.truth.push_back(r);
+    q_acc = Eigen::Quaterniond::Identity();
+    dv_acc.setZero();
+    dt_acc = 0.0;
+    count = 0;
+  }
+  return out;
+}
+
+// Writes dir/imu.txt, dir/gnss.pos, dir/truth.nav.
+inline Status writeI2navData(const I2navData& data, const std::string& dir) {
+  std::ofstream imu(dir + "/imu.txt"), gnss(dir + "/gnss.pos"), truth(dir + "/truth.nav");
+  if (!imu || !gnss || !truth) return Status::Error(dir + ": cannot create the i2Nav files");
+  for (const auto& s : data.imu) writeI2navImu(imu, s);
+  for (const auto& g : data.gnss) writeI2navGnss(gnss, g);
+  for (const auto& r : data.truth) writeI2navNav(truth, r);
+  imu.close();
+  gnss.close();
+  truth.close();
+  if (!imu || !gnss || !truth) return Status::Error(dir + ": writing the i2Nav files failed");
+  return Status::Ok();
+}
+
+}  // namespace vn::estimator::testing
