@@ -210,6 +210,7 @@ int main(int argc, char** argv) {
   while (!g_stop) {
     // Bounded wait: the loop notices a signal within 100 ms and never spins.
     if (lcm.handleTimeout(100) < 0) {
+      if (g_stop) break;  // the signal interrupted the wait
       spdlog::error("LCM receive failed");
       return kExitRuntime;
     }

@@ -1,0 +1,340 @@
+// vn-estimator as a process: live behind vn-sim (drive) + vn-driver, its
+// INS_STATE against SIM_TRUTH, the live inputs recorded with lcm::LogFile and
+// replayed with --log (bit-identical INS_STATE), KMD/KAD over REG_REQ, the
+// command line (help, exit codes, signals) and the i2Nav mode.
+#include <lcm/lcm-cpp.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "../driver/sim_process.h"
+#include "../support/estimator_inputs.h"
+#include "vn/estimator/i2nav_format.h"
+#include "vn/heave_t.hpp"
+#include "vn/ins_state_t.hpp"
+#include "vn/nav/wgs84.h"
+#include "vn/reg_request_t.hpp"
+#include "vn/sim_truth_t.hpp"
+
+namespace vn::estimator {
+namespace {
+
+using namespace std::chrono_literals;
+using vn::driver::testing::Clock;
+using vn::driver::testing::Process;
+using vn::driver::testing::uniqueLcm;
+using vn::driver::testing::uniquePath;
+using vn::driver::testing::waitForPath;
+
+const std::string kSim = VN_BINARY_DIR "/tools/vn-sim";
+const std::string kDriver = VN_BINARY_DIR "/driver/vn-driver";
+const std::string kEstimator = VN_BINARY_DIR "/estimator/vn-estimator";
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+// Records every message on the bus into an LCM log (receive time as the event
+// time) and keeps the INS_STATE and SIM_TRUTH decoded.
+class Recorder {
+ public:
+  Recorder(const std::string& url, const std::string& path) : lcm_(url), log_(path, "w") {
+    lcm_.subscribe(".*", &Recorder::onMessage, this);
+    thread_ = std::thread([this] {
+      while (!stop_) lcm_.handleTimeout(50);
+    });
+  }
+  ~Recorder() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  bool good() { return lcm_.good() && log_.good(); }
+  std::size_t insCount() {
+    std::lock_guard lock(mutex_);
+    return ins_.size();
+  }
+  std::vector<vn::ins_state_t> ins() {
+    std::lock_guard lock(mutex_);
+    return ins_;
+  }
+  std::vector<vn::sim_truth_t> truth() {
+    std::lock_guard lock(mutex_);
+    return truth_;
+  }
+  std::vector<std::int64_t> imuTimes() {
+    std::lock_guard lock(mutex_);
+    return imu_times_;
+  }
+  std::size_t count(const std::string& channel) {
+    std::lock_guard lock(mutex_);
+    return counts_[channel];
+  }
+  lcm::LCM& lcm() { return lcm_; }
+
+ private:
+  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    lcm::LogEvent e;
+    e.eventnum = 0;
+    e.timestamp = rbuf->recv_utime;
+    e.channel = channel;
+    e.datalen = static_cast<std::int32_t>(rbuf->data_size);
+    e.data = rbuf->data;
+    log_.writeEvent(&e);
+    std::lock_guard lock(mutex_);
+    ++counts_[channel];
+    if (channel == "INS_STATE") {
+      vn::ins_state_t m;
+      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) ins_.push_back(m);
+    } else if (channel == "SIM_TRUTH") {
+      vn::sim_truth_t m;
+      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) truth_.push_back(m);
+    } else if (channel == "VN200_IMU") {
+      vn::imu_t m;
+      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) imu_times_.push_back(m.time.time_startup_ns);
+    }
+  }
+  lcm::LCM lcm_;
+  lcm::LogFile log_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  std::mutex mutex_;
+  std::vector<vn::ins_state_t> ins_;
+  std::vector<vn::sim_truth_t> truth_;
+  std::vector<std::int64_t> imu_times_;
+  std::map<std::string, std::size_t> counts_;
+};
+
+// The INS_STATE bytes with utime zeroed: live publication time is the one
+// field a replay cannot reproduce.
+std::vector<std::uint8_t> bytesWithoutUtime(vn::ins_state_t m) {
+  m.utime = 0;
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
+  m.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+
+template <typename Pred>
+bool waitFor(Pred pred, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+// vn-sim's drive with the white GNSS noise, vn-driver with its
+// default outputs (IMU 400 Hz, GNSS 5 Hz), vn-estimator live; the recorder
+// runs first and the estimator starts before the device streams, so the log
+// holds every input the estimator saw.
+TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
+  const std::string port = uniquePath("est_live");
+  const std::string url = uniqueLcm(100);
+  const std::string dir = uniquePath("est_live_dir");
+  std::filesystem::create_directories(dir);
+  const std::string sim_yaml = dir + "/sim.yaml", live_log = dir + "/live.lcm", replay_log = dir + "/replay.lcm";
+  std::ofstream(sim_yaml) << "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, "
+                             "velocity_noise: 0.05}\n";
+  auto recorder = std::make_unique<Recorder>(url, live_log);
+  ASSERT_TRUE(recorder->good());
+  auto estimator = std::make_unique<Process>(kEstimator, std::vector<std::string>{"--lcm-url", url}, true);
+  std::this_thread::sleep_for(1s);  // subscribed before the first message
+  Process sim(kSim, {"--port", port, "--scenario", "drive", "--config", sim_yaml, "--speed", "1", "--lcm-url", url,
+                     "--duration", "300", "--seed", "5"});
+  ASSERT_TRUE(waitForPath(port, 10s));
+  auto driver = std::make_unique<Process>(kDriver, std::vector<std::string>{"--port", port, "--lcm-url", url}, true);
+  ASSERT_TRUE(waitFor([&] { return recorder->insCount() > 0; }, 30s)) << "no INS_STATE within 30 s";
+  // KMD then KAD as vnctl would send them to the driver (the estimator mirrors them).
+  vn::reg_request_t req{};
+  req.request_id = 1;
+  req.client = "estimator_process_test";
+  req.op = vn::reg_request_t::OP_KNOWN_MAG_DISTURBANCE;
+  req.n_values = 1;
+  req.values = {"1"};
+  recorder->lcm().publish("VN200_REG_REQ", &req);
+  req.request_id = 2;
+  req.values = {"0"};
+  recorder->lcm().publish("VN200_REG_REQ", &req);
+  std::this_thread::sleep_for(50s);
+
+  // Stop the stream first, let the estimator drain, then stop it: every input is answered.
+  EXPECT_EQ(driver->stop(), 0);
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(estimator->stop(), 0) << "vn-estimator exits 0 on SIGTERM";
+  std::this_thread::sleep_for(200ms);
+  recorder->stop();
+
+  const auto live = recorder->ins();
+  const auto truth = recorder->truth();
+  const auto imu_times = recorder->imuTimes();
+  ASSERT_GT(live.size(), 15000u) << "INS_STATE at the IMU rate (400 Hz) for ~50 s";
+  EXPECT_GT(recorder->count("VN200_REG_REQ"), 0u);
+  // The recording must hold every IMU message for the comparison to mean anything.
+  std::size_t imu_gaps = 0;
+  for (std::size_t i = 1; i < imu_times.size(); ++i) imu_gaps += imu_times[i] - imu_times[i - 1] > 3'000'000;
+  ASSERT_EQ(imu_gaps, 0u) << "the recorder lost IMU messages";
+  EXPECT_EQ(live.size(), imu_times.size()) << "one INS_STATE per IMU message (divisor 1)";
+
+  // Replay the recording.
+  Process replay(kEstimator, {"--log", live_log, "--out", replay_log});
+  ASSERT_EQ(replay.waitExit(120s), 0);
+  lcm::LogFile out(replay_log, "r");
+  ASSERT_TRUE(out.good());
+  std::map<std::int64_t, std::vector<std::uint8_t>> replayed;
+  std::size_t inputs_copied = 0;
+  while (const lcm::LogEvent* e = out.readNextEvent()) {
+    if (e->channel == "INS_STATE") {
+      vn::ins_state_t m;
+      ASSERT_GE(m.decode(e->data, 0, e->datalen), 0);
+      replayed[m.time_startup_ns] = bytesWithoutUtime(m);
+    } else if (e->channel == "VN200_IMU") {
+      ++inputs_copied;
+    }
+  }
+  EXPECT_EQ(inputs_copied, imu_times.size()) << "OUT.lcm holds the inputs too";
+  EXPECT_EQ(replayed.size(), live.size());
+  std::size_t identical = 0;
+  for (const auto& m : live) {
+    auto it = replayed.find(m.time_startup_ns);
+    if (it != replayed.end() && it->second == bytesWithoutUtime(m)) ++identical;
+  }
+  EXPECT_EQ(identical, live.size()) << "log mode must reproduce every live INS_STATE bit for bit";
+
+  // Tracking: the last 10 s of the live run against the truth at the same device time.
+  std::map<std::int64_t, const vn::sim_truth_t*> by_time;
+  for (const auto& t : truth) by_time[t.time_startup_ns] = &t;
+  std::size_t tracking = 0, compared = 0;
+  double worst_h = 0.0, worst_yaw = 0.0;
+  for (const auto& m : live) {
+    if (m.time_startup_ns < live.back().time_startup_ns - 10'000'000'000) continue;
+    if ((m.ins_status & vn::ins_state_t::INS_MODE_MASK) != vn::ins_state_t::INS_MODE_TRACKING) continue;
+    ++tracking;
+    auto it = by_time.lower_bound(m.time_startup_ns - 1'300'000);
+    if (it == by_time.end() || std::llabs(it->first - m.time_startup_ns) > 1'300'000) continue;
+    const vn::sim_truth_t& t = *it->second;
+    const double lat = t.lat_deg * kDegToRad;
+    const double dn = (m.lat_deg - t.lat_deg) * kDegToRad * (nav::meridianRadius(lat) + t.alt_m);
+    const double de = (m.lon_deg - t.lon_deg) * kDegToRad * (nav::primeVerticalRadius(lat) + t.alt_m) * std::cos(lat);
+    worst_h = std::max(worst_h, std::hypot(dn, de));
+    worst_yaw = std::max(worst_yaw, std::abs(std::remainder(m.ypr_deg[0] - t.ypr_deg[0], 360.0)));
+    ++compared;
+  }
+  EXPECT_GT(tracking, 3000u) << "INS_STATE in mode Tracking for the last 10 s (needs the real Navigator)";
+  EXPECT_GT(compared, 500u) << "truth at the INS_STATE times";
+  EXPECT_LT(worst_h, 3.0) << "horizontal error while tracking [m]";
+  EXPECT_LT(worst_yaw, 2.0) << "heading error while tracking [deg]";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EstimatorProcess, HelpDocumentsEveryFlagAndTheExitCodes) {
+  const std::string out = uniquePath("est_help") + ".txt";
+  // Process sends stdout to /dev/null when quiet; run through a shell to capture it.
+  const int rc = std::system((kEstimator + " --help > " + out).c_str());
+  ASSERT_EQ(rc, 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* flag : {"--prefix", "--output-prefix", "--lcm-url", "--config", "--data-dir", "--log", "--out",
+                           "--imu", "--gnss", "--stats-interval", "Exit codes", "0 ", "1 ", "2 ", "SIGINT", "SIGTERM"}) {
+    EXPECT_NE(text.find(flag), std::string::npos) << "--help lacks " << flag;
+  }
+  std::filesystem::remove(out);
+}
+
+TEST(EstimatorProcess, BadFlagsAndConfigurationExitOne) {
+  const std::string dir = uniquePath("est_flags");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/bad.yaml") << "output_divisor: 0\n";
+  std::ofstream(dir + "/imu.txt") << "1 0 0 0 0 0 0\n1.005 0 0 0 0 0 0\n";
+  std::ofstream(dir + "/bad.pos") << "1 45 7 300 1 1\n";
+  auto run = [](std::vector<std::string> args) {
+    Process p(kEstimator, std::move(args));
+    return p.waitExit(20s);
+  };
+  EXPECT_EQ(run({"--no-such-flag"}), 1);
+  EXPECT_EQ(run({"--config", dir + "/bad.yaml", "--lcm-url", uniqueLcm(101)}), 1);
+  EXPECT_EQ(run({"--config", dir + "/missing.yaml"}), 1);
+  EXPECT_EQ(run({"--log", dir + "/missing.lcm"}), 1);
+  EXPECT_EQ(run({"--imu", dir + "/imu.txt"}), 1);  // needs --gnss
+  EXPECT_EQ(run({"--imu", dir + "/imu.txt", "--gnss", dir + "/bad.pos"}), 1);  // needs --out
+  EXPECT_EQ(run({"--imu", dir + "/imu.txt", "--gnss", dir + "/bad.pos", "--out", dir + "/x.nav"}), 1);  // bad line
+  EXPECT_EQ(run({"--out", dir + "/x.lcm"}), 1);  // --out without an input
+  EXPECT_EQ(run({"--data-dir", dir, "--lcm-url", uniqueLcm(102)}), 1);  // no wmm/ there
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EstimatorProcess, LiveStopsCleanlyOnSigintAndSigterm) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    Process p(kEstimator, {"--lcm-url", uniqueLcm(103)});
+    std::this_thread::sleep_for(500ms);
+    ASSERT_EQ(p.waitExit(10ms), -1) << "still running before the signal";
+    p.signal(sig);
+    EXPECT_EQ(p.waitExit(3s), 0) << "signal " << sig;
+  }
+}
+
+// The live process with no traffic waits in lcm.handleTimeout: it must not spin a core.
+TEST(EstimatorProcess, IdleLiveProcessDoesNotSpin) {
+  Process p(kEstimator, {"--lcm-url", uniqueLcm(104)});
+  std::this_thread::sleep_for(500ms);
+  auto cpuTicks = [&] {
+    std::ifstream stat("/proc/" + std::to_string(p.pid()) + "/stat");
+    std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = s.rfind(')');
+    std::istringstream rest(s.substr(close + 2));
+    std::string field;
+    long utime = 0, stime = 0;
+    for (int i = 3; i <= 15 && rest >> field; ++i) {
+      if (i == 14) utime = std::stol(field);
+      if (i == 15) stime = std::stol(field);
+    }
+    return utime + stime;
+  };
+  const long before = cpuTicks();
+  std::this_thread::sleep_for(2s);
+  const long used = cpuTicks() - before;
+  EXPECT_LT(used, 20) << "CPU ticks (1/100 s) in 2 s idle: " << used;  // < 10 % of a core
+  EXPECT_EQ(p.stop(), 0);
+}
+
+TEST(EstimatorProcess, OutputPrefixRenamesTheChannels) {
+  const std::string url = uniqueLcm(105);
+  lcm::LCM bus(url);
+  ASSERT_TRUE(bus.good());
+  std::atomic<int> prefixed{0}, plain{0};
+  struct Counter {
+    std::atomic<int>* n;
+    void on(const lcm::ReceiveBuffer*, const std::string&) { ++*n; }
+  } a{&prefixed}, b{&plain};
+  bus.subscribe("P2_INS_STATE", &Counter::on, &a);
+  bus.subscribe("INS_STATE", &Counter::on, &b);
+  Process p(kEstimator, {"--lcm-url", url, "--prefix", "DEV2", "--output-prefix", "P2"});
+  std::this_thread::sleep_for(700ms);
+  vn::imu_t m{};
+  m.time.has_time_startup = 1;
+  m.has_delta_time = m.has_delta_theta = m.has_delta_vel = 1;
+  m.delta_frame = vn::imu_t::DELTA_FRAME_BODY;
+  m.delta_time_s = 0.0025f;
+  for (int i = 0; i < 20; ++i) {
+    m.time.time_startup_ns = 1'000'000'000 + i * 2'500'000;
+    bus.publish("DEV2_IMU", &m);
+    bus.publish("VN200_IMU", &m);  // not the configured prefix: ignored
+    bus.handleTimeout(5);
+  }
+  waitFor([&] {
+    bus.handleTimeout(20);
+    return prefixed >= 20;
+  }, 3s);
+  EXPECT_EQ(prefixed.load(), 20);
+  EXPECT_EQ(plain.load(), 0);
+  EXPECT_EQ(p.stop(), 0);
+}
+
+}  // namespace
+}  // namespace vn::estimator
