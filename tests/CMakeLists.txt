@@ -101,3 +101,8 @@ foreach(t device_session_test driver_process_test register_service_test)
     add_dependencies(${t} vn-sim vn-driver)
   endif()
 endforeach()
+
+# The offline estimator benchmark runs the pipeline and log processing.
+if(TARGET estimator_offline_bench AND TARGET vn_estimator)
+  target_link_libraries(estimator_offline_bench PRIVATE vn_estimator)
+endif()

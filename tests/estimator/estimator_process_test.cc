@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -176,11 +177,16 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
   const auto imu_times = recorder->imuTimes();
   ASSERT_GT(live.size(), 15000u) << "INS_STATE at the IMU rate (400 Hz) for ~50 s";
   EXPECT_GT(recorder->count("VN200_REG_REQ"), 0u);
-  // The recording must hold every IMU message for the comparison to mean anything.
-  std::size_t imu_gaps = 0;
-  for (std::size_t i = 1; i < imu_times.size(); ++i) imu_gaps += imu_times[i] - imu_times[i - 1] > 3'000'000;
-  ASSERT_EQ(imu_gaps, 0u) << "the recorder lost IMU messages";
-  EXPECT_EQ(live.size(), imu_times.size()) << "one INS_STATE per IMU message (divisor 1)";
+  // The recording must hold exactly the IMU messages the estimator saw (one
+  // INS_STATE each, divisor 1), or the comparison would mean nothing.  Gaps
+  // upstream (the device or driver skipping a packet) are the same for both.
+  std::size_t upstream_gaps = 0;
+  for (std::size_t i = 1; i < imu_times.size(); ++i) upstream_gaps += imu_times[i] - imu_times[i - 1] > 3'000'000;
+  std::printf("%zu IMU messages recorded, %zu gaps upstream, %zu INS_STATE\n", imu_times.size(), upstream_gaps,
+              live.size());
+  std::vector<std::int64_t> live_times;
+  for (const auto& m : live) live_times.push_back(m.time_startup_ns);
+  ASSERT_EQ(live_times, imu_times) << "the recorder and the estimator saw different IMU messages (UDP loss)";
 
   // Replay the recording.
   Process replay(kEstimator, {"--log", live_log, "--out", replay_log});

@@ -1,0 +1,113 @@
+// Offline processing speed of vn-estimator: 800 Hz IMU + 5 Hz GNSS from
+// vn-sim's drive (60 s), through the EstimatorPipeline as decoded messages,
+// and through processLog from an LCM log file (decode included) as
+// `vn-estimator --log` does.  The counter x_real_time is simulated seconds
+// per CPU second; the issue's target is >= 1000.
+#include <benchmark/benchmark.h>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "../support/estimator_inputs.h"
+#include "vn/estimator/log_processing.h"
+
+namespace {
+
+constexpr double kSeconds = 60.0;
+
+struct Inputs {
+  std::vector<vn::imu_t> imu;
+  std::vector<std::pair<std::size_t, vn::gnss_t>> gnss;  // delivered before imu[first]
+  std::string log_path;
+};
+
+const Inputs& inputs() {
+  static const Inputs in = [] {
+    Inputs r;
+    auto sim = vn::sim::PhysicsSimulation::create(vn::estimator::testing::issueConfig("drive", kSeconds, 1),
+                                                  VN_DATA_DIR);
+    if (!sim) {
+      std::fprintf(stderr, "%s\n", sim.message().c_str());
+      std::abort();
+    }
+    while (!sim->done()) {
+      const auto& s = sim->step();
+      if (s.gnss) {
+        vn::gnss_t g;
+        vn::estimator::testing::toGnssMessage(s, *s.gnss, g);
+        r.gnss.emplace_back(r.imu.size(), g);
+      }
+      if (s.imu.dt <= 0.0) continue;
+      vn::imu_t m;
+      vn::estimator::testing::toImuMessage(s, m);
+      r.imu.push_back(m);
+    }
+    r.log_path = "/tmp/vn_estimator_offline_bench_" + std::to_string(::getpid()) + ".lcm";
+    lcm::LogFile log(r.log_path, "w");
+    std::vector<std::uint8_t> buf(4096);
+    auto write = [&](const std::string& channel, const auto& msg) {
+      const int n = msg.getEncodedSize();
+      msg.encode(buf.data(), 0, n);
+      lcm::LogEvent e{};
+      e.timestamp = msg.utime;
+      e.channel = channel;
+      e.datalen = n;
+      e.data = buf.data();
+      log.writeEvent(&e);
+    };
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < r.imu.size(); ++i) {
+      while (g < r.gnss.size() && r.gnss[g].first == i) write("VN200_GNSS", r.gnss[g++].second);
+      write("VN200_IMU", r.imu[i]);
+    }
+    return r;
+  }();
+  return in;
+}
+
+void pipelineMessages(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < in.imu.size(); ++i) {
+      while (g < in.gnss.size() && in.gnss[g].first == i) (*pipeline)->addGnss(in.gnss[g++].second);
+      benchmark::DoNotOptimize((*pipeline)->addImu(in.imu[i], 0));
+    }
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+  state.counters["ns_per_imu"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * in.imu.size()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
+}
+BENCHMARK(pipelineMessages)->Unit(benchmark::kMillisecond);
+
+void logFile(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, "", channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  std::remove(inputs().log_path.c_str());
+  return 0;
+}

@@ -1,0 +1,116 @@
+// The issue's offline target: vn-sim's drive exported to the i2Nav/KF-GINS
+// files -- 200 Hz increments and 5 Hz positions only (no velocity, no
+// magnetometer), GNSS white noise 1.5 m horizontal / 3 m vertical -- run
+// through `vn-estimator --imu --gnss --out` with the default configuration
+// (no initial state: it aligns by itself), scored against the true state
+// after the first 60 s:
+//   horizontal position RMS <= 0.35 m, vertical <= 0.35 m,
+//   horizontal velocity RMS <= 0.04 m/s, pitch and roll RMS <= 0.02 deg,
+//   heading RMS <= 0.15 deg.
+// The targets are the issue's; the test prints the measured figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "../driver/sim_process.h"
+#include "../support/estimator_inputs.h"
+#include "vn/nav/wgs84.h"
+
+namespace vn::estimator {
+namespace {
+
+using namespace std::chrono_literals;
+const std::string kEstimator = VN_BINARY_DIR "/estimator/vn-estimator";
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+struct Score {
+  std::size_t scored = 0, expected = 0;
+  double horizontal = 0, vertical = 0, velocity = 0, roll = 0, pitch = 0, heading = 0;  // RMS
+};
+
+Score score(const std::vector<I2navNavRecord>& result, const std::vector<I2navNavRecord>& truth, double from) {
+  std::map<long long, const I2navNavRecord*> by_epoch;
+  for (const auto& r : result) by_epoch[std::llround(r.time * 200.0)] = &r;
+  Score s;
+  for (const auto& t : truth) {
+    if (t.time < from) continue;
+    ++s.expected;
+    auto it = by_epoch.find(std::llround(t.time * 200.0));
+    if (it == by_epoch.end()) continue;
+    const I2navNavRecord& r = *it->second;
+    const double lat = t.latitude_deg * kDegToRad;
+    const double dn = (r.latitude_deg - t.latitude_deg) * kDegToRad * (nav::meridianRadius(lat) + t.height);
+    const double de =
+        (r.longitude_deg - t.longitude_deg) * kDegToRad * (nav::primeVerticalRadius(lat) + t.height) * std::cos(lat);
+    s.horizontal += dn * dn + de * de;
+    s.vertical += (r.height - t.height) * (r.height - t.height);
+    s.velocity += (r.velocity_ned - t.velocity_ned).head<2>().squaredNorm();
+    s.roll += std::pow(std::remainder(r.roll_deg - t.roll_deg, 360.0), 2);
+    s.pitch += std::pow(r.pitch_deg - t.pitch_deg, 2);
+    s.heading += std::pow(std::remainder(r.yaw_deg - t.yaw_deg, 360.0), 2);
+    ++s.scored;
+  }
+  if (s.scored > 0) {
+    const double n = static_cast<double>(s.scored);
+    for (double* v : {&s.horizontal, &s.vertical, &s.velocity, &s.roll, &s.pitch, &s.heading}) *v = std::sqrt(*v / n);
+  }
+  return s;
+}
+
+Result<std::vector<I2navNavRecord>> runEstimator(const std::string& dir, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"--imu", dir + "/imu.txt", "--gnss", dir + "/gnss.pos", "--out", dir + "/out.nav"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  vn::driver::testing::Process p(kEstimator, args);
+  const int rc = p.waitExit(240s);
+  if (rc != 0) return Status::Error("vn-estimator exited " + std::to_string(rc));
+  return readI2navNavFile(dir + "/out.nav");
+}
+
+TEST(I2navAccuracy, DriveFromIncrementsAndPositionsOnlyMeetsTheIssueTargets) {
+  const std::string dir = vn::driver::testing::uniquePath("est_i2nav_drive");
+  std::filesystem::create_directories(dir);
+  const double duration = 360.0;
+  auto data = testing::exportI2nav(testing::issueConfig("drive", duration, 11), VN_DATA_DIR, 4);
+  ASSERT_TRUE(data) << data.message();
+  ASSERT_NEAR(static_cast<double>(data->imu.size()), duration * 200.0, 2.0) << "200 Hz increments";
+  ASSERT_NEAR(static_cast<double>(data->gnss.size()), duration * 5.0, 2.0) << "5 Hz positions";
+  ASSERT_TRUE(writeI2navData(*data, dir));
+  auto result = runEstimator(dir);
+  ASSERT_TRUE(result) << result.message();
+  const Score s = score(*result, data->truth, testing::kTowAtStart + 60.0);
+  std::printf("i2Nav drive %.0f s, scored after 60 s: %zu of %zu epochs; RMS horizontal %.3f m, vertical %.3f m, "
+              "horizontal velocity %.4f m/s, roll %.4f deg, pitch %.4f deg, heading %.4f deg\n",
+              duration, s.scored, s.expected, s.horizontal, s.vertical, s.velocity, s.roll, s.pitch, s.heading);
+  ASSERT_GE(s.scored, s.expected * 95 / 100) << "a solution at >= 95% of the epochs after 60 s";
+  EXPECT_LE(s.horizontal, 0.35) << "horizontal position RMS [m]";
+  EXPECT_LE(s.vertical, 0.35) << "vertical position RMS [m]";
+  EXPECT_LE(s.velocity, 0.04) << "horizontal velocity RMS [m/s]";
+  EXPECT_LE(s.roll, 0.02) << "roll RMS [deg]";
+  EXPECT_LE(s.pitch, 0.02) << "pitch RMS [deg]";
+  EXPECT_LE(s.heading, 0.15) << "heading RMS [deg]";
+  std::filesystem::remove_all(dir);
+}
+
+// The export's data rates: 200 Hz increments of 5 ms each, 5 Hz positions.
+TEST(I2navExport, CombinedIncrementsKeepTheDataRates) {
+  auto config = testing::issueConfig("drive", 10.0, 2);
+  auto data = testing::exportI2nav(config, VN_DATA_DIR, 4);
+  ASSERT_TRUE(data) << data.message();
+  ASSERT_EQ(data->imu.size(), 2000u);
+  ASSERT_EQ(data->truth.size(), data->imu.size());
+  for (std::size_t i = 1; i < data->imu.size(); ++i) {
+    ASSERT_NEAR(data->imu[i].time - data->imu[i - 1].time, 0.005, 1e-9);
+    ASSERT_NEAR(data->imu[i].dt, 0.005, 1e-9);
+  }
+  EXPECT_NEAR(static_cast<double>(data->gnss.size()), 50.0, 1.0);
+  for (std::size_t i = 1; i < data->gnss.size(); ++i) {
+    ASSERT_NEAR(data->gnss[i].time - data->gnss[i - 1].time, 0.2, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace vn::estimator
