@@ -42,10 +42,13 @@ const std::string kEstimator = VN_BINARY_DIR "/estimator/vn-estimator";
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Records every message on the bus into an LCM log (receive time as the event
-// time) and keeps the INS_STATE and SIM_TRUTH decoded.
+// time), doing nothing else in the handler so it keeps up on a loaded machine
+// (and with a 4 MB socket buffer, the kernel's rmem_max here).  Decoding
+// happens afterwards, from the file.
 class Recorder {
  public:
-  Recorder(const std::string& url, const std::string& path) : lcm_(url), log_(path, "w") {
+  Recorder(const std::string& url, const std::string& path)
+      : lcm_(url + "&recv_buf_size=4194304"), log_(path, "w"), path_(path) {
     lcm_.subscribe(".*", &Recorder::onMessage, this);
     thread_ = std::thread([this] {
       while (!stop_) lcm_.handleTimeout(50);
@@ -55,24 +58,9 @@ class Recorder {
   void stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
+    log_.close();  // destroying the LogFile closes and flushes it before the file is read back
   }
   bool good() { return lcm_.good() && log_.good(); }
-  std::size_t insCount() {
-    std::lock_guard lock(mutex_);
-    return ins_.size();
-  }
-  std::vector<vn::ins_state_t> ins() {
-    std::lock_guard lock(mutex_);
-    return ins_;
-  }
-  std::vector<vn::sim_truth_t> truth() {
-    std::lock_guard lock(mutex_);
-    return truth_;
-  }
-  std::vector<std::int64_t> imuTimes() {
-    std::lock_guard lock(mutex_);
-    return imu_times_;
-  }
   std::size_t count(const std::string& channel) {
     std::lock_guard lock(mutex_);
     return counts_[channel];
@@ -80,6 +68,12 @@ class Recorder {
   lcm::LCM& lcm() { return lcm_; }
 
  private:
+  struct Log {
+    Log(const std::string& path, const char* mode) : file(std::make_unique<lcm::LogFile>(path, mode)) {}
+    bool good() const { return file && file->good(); }
+    void close() { file.reset(); }
+    std::unique_ptr<lcm::LogFile> file;
+  };
   void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     lcm::LogEvent e;
     e.eventnum = 0;
@@ -87,30 +81,42 @@ class Recorder {
     e.channel = channel;
     e.datalen = static_cast<std::int32_t>(rbuf->data_size);
     e.data = rbuf->data;
-    log_.writeEvent(&e);
+    log_.file->writeEvent(&e);
     std::lock_guard lock(mutex_);
     ++counts_[channel];
-    if (channel == "INS_STATE") {
-      vn::ins_state_t m;
-      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) ins_.push_back(m);
-    } else if (channel == "SIM_TRUTH") {
-      vn::sim_truth_t m;
-      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) truth_.push_back(m);
-    } else if (channel == "VN200_IMU") {
-      vn::imu_t m;
-      if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) imu_times_.push_back(m.time.time_startup_ns);
-    }
   }
   lcm::LCM lcm_;
-  lcm::LogFile log_;
+  Log log_;
+  std::string path_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
   std::mutex mutex_;
-  std::vector<vn::ins_state_t> ins_;
-  std::vector<vn::sim_truth_t> truth_;
-  std::vector<std::int64_t> imu_times_;
   std::map<std::string, std::size_t> counts_;
 };
+
+struct Recording {
+  std::vector<vn::ins_state_t> ins;
+  std::vector<vn::sim_truth_t> truth;
+  std::vector<std::int64_t> imu_times;
+};
+
+Recording readRecording(const std::string& path) {
+  Recording r;
+  lcm::LogFile log(path, "r");
+  while (const lcm::LogEvent* e = log.readNextEvent()) {
+    if (e->channel == "INS_STATE") {
+      vn::ins_state_t m;
+      if (m.decode(e->data, 0, e->datalen) >= 0) r.ins.push_back(m);
+    } else if (e->channel == "SIM_TRUTH") {
+      vn::sim_truth_t m;
+      if (m.decode(e->data, 0, e->datalen) >= 0) r.truth.push_back(m);
+    } else if (e->channel == "VN200_IMU") {
+      vn::imu_t m;
+      if (m.decode(e->data, 0, e->datalen) >= 0) r.imu_times.push_back(m.time.time_startup_ns);
+    }
+  }
+  return r;
+}
 
 // The INS_STATE bytes with utime zeroed: live publication time is the one
 // field a replay cannot reproduce.
@@ -151,7 +157,7 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
                      "--duration", "300", "--seed", "5"});
   ASSERT_TRUE(waitForPath(port, 10s));
   auto driver = std::make_unique<Process>(kDriver, std::vector<std::string>{"--port", port, "--lcm-url", url}, true);
-  ASSERT_TRUE(waitFor([&] { return recorder->insCount() > 0; }, 30s)) << "no INS_STATE within 30 s";
+  ASSERT_TRUE(waitFor([&] { return recorder->count("INS_STATE") > 0; }, 30s)) << "no INS_STATE within 30 s";
   // KMD then KAD as vnctl would send them to the driver (the estimator mirrors them).
   vn::reg_request_t req{};
   req.request_id = 1;
@@ -172,11 +178,12 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
   std::this_thread::sleep_for(200ms);
   recorder->stop();
 
-  const auto live = recorder->ins();
-  const auto truth = recorder->truth();
-  const auto imu_times = recorder->imuTimes();
-  ASSERT_GT(live.size(), 15000u) << "INS_STATE at the IMU rate (400 Hz) for ~50 s";
   EXPECT_GT(recorder->count("VN200_REG_REQ"), 0u);
+  const Recording recording = readRecording(live_log);
+  const auto& live = recording.ins;
+  const auto& truth = recording.truth;
+  const auto& imu_times = recording.imu_times;
+  ASSERT_GT(live.size(), 15000u) << "INS_STATE at the IMU rate (400 Hz) for ~50 s";
   // The recording must hold exactly the IMU messages the estimator saw (one
   // INS_STATE each, divisor 1), or the comparison would mean nothing.  Gaps
   // upstream (the device or driver skipping a packet) are the same for both.
