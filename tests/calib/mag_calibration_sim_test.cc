@@ -1,0 +1,113 @@
+// The magnetometer calibration on vn-sim's `calibration` scenario, run
+// in-process (PhysicsSimulation): the truth (SIM_TRUTH's mag_hard_iron and
+// mag_compensation = S^-1) is the sim's own installation model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "mag_test_support.h"
+#include "vn/calib/mag_calibration.h"
+#include "vn/sim/physics.h"
+
+namespace vn::calib {
+namespace {
+
+using namespace vn::calib::testing;
+
+struct SimRun {
+  std::vector<Eigen::Vector3d> mag, accel;
+  std::vector<Attitude> attitude;
+  Eigen::Matrix3d C_true;
+  Eigen::Vector3d B_true;
+  double field = 0, declination = 0;
+};
+
+SimRun runCalibrationScenario(const std::string& mag_yaml, double duration) {
+  auto config = vn::sim::simConfigFromYamlText("seed: 11\nscenario: {name: calibration, duration: " +
+                                               std::to_string(duration) + "}\nmag: " + mag_yaml + "\n");
+  EXPECT_TRUE(config.ok()) << config.message();
+  auto sim = vn::sim::PhysicsSimulation::create(*config, VN_DATA_DIR);
+  EXPECT_TRUE(sim.ok()) << sim.message();
+  SimRun run;
+  vn::sim::SimTruthRecord truth;
+  long tick = 0;
+  while (!sim->done()) {
+    const vn::sim::PhysicsSample& s = sim->step();
+    if (tick++ % 8 != 0) continue;  // 100 Hz is plenty
+    sim->fillTruth(truth);
+    run.mag.push_back(s.mag);
+    run.accel.push_back(s.imu.accel);
+    run.attitude.push_back({truth.ypr_deg[0] * kDeg, truth.ypr_deg[1] * kDeg, truth.ypr_deg[2] * kDeg});
+    run.C_true = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(truth.mag_compensation.data());
+    run.B_true = Eigen::Map<const Eigen::Vector3d>(truth.mag_hard_iron.data());
+    const Eigen::Vector3d ned = Eigen::Map<const Eigen::Vector3d>(truth.mag_ned.data());
+    run.field = ned.norm();
+    run.declination = std::atan2(ned.y(), ned.x());
+  }
+  return run;
+}
+
+// Heading is undefined near pitch +-90 deg (yaw and roll coincide): those
+// holds are left out of the heading figures.
+double headingRms(const SimRun& run, const Eigen::Matrix3d& C, const Eigen::Vector3d& B) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < run.mag.size(); ++i) {
+    if (std::abs(run.attitude[i].pitch) > 80 * kDeg) continue;
+    const double e = angleDiff(compassHeading(C * (run.mag[i] - B), run.attitude[i], run.declination),
+                               run.attitude[i].yaw);
+    sum += e * e;
+    ++n;
+  }
+  return std::sqrt(sum / n) / kDeg;
+}
+
+TEST(MagCalibrationSim, CalibrationScenarioStrongDistortion) {
+  const SimRun run = runCalibrationScenario(
+      "{noise: 0.0015, hard_iron: [0.5, -0.35, 0.25], "
+      "soft_iron: [1.3, 0.2, -0.12, 0.2, 0.7, 0.15, -0.12, 0.15, 1.1]}",
+      200.0);
+  ASSERT_GT(run.mag.size(), 10000u);
+  MagCalibrationOptions o;
+  o.reference_norm = run.field;
+  auto cal = calibrateMagnetometer(run.mag, o);
+  ASSERT_TRUE(cal.ok()) << cal.message();
+  EXPECT_EQ(cal->result.verdict, Verdict::kAccept) << cal->result.reason;
+  // The sim's S is symmetric, so is C = S^-1: compared directly.
+  EXPECT_LE((cal->result.C - run.C_true).cwiseAbs().maxCoeff(), 0.01) << cal->result.C << "\nvs\n" << run.C_true;
+  EXPECT_LE((cal->result.B - run.B_true).norm(), 0.002) << cal->result.B.transpose();
+  const double floor = normResiduals(run.mag, run.C_true, run.B_true, run.field).rms;
+  EXPECT_LE(cal->result.residual_rms_after, 1.02 * floor);
+  EXPECT_GT(headingRms(run, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), 20.0);
+  EXPECT_LE(headingRms(run, cal->result.C, cal->result.B), 0.5);
+}
+
+TEST(MagCalibrationSim, DefaultMildDistortionWithLowerNoiseMeetsTheNormTarget) {
+  // 0.5 mG noise: the field-norm residual on the samples themselves must be <= 0.3 %.
+  const SimRun run = runCalibrationScenario(
+      "{noise: 0.0005, hard_iron: [0.02, -0.015, 0.01], "
+      "soft_iron: [1.03, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01]}",
+      190.0);
+  MagCalibrationOptions o;
+  o.reference_norm = run.field;
+  auto cal = calibrateMagnetometer(run.mag, o);
+  ASSERT_TRUE(cal.ok()) << cal.message();
+  EXPECT_LE(cal->result.residual_rms_after / run.field, 0.003);
+  EXPECT_LE((cal->result.C - run.C_true).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_LE((cal->result.B - run.B_true).norm(), 0.002);
+}
+
+TEST(MagCalibrationSim, HoldsAloneAreNotEnoughOrientations) {
+  // The first 100 s are the 14 static holds only: few distinct directions.
+  const SimRun run = runCalibrationScenario(
+      "{noise: 0.0015, hard_iron: [0.3, -0.2, 0.1], soft_iron: [1.2, 0.1, 0, 0.1, 0.8, 0, 0, 0, 1.0]}", 100.0);
+  MagCalibrationOptions o;
+  o.reference_norm = run.field;
+  auto cal = calibrateMagnetometer(run.mag, o);
+  ASSERT_TRUE(cal.ok()) << cal.message();
+  EXPECT_NE(cal->result.verdict, Verdict::kAccept) << cal->result.reason;
+}
+
+}  // namespace
+}  // namespace vn::calib
