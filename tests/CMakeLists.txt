@@ -101,3 +101,8 @@ foreach(t device_session_test driver_process_test register_service_test)
     add_dependencies(${t} vn-sim vn-driver)
   endif()
 endforeach()
+
+# The magnetometer calibration benchmark needs the calibration library.
+if(TARGET mag_calibration_bench)
+  target_link_libraries(mag_calibration_bench PRIVATE vn_calib)
+endif()
