@@ -1,0 +1,167 @@
+// vn-calib as a program: --help, flag errors, and the documented exit codes
+// on text input (no device needed), and --apply refusals.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "../driver/sim_process.h"
+#include <lcm/lcm-cpp.hpp>
+
+#include "vn/calib/calibration_result.h"
+#include "vn/imu_t.hpp"
+
+namespace vn::calib {
+namespace {
+
+using namespace std::chrono_literals;
+using vn::driver::testing::Process;
+const std::string kCalib = VN_BINARY_DIR "/calib/vn-calib";
+
+int run(std::vector<std::string> args, std::chrono::seconds timeout = 30s) {
+  Process p(kCalib, std::move(args));
+  return p.waitExit(timeout);
+}
+
+// `time x y z` of a distorted 0.47 G field; level_only: directions in one plane.
+std::string writeInput(const std::string& tag, bool level_only) {
+  const std::string path = vn::driver::testing::uniquePath(tag) + ".txt";
+  std::ofstream f(path);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    double x = g(rng), y = g(rng), z = level_only ? 0.3 : g(rng);
+    const double n = std::sqrt(x * x + y * y + z * z);
+    x = 0.47 * x / n, y = 0.47 * y / n, z = 0.47 * z / n;
+    f << i * 0.01 << ' ' << 1.2 * x + 0.1 * y + 0.2 << ' ' << 0.1 * x + 0.9 * y - 0.1 << ' ' << 1.05 * z + 0.05
+      << '\n';
+  }
+  return path;
+}
+
+TEST(VnCalibCli, HelpAndFlagErrors) {
+  EXPECT_EQ(run({"--help"}), 0);
+  EXPECT_EQ(run({"mag", "--help"}), 0);
+  EXPECT_EQ(run({}), 1) << "a subcommand is required";
+  EXPECT_EQ(run({"mag", "--out", "/tmp/x.yaml"}), 1) << "a source is required";
+  EXPECT_EQ(run({"mag", "--live", "--log", "/etc/hostname", "--out", "/tmp/x.yaml"}), 1) << "only one source";
+  EXPECT_EQ(run({"mag", "--live", "--out", "/tmp/x.yaml", "--save"}), 1) << "--save needs --apply";
+  const std::string input = writeInput("cli_flags", false);
+  EXPECT_EQ(run({"mag", "--input", input, "--out", "/tmp/x.yaml"}), 1) << "no field strength and no position";
+  EXPECT_EQ(run({"mag", "--input", input, "--continuous", "--field-strength", "0.47", "--out", "/tmp/x.yaml"}), 1)
+      << "--continuous needs --live";
+  std::filesystem::remove(input);
+}
+
+TEST(VnCalibCli, TextInputAcceptedWritesTheResult) {
+  const std::string input = writeInput("cli_good", false);
+  const std::string out = vn::driver::testing::uniquePath("cli_good") + ".yaml";
+  const std::string plots = vn::driver::testing::uniquePath("cli_good_plots");
+  EXPECT_EQ(run({"mag", "--input", input, "--field-strength", "0.47", "--out", out, "--plots", plots, "--lcm-url",
+                 vn::driver::testing::uniqueLcm(81)}),
+            0);
+  auto file = readCalibrationFile(out);
+  ASSERT_TRUE(file.ok()) << file.message();
+  ASSERT_TRUE(file->mag.has_value());
+  EXPECT_EQ(file->mag->verdict, Verdict::kAccept);
+  // The distortion written above: M = S m + B with B = (0.2, -0.1, 0.05).
+  EXPECT_NEAR(file->mag->B.x(), 0.2, 1e-6);
+  EXPECT_NEAR(file->mag->B.y(), -0.1, 1e-6);
+  EXPECT_NEAR(file->mag->B.z(), 0.05, 1e-6);
+  EXPECT_TRUE(std::filesystem::exists(plots + "/mag_calibration.gp"));
+  std::filesystem::remove(input);
+  std::filesystem::remove(out);
+  std::filesystem::remove_all(plots);
+}
+
+TEST(VnCalibCli, OnePlaneOfDirectionsExitsThreeAndApplyIsRefused) {
+  const std::string input = writeInput("cli_plane", true);
+  const std::string out = vn::driver::testing::uniquePath("cli_plane") + ".yaml";
+  const std::string url = vn::driver::testing::uniqueLcm(82);
+  EXPECT_EQ(run({"mag", "--input", input, "--field-strength", "0.47", "--out", out, "--lcm-url", url}), 3);
+  auto file = readCalibrationFile(out);
+  ASSERT_TRUE(file.ok()) << file.message();
+  EXPECT_NE(file->mag->verdict, Verdict::kAccept);
+  // --apply refuses before asking anything of the driver (there is none: it would time out, exit 4).
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(run({"mag", "--input", input, "--field-strength", "0.47", "--out", out, "--apply", "--lcm-url", url}), 3);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 4s);
+  std::filesystem::remove(input);
+  std::filesystem::remove(out);
+}
+
+TEST(VnCalibCli, ApplyWithoutADriverExitsFour) {
+  const std::string input = writeInput("cli_nodriver", false);
+  const std::string out = vn::driver::testing::uniquePath("cli_nodriver") + ".yaml";
+  EXPECT_EQ(run({"mag", "--input", input, "--field-strength", "0.47", "--out", out, "--apply", "--lcm-url",
+                 vn::driver::testing::uniqueLcm(83)}),
+            4);
+  std::filesystem::remove(input);
+  std::filesystem::remove(out);
+}
+
+// An LCM log as lcm-logger writes it: VN200_IMU with UncompMag (and other
+// channels, which are skipped).
+TEST(VnCalibCli, LogInput) {
+  const std::string log_path = vn::driver::testing::uniquePath("cli_log") + ".lcm";
+  {
+    lcm::LogFile log(log_path, "w");
+    ASSERT_TRUE(log.good());
+    std::mt19937 rng(9);
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::vector<std::uint8_t> buf;
+    for (int i = 0; i < 1500; ++i) {
+      vn::imu_t m{};
+      m.utime = 1'700'000'000'000'000 + i * 10'000;
+      m.time.has_time_startup = true;
+      m.time.time_startup_ns = i * 10'000'000LL;
+      m.has_uncomp_mag = true;
+      double x = g(rng), y = g(rng), z = g(rng);
+      const double n = std::sqrt(x * x + y * y + z * z) / 0.5;
+      m.uncomp_mag_gauss[0] = static_cast<float>(0.8 * x / n + 0.1);
+      m.uncomp_mag_gauss[1] = static_cast<float>(1.1 * y / n - 0.2);
+      m.uncomp_mag_gauss[2] = static_cast<float>(z / n + 0.3);
+      buf.resize(static_cast<std::size_t>(m.getEncodedSize()));
+      m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+      for (const char* channel : {"VN200_IMU", "OTHER"}) {
+        lcm::LogEvent e{};
+        e.eventnum = 2 * i;
+        e.timestamp = m.utime;
+        e.channel = channel;
+        e.datalen = static_cast<std::int32_t>(buf.size());
+        e.data = buf.data();
+        ASSERT_EQ(log.writeEvent(&e), 0);
+      }
+    }
+  }
+  const std::string out = vn::driver::testing::uniquePath("cli_log") + ".yaml";
+  EXPECT_EQ(run({"mag", "--log", log_path, "--field-strength", "0.5", "--out", out, "--lcm-url",
+                 vn::driver::testing::uniqueLcm(84)}),
+            0);
+  auto file = readCalibrationFile(out);
+  ASSERT_TRUE(file.ok()) << file.message();
+  // Floats carry ~1e-7 G: the centre within a few of those.
+  EXPECT_NEAR(file->mag->B.x(), 0.1, 1e-5);
+  EXPECT_NEAR(file->mag->B.y(), -0.2, 1e-5);
+  EXPECT_NEAR(file->mag->B.z(), 0.3, 1e-5);
+  EXPECT_NEAR(file->mag->C(0, 0), 1.0 / 0.8, 1e-4);
+  EXPECT_EQ(file->mag->n_samples, 1500);
+  // The wrong prefix finds no samples.
+  EXPECT_EQ(run({"mag", "--log", log_path, "--prefix", "VN201", "--field-strength", "0.5", "--out", out}), 2);
+  std::filesystem::remove(log_path);
+  std::filesystem::remove(out);
+}
+
+TEST(VnCalibCli, UnreadableInputExitsTwo) {
+  const std::string bad = vn::driver::testing::uniquePath("cli_bad") + ".txt";
+  std::ofstream(bad) << "0 1 2\n";
+  EXPECT_EQ(run({"mag", "--input", bad, "--field-strength", "0.47", "--out", "/tmp/never.yaml"}), 2);
+  EXPECT_EQ(run({"mag", "--log", bad, "--field-strength", "0.47", "--out", "/tmp/never.yaml"}), 2);
+  std::filesystem::remove(bad);
+}
+
+}  // namespace
+}  // namespace vn::calib
