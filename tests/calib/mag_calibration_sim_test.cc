@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "mag_test_support.h"
@@ -16,7 +17,7 @@ namespace {
 using namespace vn::calib::testing;
 
 struct SimRun {
-  std::vector<Eigen::Vector3d> mag, accel;
+  std::vector<Eigen::Vector3d> mag, accel, clean;  // clean: S m_b + B, without the noise
   std::vector<Attitude> attitude;
   Eigen::Matrix3d C_true;
   Eigen::Vector3d B_true;
@@ -39,6 +40,9 @@ SimRun runCalibrationScenario(const std::string& mag_yaml, double duration) {
     run.mag.push_back(s.mag);
     run.accel.push_back(s.imu.accel);
     run.attitude.push_back({truth.ypr_deg[0] * kDeg, truth.ypr_deg[1] * kDeg, truth.ypr_deg[2] * kDeg});
+    const Eigen::Matrix3d S = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(truth.mag_soft_iron.data());
+    run.clean.push_back(S * Eigen::Map<const Eigen::Vector3d>(truth.mag_body.data()) +
+                        Eigen::Map<const Eigen::Vector3d>(truth.mag_hard_iron.data()));
     run.C_true = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(truth.mag_compensation.data());
     run.B_true = Eigen::Map<const Eigen::Vector3d>(truth.mag_hard_iron.data());
     const Eigen::Vector3d ned = Eigen::Map<const Eigen::Vector3d>(truth.mag_ned.data());
@@ -50,12 +54,13 @@ SimRun runCalibrationScenario(const std::string& mag_yaml, double duration) {
 
 // Heading is undefined near pitch +-90 deg (yaw and roll coincide): those
 // holds are left out of the heading figures.
-double headingRms(const SimRun& run, const Eigen::Matrix3d& C, const Eigen::Vector3d& B) {
+double headingRms(const SimRun& run, const Eigen::Matrix3d& C, const Eigen::Vector3d& B, bool clean = false) {
   double sum = 0;
   int n = 0;
   for (std::size_t i = 0; i < run.mag.size(); ++i) {
     if (std::abs(run.attitude[i].pitch) > 80 * kDeg) continue;
-    const double e = angleDiff(compassHeading(C * (run.mag[i] - B), run.attitude[i], run.declination),
+    const Eigen::Vector3d& m = clean ? run.clean[i] : run.mag[i];
+    const double e = angleDiff(compassHeading(C * (m - B), run.attitude[i], run.declination),
                                run.attitude[i].yaw);
     sum += e * e;
     ++n;
@@ -79,8 +84,19 @@ TEST(MagCalibrationSim, CalibrationScenarioStrongDistortion) {
   EXPECT_LE((cal->result.B - run.B_true).norm(), 0.002) << cal->result.B.transpose();
   const double floor = normResiduals(run.mag, run.C_true, run.B_true, run.field).rms;
   EXPECT_LE(cal->result.residual_rms_after, 1.02 * floor);
-  EXPECT_GT(headingRms(run, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()), 20.0);
-  EXPECT_LE(headingRms(run, cal->result.C, cal->result.B), 0.5);
+  const double heading_before = headingRms(run, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  const double heading_after = headingRms(run, cal->result.C, cal->result.B);
+  EXPECT_GT(heading_before, 20.0);
+  EXPECT_LE(heading_after, 0.5);
+  // Most of that is the noise of each sample (1.5 mG on the ~0.2 G horizontal
+  // field, ~0.4 deg); on the noise-free field the calibration's own error:
+  const double heading_clean = headingRms(run, cal->result.C, cal->result.B, true);
+  EXPECT_LE(heading_clean, 0.05);
+  std::printf("figures: %zu samples, |C - C_true|max %.5f, |B - B_true| %.5f G, norm RMS %.3f %% (noise floor %.3f %%), "
+              "heading RMS %.1f -> %.3f deg (noise-free %.4f), coverage %.2f\n",
+              run.mag.size(), (cal->result.C - run.C_true).cwiseAbs().maxCoeff(), (cal->result.B - run.B_true).norm(),
+              100 * cal->result.residual_rms_after / run.field, 100 * floor / run.field, heading_before, heading_after,
+              heading_clean, cal->result.coverage);
 }
 
 TEST(MagCalibrationSim, DefaultMildDistortionWithLowerNoiseMeetsTheNormTarget) {
@@ -94,6 +110,7 @@ TEST(MagCalibrationSim, DefaultMildDistortionWithLowerNoiseMeetsTheNormTarget) {
   auto cal = calibrateMagnetometer(run.mag, o);
   ASSERT_TRUE(cal.ok()) << cal.message();
   EXPECT_LE(cal->result.residual_rms_after / run.field, 0.003);
+  std::printf("figures: norm RMS after %.3f %%\n", 100 * cal->result.residual_rms_after / run.field);
   EXPECT_LE((cal->result.C - run.C_true).cwiseAbs().maxCoeff(), 0.01);
   EXPECT_LE((cal->result.B - run.B_true).norm(), 0.002);
 }
