@@ -127,3 +127,7 @@ endforeach()
 if(TARGET estimator_offline_bench AND TARGET vn_estimator)
   target_link_libraries(estimator_offline_bench PRIVATE vn_estimator)
 endif()
+# The magnetometer calibration benchmark needs the calibration library.
+if(TARGET mag_calibration_bench)
+  target_link_libraries(mag_calibration_bench PRIVATE vn_calib)
+endif()
