@@ -226,6 +226,12 @@ TEST(VnctlProcess, DirectToThePortWithoutADriver) {
   ProgramRun read = rig.direct({"read", "MagnetometerCompensation"});
   ASSERT_EQ(read.exit, 0) << read.err;
   EXPECT_NE(read.out.find("1.5"), std::string::npos) << read.out;
+  // Negative values are values, not options.
+  ProgramRun negative = rig.direct({"write", "GyroCompensation", "1", "0", "0", "0", "1", "0", "0", "0", "1", "-0.5", "0", "-1e-3"});
+  ASSERT_EQ(negative.exit, 0) << negative.err;
+  ProgramRun gyro = rig.direct({"read", "84"});
+  EXPECT_NE(gyro.out.find("-0.5 "), std::string::npos) << gyro.out;
+  EXPECT_NE(gyro.out.find("-0.001 "), std::string::npos) << gyro.out;
   ProgramRun readonly = rig.direct({"write", "1", "VN-100"});
   EXPECT_EQ(readonly.exit, 1);
   EXPECT_NE(readonly.err.find("read-only"), std::string::npos) << readonly.err;

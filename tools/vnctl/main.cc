@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--prefix", lcm_options.prefix, "Channel prefix of the driver: <prefix>_REG_REQ, ...")
       ->capture_default_str();
   app.add_option("--lcm-url", lcm_options.url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
-  app.add_option("--timeout", timeout_ms, "How long to wait for the driver's reply [ms]")->capture_default_str()
+  app.add_option("--timeout", timeout_ms, "Least wait for the driver's reply [ms]; writes, saves and resets add the device's own time")->capture_default_str()
       ->check(CLI::Range(100, 600000));
   app.add_option("--port", port_options.port, "Talk to the device on this serial port directly (no driver running)");
   app.add_option("--baud", port_options.baud, "With --port: the baud to try first (then autobaud); default 115200");
