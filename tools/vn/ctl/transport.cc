@@ -71,7 +71,7 @@ Expected<reg_reply_t> LcmTransport::exchange(reg_request_t request) {
   const milliseconds wait = std::max(options_.timeout, deviceTime(request) + milliseconds(1000));
   const auto deadline = Clock::now() + wait;
   while (!reply_) {
-    auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now()).count();
+    auto left = std::chrono::ceil<milliseconds>(deadline - Clock::now()).count();
     if (left <= 0) break;
     lcm_->handleTimeout(static_cast<int>(std::min<long long>(left, 100)));
   }
