@@ -3,6 +3,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -212,6 +213,10 @@ int runMag(const MagArgs& a) {
     samples.source = a.input;
   } else {
     samples.source = "live";
+    // Room for the whole recording at the IMU's 800 Hz up front: no growth per message.
+    const auto expected = static_cast<std::size_t>(std::min(a.duration * 800.0 + 1000.0, 4e6));
+    samples.mag.reserve(expected);
+    if (a.align) samples.accel.reserve(expected);
     std::optional<MagOnlineCalibrator> online;
     if (a.continuous) {
       MagOnlineOptions oo;

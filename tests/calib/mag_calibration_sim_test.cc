@@ -115,6 +115,37 @@ TEST(MagCalibrationSim, DefaultMildDistortionWithLowerNoiseMeetsTheNormTarget) {
   EXPECT_LE((cal->result.B - run.B_true).norm(), 0.002);
 }
 
+// A soft iron that is not symmetric (the magnetometer turned 4 deg against
+// the accelerometer): the norm fit gets the symmetric polar factor, the
+// gravity directions from the sim's own accelerometer the rest.
+TEST(MagCalibrationSim, AlignmentToTheAccelerometerFromGravity) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(4.0 * kDeg, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  Eigen::Matrix3d S;
+  S << 1.3, 0.2, -0.12, 0.2, 0.7, 0.15, -0.12, 0.15, 1.1;
+  S = S * R;
+  char yaml[256];
+  std::snprintf(yaml, sizeof yaml, "{noise: 0.0015, hard_iron: [0.5, -0.35, 0.25], soft_iron: [%.12f, %.12f, %.12f, "
+                "%.12f, %.12f, %.12f, %.12f, %.12f, %.12f]}", S(0, 0), S(0, 1), S(0, 2), S(1, 0), S(1, 1), S(1, 2),
+                S(2, 0), S(2, 1), S(2, 2));
+  const SimRun run = runCalibrationScenario(yaml, 200.0);
+  MagCalibrationOptions o;
+  o.reference_norm = run.field;
+  auto plain = calibrateMagnetometer(run.mag, o);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_LE((symmetricPolarFactor(plain->result.C) - symmetricPolarFactor(run.C_true)).cwiseAbs().maxCoeff(), 0.01);
+  EXPECT_GT(headingRms(run, plain->result.C, plain->result.B, true), 1.0);
+  auto aligned = calibrateMagnetometer(run.mag, o, run.accel);
+  ASSERT_TRUE(aligned.ok());
+  ASSERT_TRUE(aligned->aligned);
+  EXPECT_LE((aligned->result.C - run.C_true).cwiseAbs().maxCoeff(), 0.01) << aligned->result.C << "\nvs\n" << run.C_true;
+  EXPECT_LE((aligned->result.B - run.B_true).norm(), 0.002);
+  const double heading = headingRms(run, aligned->result.C, aligned->result.B);
+  EXPECT_LE(heading, 0.5);
+  std::printf("figures: aligned |C - C_true|max %.5f, heading RMS %.3f deg (noise-free %.4f), dip %.2f deg +- %.2f\n",
+              (aligned->result.C - run.C_true).cwiseAbs().maxCoeff(), heading,
+              headingRms(run, aligned->result.C, aligned->result.B, true), aligned->dip_deg, aligned->dip_residual_deg);
+}
+
 TEST(MagCalibrationSim, HoldsAloneAreNotEnoughOrientations) {
   // The first 100 s are the 14 static holds only: few distinct directions.
   const SimRun run = runCalibrationScenario(
