@@ -17,6 +17,7 @@
 #include "../driver/sim_process.h"
 #include "vn/calib/calibration_result.h"
 #include "vn/calib/register_client.h"
+#include "vn/calibration_t.hpp"
 #include "vn/imu_t.hpp"
 #include "vn/sim_truth_t.hpp"
 
@@ -147,6 +148,75 @@ TEST(MagApplyProcess, LiveCalibrationAppliedUndistortsTheDeviceMagnetometer) {
   // Noise 1.5 mG per axis is 0.3 % of the field; the distortion is gone.
   EXPECT_LE(after / F, 0.006) << "before " << before / F;
 
+  driver.stop();
+  sim.stop();
+  std::filesystem::remove_all(dir);
+}
+
+struct CalibrationWatch {
+  std::vector<vn::calibration_t> updates;
+  std::optional<vn::sim_truth_t> truth;
+  void onCalibration(const lcm::ReceiveBuffer*, const std::string&, const vn::calibration_t* c) { updates.push_back(*c); }
+  void onTruth(const lcm::ReceiveBuffer*, const std::string&, const vn::sim_truth_t* t) { truth = *t; }
+};
+
+// --live --continuous publishes CALIBRATION at every update, and the last
+// ones are the sim's distortion.
+TEST(MagApplyProcess, ContinuousModePublishesConvergingUpdates) {
+  const std::string port = vn::driver::testing::uniquePath("calmag_cont");
+  const std::string url = vn::driver::testing::uniqueLcm(85);
+  const std::string dir = vn::driver::testing::uniquePath("calmag_cont_dir");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/sim.yaml") << "seed: 6\n"
+                                      "scenario: {name: calibration, duration: 400,\n"
+                                      "  calibration: {hold_time: 3, move_time: 1, tumble_time: 40, tumble_rate: 30}}\n"
+                                      "mag: {noise: 0.0015, hard_iron: [-0.25, 0.1, 0.3],\n"
+                                      "  soft_iron: [0.9, -0.05, 0.02, -0.05, 1.15, 0.0, 0.02, 0.0, 0.95]}\n";
+  std::ofstream(dir + "/driver.yaml") << "outputs:\n  - name: imu\n    rate_hz: 50\n"
+                                         "    fields: [Time.TimeStartup, Imu.UncompMag]\n";
+  Process sim(kSim, {"--port", port, "--config", dir + "/sim.yaml", "--speed", "5", "--lcm-url", url});
+  ASSERT_TRUE(vn::driver::testing::waitForPath(port, 10s));
+  Process driver(kDriver, {"--port", port, "--config", dir + "/driver.yaml", "--lcm-url", url});
+  lcm::LCM lcm(url);
+  ASSERT_TRUE(lcm.good());
+  CalibrationWatch watch;
+  lcm.subscribe("CALIBRATION", &CalibrationWatch::onCalibration, &watch);
+  lcm.subscribe("SIM_TRUTH", &CalibrationWatch::onTruth, &watch);
+  for (auto deadline = Clock::now() + 10s; !watch.truth && Clock::now() < deadline;) lcm.handleTimeout(50);
+  ASSERT_TRUE(watch.truth.has_value());
+  const double F = Eigen::Vector3d(watch.truth->mag_body_gauss[0], watch.truth->mag_body_gauss[1],
+                                   watch.truth->mag_body_gauss[2]).norm();
+  char field[32];
+  std::snprintf(field, sizeof field, "%.6f", F);
+  Process calib(kCalib, {"mag", "--live", "--continuous", "--duration", "200", "--field-strength", field, "--out",
+                         dir + "/result.yaml", "--lcm-url", url});
+  for (auto deadline = Clock::now() + 150s; Clock::now() < deadline;) {
+    lcm.handleTimeout(100);
+    if (watch.truth->scenario_time_s > 100.0) break;
+  }
+  calib.signal(SIGINT);
+  int code = -1;
+  for (auto deadline = Clock::now() + 30s; code < 0 && Clock::now() < deadline;) {
+    lcm.handleTimeout(50);
+    code = calib.waitExit(50ms);
+  }
+  EXPECT_EQ(code, 0);
+  ASSERT_GE(watch.updates.size(), 5u) << "one CALIBRATION per update, and the final one";
+  const vn::calibration_t& last = watch.updates.back();
+  EXPECT_EQ(last.verdict, vn::calibration_t::VERDICT_ACCEPT) << last.reason;
+  EXPECT_EQ(last.register_id, 23);
+  EXPECT_EQ(last.kind, vn::calibration_t::KIND_MAG);
+  EXPECT_EQ(last.source, "live");
+  EXPECT_NEAR(last.reference_norm, F, 1e-6);
+  EXPECT_GT(last.last_time_startup_ns, last.first_time_startup_ns);
+  Eigen::Matrix3d M, C;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) M(r, c) = watch.truth->mag_soft_iron[r][c], C(r, c) = last.c[r][c];
+  const Eigen::Vector3d B(last.b[0], last.b[1], last.b[2]);
+  const Eigen::Vector3d B_true(watch.truth->mag_hard_iron_gauss[0], watch.truth->mag_hard_iron_gauss[1],
+                               watch.truth->mag_hard_iron_gauss[2]);
+  EXPECT_LE((C - M.inverse()).cwiseAbs().maxCoeff(), 0.01) << C;
+  EXPECT_LE((B - B_true).norm(), 0.002) << B.transpose();
   driver.stop();
   sim.stop();
   std::filesystem::remove_all(dir);
