@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -294,7 +295,12 @@ int runMag(const MagArgs& a) {
   }
 
   CalibrationFile file;
-  if (auto existing = readCalibrationFile(a.out)) file = *existing;  // keep accel/gyro results in the same file
+  // Keep accel/gyro results already in the file.
+  if (auto existing = readCalibrationFile(a.out)) {
+    file = *existing;
+  } else if (std::ifstream(a.out).good()) {
+    spdlog::warn("{} exists but is not a calibration file ({}); it is replaced", a.out, existing.message());
+  }
   file.mag = cal->result;
   if (Status s = writeCalibrationFile(a.out, file); !s.ok()) {
     spdlog::error("{}", s.message());

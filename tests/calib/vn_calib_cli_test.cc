@@ -77,6 +77,22 @@ TEST(VnCalibCli, TextInputAcceptedWritesTheResult) {
   std::filesystem::remove_all(plots);
 }
 
+// --lat/--lon/--alt/--date: the reference is WMM2025's total intensity, here
+// checked against NOAA's test value (data/wmm/WMM2025_TEST_VALUES.csv row 1:
+// 2025.0, 28 km, 89 N 121 W, F = 56214.419888 nT).
+TEST(VnCalibCli, FieldStrengthFromWmm) {
+  const std::string input = writeInput("cli_wmm", false);
+  const std::string out = vn::driver::testing::uniquePath("cli_wmm") + ".yaml";
+  run({"mag", "--input", input, "--lat", "89", "--lon", "-121", "--alt", "28000", "--date", "2025.0", "--out", out,
+       "--lcm-url", vn::driver::testing::uniqueLcm(86)});
+  auto file = readCalibrationFile(out);
+  ASSERT_TRUE(file.ok()) << file.message();
+  EXPECT_NEAR(file->mag->reference_norm, 56214.419888e-5, 1e-6);
+  EXPECT_EQ(run({"mag", "--input", input, "--lat", "45", "--lon", "7", "--date", "2026-13-01", "--out", out}), 1);
+  std::filesystem::remove(input);
+  std::filesystem::remove(out);
+}
+
 TEST(VnCalibCli, OnePlaneOfDirectionsExitsThreeAndApplyIsRefused) {
   const std::string input = writeInput("cli_plane", true);
   const std::string out = vn::driver::testing::uniquePath("cli_plane") + ".yaml";
