@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -232,7 +233,8 @@ Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> sa
     for (const auto& g : gravity) g_norms.push_back(g.norm());
     std::nth_element(g_norms.begin(), g_norms.begin() + static_cast<std::ptrdiff_t>(g_norms.size() / 2), g_norms.end());
     const double g_median = g_norms[g_norms.size() / 2];
-    ceres::Problem dip_problem;
+    ceres::Problem dip_problem(problem_options);  // the loss below is shared, not owned per block
+    ceres::HuberLoss dip_loss(0.01);
     double angle_axis[3] = {0.0, 0.0, 0.0};
     double sin_dip = 0.0;
     int used = 0;
@@ -249,7 +251,7 @@ Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> sa
     if (!pairs.empty()) sin_dip /= static_cast<double>(pairs.size());
     for (const auto& [x, g] : pairs) {
       dip_problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DipResidual, 1, 3, 1>(new DipResidual(x, g)),
-                                   new ceres::HuberLoss(0.01), angle_axis, &sin_dip);
+                                   &dip_loss, angle_axis, &sin_dip);
       ++used;
     }
     if (used >= options.min_samples) {
