@@ -67,7 +67,8 @@ TEST(MagApplyProcess, LiveCalibrationAppliedUndistortsTheDeviceMagnetometer) {
                                            "    rate_hz: 50\n"
                                            "    fields: [Time.TimeStartup, Imu.UncompMag, Imu.UncompAccel, Imu.Mag]\n";
   }
-  Process sim(kSim, {"--port", port, "--config", dir + "/sim.yaml", "--speed", "5", "--lcm-url", url});
+  const std::string nvm = dir + "/nvm.txt";
+  Process sim(kSim, {"--port", port, "--config", dir + "/sim.yaml", "--speed", "5", "--lcm-url", url, "--nvm", nvm});
   ASSERT_TRUE(vn::driver::testing::waitForPath(port, 10s));
   Process driver(kDriver, {"--port", port, "--config", dir + "/driver.yaml", "--allow-writes", "--lcm-url", url});
 
@@ -108,7 +109,7 @@ TEST(MagApplyProcess, LiveCalibrationAppliedUndistortsTheDeviceMagnetometer) {
   char field[32];
   std::snprintf(field, sizeof field, "%.6f", F);
   Process calib(kCalib, {"mag", "--live", "--duration", "200", "--field-strength", field, "--out",
-                         dir + "/result.yaml", "--apply", "--lcm-url", url},
+                         dir + "/result.yaml", "--apply", "--save", "--lcm-url", url},
                 false);
   // Record until the first tumble is over (sim time), then Ctrl-C: vn-calib fits and applies.
   for (auto deadline = Clock::now() + 150s; Clock::now() < deadline;) {
@@ -141,6 +142,15 @@ TEST(MagApplyProcess, LiveCalibrationAppliedUndistortsTheDeviceMagnetometer) {
                                watch.truth->mag_hard_iron_gauss[2]);
   EXPECT_LE((written->first - M.inverse()).cwiseAbs().maxCoeff(), 0.01) << written->first;
   EXPECT_LE((written->second - B_true).norm(), 0.002) << written->second.transpose();
+  // --save: Write Settings stored register 23 as read back ("<id>,<values>" lines of the sim's NVM file).
+  std::ifstream nvm_file(nvm);
+  std::string line, saved;
+  while (std::getline(nvm_file, line)) {
+    if (line.rfind("23,", 0) == 0) saved = line.substr(3);
+  }
+  std::string expected;
+  for (const auto& v : *reg) expected += (expected.empty() ? "" : ",") + v;
+  EXPECT_EQ(saved, expected);
 
   collect(3s);
   ASSERT_GT(watch.mag_norm.size(), 20u);
