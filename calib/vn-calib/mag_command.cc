@@ -3,11 +3,13 @@
 #include <lcm/lcm-cpp.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -212,6 +214,10 @@ int runMag(const MagArgs& a) {
     samples.source = a.input;
   } else {
     samples.source = "live";
+    // Room for the whole recording at the IMU's 800 Hz up front: no growth per message.
+    const auto expected = static_cast<std::size_t>(std::min(a.duration * 800.0 + 1000.0, 4e6));
+    samples.mag.reserve(expected);
+    if (a.align) samples.accel.reserve(expected);
     std::optional<MagOnlineCalibrator> online;
     if (a.continuous) {
       MagOnlineOptions oo;
@@ -289,7 +295,12 @@ int runMag(const MagArgs& a) {
   }
 
   CalibrationFile file;
-  if (auto existing = readCalibrationFile(a.out)) file = *existing;  // keep accel/gyro results in the same file
+  // Keep accel/gyro results already in the file.
+  if (auto existing = readCalibrationFile(a.out)) {
+    file = *existing;
+  } else if (std::ifstream(a.out).good()) {
+    spdlog::warn("{} exists but is not a calibration file ({}); it is replaced", a.out, existing.message());
+  }
   file.mag = cal->result;
   if (Status s = writeCalibrationFile(a.out, file); !s.ok()) {
     spdlog::error("{}", s.message());
