@@ -66,7 +66,7 @@ class LiveState {
  private:
   static void keep(std::deque<vn::report::NavSample>& q, const vn::report::NavSample& s) {
     q.push_back(s);
-    if (q.size() > 64) q.pop_front();
+    if (q.size() > 512) q.pop_front();
   }
 };
 
