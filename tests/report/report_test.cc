@@ -190,6 +190,7 @@ LogData magLog(double after_wobble) {
     if (i == 2000) d.calibration.push_back(cal);
     MagSample s;
     s.time_startup_ns = t;
+    s.utime = 1'700'000'000'000'000 + t / 1000;  // received in real time
     s.calibrations_before = static_cast<int>(d.calibration.size());
     const double wobble = i < 2000 ? 0.05 : after_wobble;
     s.norm_gauss = 0.5 * (1.0 + wobble * std::sin(i * 0.01));
@@ -205,7 +206,7 @@ TEST(MagCheck, SpreadFallsAfterTheCalibration) {
   EXPECT_NEAR(ok->before.relativeSpread(), 0.05 / std::sqrt(2.0), 0.004);
   EXPECT_NEAR(ok->after.relativeSpread(), 0.002 / std::sqrt(2.0), 0.0004);
   EXPECT_EQ(ok->before.samples, 2000);
-  EXPECT_EQ(ok->after.samples, 1900) << "the first second after the calibration is settling time";
+  EXPECT_EQ(ok->after.samples, 1800) << "the first 2 s (host time) after the calibration are settling time";
   EXPECT_TRUE(ok->undistorted) << ok->summary;
   EXPECT_NE(ok->summary.find("UNDISTORTED"), std::string::npos);
 

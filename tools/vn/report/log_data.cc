@@ -175,6 +175,7 @@ void addMessage(LogData& data, const void* bytes, int size) {
       used = true;
       MagSample s;
       s.time_startup_ns = m.time.time_startup_ns;
+      s.utime = m.utime;
       s.norm_gauss = std::sqrt(double(m.mag_gauss[0]) * m.mag_gauss[0] + double(m.mag_gauss[1]) * m.mag_gauss[1] +
                                double(m.mag_gauss[2]) * m.mag_gauss[2]);
       s.calibrations_before = static_cast<int>(data.calibration.size());

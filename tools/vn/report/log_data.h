@@ -60,6 +60,7 @@ struct StatusSample {
 // before/after check of a magnetometer calibration.
 struct MagSample {
   int64_t time_startup_ns = 0;
+  int64_t utime = 0;  // host receive time [us]: how long the register write took is host time
   double norm_gauss = 0;
   int calibrations_before = 0;  // CALIBRATION messages earlier in the log
 };

@@ -44,8 +44,8 @@ std::optional<MagCheck> checkMagCalibration(const LogData& data, const MagCheckO
       before.add(s.norm_gauss);
       continue;
     }
-    if (t_cal < 0) t_cal = s.time_startup_ns;
-    if (static_cast<double>(s.time_startup_ns - t_cal) * 1e-9 >= options.settle_s) after.add(s.norm_gauss);
+    if (t_cal < 0) t_cal = s.utime;
+    if (static_cast<double>(s.utime - t_cal) * 1e-6 >= options.settle_s) after.add(s.norm_gauss);
   }
   check.before = before.stats();
   check.after = after.stats();

@@ -24,9 +24,11 @@ struct MagCheck {
 };
 
 struct MagCheckOptions {
-  // Device time after the CALIBRATION message before samples count as "after":
-  // vn-calib writes register 23 through the driver after publishing.  Default 1 s.
-  double settle_s = 1.0;
+  // Host time after the first sample that follows the CALIBRATION message before
+  // samples count as "after": vn-calib publishes, then reads registers 23 and 26,
+  // writes 23 and reads it back through the driver, which takes about a second
+  // of wall time (at 5x speed-up that is 4 s of device time).  Default 2 s.
+  double settle_s = 2.0;
   // The compensated |B| spread (1 sigma / mean) an undistorted magnetometer stays under:
   // vn-sim's noise is 1.5 mGauss on about 0.48 Gauss (0.3 %).  Default 1 %.
   double max_relative_spread = 0.01;
