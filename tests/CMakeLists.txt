@@ -69,7 +69,13 @@ if(VN_BENCHMARKS)
   foreach(bench_source ${benches})
     get_filename_component(name ${bench_source} NAME_WE)
     add_executable(${name} ${bench_source})
+    # Every library a benchmark may measure (static: only what it uses is linked in).
     target_link_libraries(${name} PRIVATE vn_protocol vn_nav vn_sim benchmark::benchmark)
+    foreach(lib vn_driver vn_estimator vn_calib)
+      if(TARGET ${lib})
+        target_link_libraries(${name} PRIVATE ${lib})
+      endif()
+    endforeach()
     target_compile_definitions(${name} PRIVATE VN_DATA_DIR="${VN_DATA_DIR}")
   endforeach()
 endif()
@@ -112,10 +118,6 @@ if(TARGET vn_sim_process_test)
   add_dependencies(vn_sim_process_test vn-sim)
 endif()
 
-# The driver benchmark (decode + build + encode) needs vn-driver's library.
-if(TARGET driver_message_bench)
-  target_link_libraries(driver_message_bench PRIVATE vn_driver)
-endif()
 # Driver tests run vn-sim and vn-driver as processes.
 foreach(t device_session_test driver_process_test register_service_test)
   if(TARGET ${t})
@@ -123,11 +125,3 @@ foreach(t device_session_test driver_process_test register_service_test)
   endif()
 endforeach()
 
-# The offline estimator benchmark runs the pipeline and log processing.
-if(TARGET estimator_offline_bench AND TARGET vn_estimator)
-  target_link_libraries(estimator_offline_bench PRIVATE vn_estimator)
-endif()
-# The magnetometer calibration benchmark needs the calibration library.
-if(TARGET mag_calibration_bench)
-  target_link_libraries(mag_calibration_bench PRIVATE vn_calib)
-endif()
