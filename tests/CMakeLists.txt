@@ -101,3 +101,9 @@ foreach(t device_session_test driver_process_test register_service_test)
     add_dependencies(${t} vn-sim vn-driver)
   endif()
 endforeach()
+
+# The IMU calibration benchmark runs vn_calib on the Xsens recording in tests/data.
+if(TARGET imu_calibration_bench)
+  target_link_libraries(imu_calibration_bench PRIVATE vn_calib)
+  target_compile_definitions(imu_calibration_bench PRIVATE VN_TEST_DATA_DIR="${VN_TEST_DATA_DIR}")
+endif()
