@@ -33,7 +33,9 @@ void expectRecovered(const Eigen::Matrix3d& C, const Eigen::Vector3d& B, const E
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(est.scale(i) / tru.scale(i), 1.0, 1e-3) << "scale " << i;
     for (int j = 0; j < 3; ++j) {
-      if (i != j) EXPECT_NEAR(est.misalignment_deg(i, j), tru.misalignment_deg(i, j), 0.05) << "misalignment " << i << j;
+      if (i != j) {
+        EXPECT_NEAR(est.misalignment_deg(i, j), tru.misalignment_deg(i, j), 0.05) << "misalignment " << i << j;
+      }
     }
   }
   const Eigen::Vector3d bias_error = C_true * (B - B_true);
@@ -94,7 +96,7 @@ TEST(ImuCalibrationSim, RotationErrorsOfTheTruthAreSmall) {
   // at the noise level: the integrator and the gravity directions agree.
   testing::SimOptions so;
   so.gyro_noise = 0.0;
-  so.accel_noise = 0.0;
+  so.accel_noise = 1e-4;  // the detector needs some noise to set its threshold
   const auto rec = testing::simulateMultiPosition(testing::defaultTruth(), so);
   auto c = calibrateAccelOnly(rec.accel, simOptions(so.gravity));
   ASSERT_TRUE(c.ok()) << c.message();

@@ -62,10 +62,15 @@ TEST(StaticDetector, MinimumDurationDropsShortRests) {
   const Vector3Series s = restsAndMoves();
   StaticDetectorOptions o;
   o.initial_static_duration = 20.0;
-  o.min_interval_duration = 4.5;  // longer than the 5 s rests shrunk by the window
+  o.min_interval_duration = 4.5;  // longer than a 5 s rest shrunk by the window at both ends
   auto d = StaticDetector::create(s, o);
   ASSERT_TRUE(d.ok()) << d.message();
-  EXPECT_EQ(d->intervals().size(), 1u);
+  // Left: the initial rest, and the last rest, which the end of the
+  // recording does not shrink (the window is clipped there, not widened).
+  const auto iv = d->intervals();
+  ASSERT_EQ(iv.size(), 2u);
+  EXPECT_EQ(iv[0].start, 0u);
+  EXPECT_EQ(iv[1].end, s.size());
 }
 
 TEST(StaticDetector, BadInputIsAnError) {

@@ -96,7 +96,7 @@ Result<AccelCalibration> calibrateAccelerometer(const std::vector<Eigen::Vector3
   double spread = 0.0;
   for (const Eigen::Vector3d& a : static_means) spread += (a - centre).squaredNorm();
   spread = std::sqrt(spread / n);
-  if (!(spread > 0.0)) {
+  if (!(spread > 1e-12 * centre.norm())) {  // relative: the mean of equal values need not equal them exactly
     return Status::Error("accelerometer calibration: every static mean is the same; the positions must differ (turn the sensor)");
   }
   std::vector<Eigen::Vector3d> x;

@@ -1,5 +1,6 @@
 #include "vn/calib/gyro_calibration.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>

@@ -51,9 +51,11 @@ struct GyroCalibrationOptions {
   Eigen::Vector3d before_B = Eigen::Vector3d::Zero();
   // Verdict on the rotation-matching RMS [deg]: accept up to accept_rms_deg
   // with at least accept_min_movements, marginal up to marginal_rms_deg or
-  // with fewer movements, reject beyond or when the fit is degenerate.
-  double accept_rms_deg = 0.5;
-  double marginal_rms_deg = 2.0;
+  // with fewer movements, reject beyond or when the fit is degenerate.  A
+  // 1 % scale error moves the prediction of a 90 deg turn by about 0.9 deg;
+  // hand-held recordings reach about 0.5 deg (Xsens, imu_tk).
+  double accept_rms_deg = 1.0;
+  double marginal_rms_deg = 3.0;
   int accept_min_movements = 12;
   double max_condition_number = 1e8;
 };
