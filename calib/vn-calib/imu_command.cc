@@ -85,8 +85,9 @@ void printResult(const char* title, const vn::calib::CompensationResult& r, cons
   printMatrix("C", r.C);
   std::printf("  B: [%.9g, %.9g, %.9g]\n", r.B(0), r.B(1), r.B(2));
   std::printf("  scale (diag C): [%.9g, %.9g, %.9g]\n", d.scale(0), d.scale(1), d.scale(2));
-  std::printf("  misalignment [deg]: yz %.4f  zy %.4f  zx %.4f  xy %.4f  xz %.4f  yx %.4f\n",
-              d.misalignment_deg(0, 1), d.misalignment_deg(0, 2), d.misalignment_deg(1, 2), d.misalignment_deg(1, 0),
+  // T = C K^-1: T(i, j) is how far sensor axis i leans towards axis j.
+  std::printf("  misalignment T(i,j) [deg]: 01 %.4f  02 %.4f  10 %.4f  12 %.4f  20 %.4f  21 %.4f\n",
+              d.misalignment_deg(0, 1), d.misalignment_deg(0, 2), d.misalignment_deg(1, 0), d.misalignment_deg(1, 2),
               d.misalignment_deg(2, 0), d.misalignment_deg(2, 1));
   std::printf("  residual RMS before %.6g %s (max %.6g), after %.6g %s (max %.6g); condition number %.3g\n",
               r.residual_rms_before * residual_factor, residual_unit, r.residual_max_before * residual_factor,
@@ -112,7 +113,8 @@ Status runGnuplot(const std::string& script) {
 }
 
 // Bars per interval: before on top, after below (they differ by orders of magnitude).
-Status writePlot(const std::string& dir, const std::string& name, const std::string& title, const std::string& unit,
+Status writePlot(const std::string& dir, const std::string& name, const std::string& title, const std::string& xlabel,
+                 const std::string& unit,
                  const std::vector<double>& before, const std::vector<double>& after, double factor) {
   const std::string data = dir + "/" + name + ".dat", script = dir + "/" + name + ".gp";
   {
@@ -127,7 +129,8 @@ Status writePlot(const std::string& dir, const std::string& name, const std::str
     f << "set terminal pngcairo size 1000,700\n"
       << "set output '" << dir << "/" << name << ".png'\n"
       << "set multiplot layout 2,1 title '" << title << "'\n"
-      << "set style fill solid 0.6\nset boxwidth 0.8\nset grid ytics\nset xlabel 'interval'\n"
+      << "set style fill solid 0.6\nset boxwidth 0.8\nset grid ytics\nset xlabel '" << xlabel << "'\n"
+      << "set xrange [-1:" << after.size() << "]\n"
       << "set ylabel 'before [" << unit << "]'\n"
       << "plot '" << data << "' using 1:2 with boxes lc rgb '#c04040' title 'before'\n"
       << "set ylabel 'after [" << unit << "]'\n"
@@ -191,10 +194,11 @@ int run(const ImuArgs& a) {
   if (!a.plots.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.plots, ec);
-    Status s = writePlot(a.plots, "accel_norm_error", "static-interval accelerometer norm error |X| - g", "m/s^2",
+    Status s = writePlot(a.plots, "accel_norm_error", "static-interval accelerometer norm error |X| - g", "static interval",
+                         "m/s^2",
                          c->accel.norm_error_before, c->accel.norm_error_after, 1.0);
     if (s) {
-      s = writePlot(a.plots, "gyro_rotation_error", "gyro rotation-matching error per movement", "deg",
+      s = writePlot(a.plots, "gyro_rotation_error", "gyro rotation-matching error per movement", "movement", "deg",
                     c->gyro.rotation_error_before, c->gyro.rotation_error_after, kDeg);
     }
     if (!s) {

@@ -158,7 +158,11 @@ std::vector<double> movementErrors(const std::vector<Movement>& movements, const
     double q[4], predicted[3];
     integrateMovement(&r[m.first], &dt[m.first], m.last - m.first + 1, c, q);
     rotateInverse(q, m.u_before, predicted);
-    e.push_back(angleBetween(Eigen::Vector3d(predicted[0], predicted[1], predicted[2]), m.u_after));
+    const double angle = angleBetween(Eigen::Vector3d(predicted[0], predicted[1], predicted[2]), m.u_after);
+    // A "before" compensation far from the truth (identity on raw counts)
+    // makes the integration diverge: the prediction is then worthless, the
+    // largest possible error.
+    e.push_back(std::isfinite(angle) ? angle : std::numbers::pi);
   }
   return e;
 }

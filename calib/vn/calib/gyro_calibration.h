@@ -66,7 +66,7 @@ constexpr int kMinGyroMovements = 5;
 
 struct GyroCalibration {
   CompensationResult result;  // kind kGyro, C, B; residual_* = rotation-matching angle [rad]
-  std::vector<double> rotation_error_before;  // per movement [rad], with before_C/B
+  std::vector<double> rotation_error_before;  // per movement [rad], with before_C/B (pi where it diverges)
   std::vector<double> rotation_error_after;   // per movement [rad], with C and B
   double initial_scale = 0.0;                 // the starting s used
   int iterations = 0;
