@@ -2,8 +2,12 @@
 // wrong and what would be right.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "multi_position_sim.h"
 #include "vn/calib/imu_calibration.h"
+#include "vn/calib/scale_misalignment.h"
 
 namespace vn::calib {
 namespace {
@@ -63,6 +67,40 @@ TEST(AccelCalibrationBadInput, DisturbedIntervalsAreRejected) {
   ASSERT_TRUE(r.ok()) << r.message();
   EXPECT_EQ(r->result.verdict, Verdict::kReject) << r->result.reason;
   EXPECT_NE(r->result.reason.find("disturbed"), std::string::npos) << r->result.reason;
+}
+
+TEST(AccelCalibrationVerdict, FewPositionsAreMarginalEvenWhenTheyFit) {
+  // Ten exact means of a known C, B: the fit is perfect, but ten positions
+  // are below the 12 the verdict asks for.
+  const Eigen::Matrix3d C = testing::tedaldiC({1.01, 0.99, 1.02}, 0.01, 0.0, -0.01, 0, 0, 0);
+  const Eigen::Vector3d B(0.2, -0.1, 0.3);
+  std::vector<Eigen::Vector3d> v;
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::Vector3d d = Eigen::Vector3d(std::cos(1.7 * k), std::sin(2.3 * k), std::cos(0.9 * k + 1.0)).normalized();
+    v.push_back(C.inverse() * (9.8 * d) + B);
+  }
+  AccelCalibrationOptions o;
+  o.gravity = 9.8;
+  auto r = calibrateAccelerometer(v, o);
+  ASSERT_TRUE(r.ok()) << r.message();
+  EXPECT_LT(r->result.residual_rms_after, 1e-6);
+  EXPECT_EQ(r->result.verdict, Verdict::kMarginal) << r->result.reason;
+  EXPECT_NE(r->result.reason.find("needs more orientations"), std::string::npos) << r->result.reason;
+}
+
+TEST(ScaleMisalignment, DecomposesTedaldisProduct) {
+  // T K with T's off-diagonals sin(angle) of known angles: the decomposition
+  // returns K and the angles.
+  const double a = std::sin(0.3 * std::numbers::pi / 180.0), b = std::sin(-0.7 * std::numbers::pi / 180.0);
+  Eigen::Matrix3d t;
+  t << 1, a, 0, b, 1, a, 0, 0, 1;
+  const Eigen::Vector3d k(2e-4, 3e-4, 5e-4);
+  const ScaleMisalignment d = decomposeScaleMisalignment(t * k.asDiagonal());
+  EXPECT_NEAR((d.scale - k).norm(), 0.0, 1e-18);
+  EXPECT_NEAR(d.misalignment_deg(0, 1), 0.3, 1e-12);
+  EXPECT_NEAR(d.misalignment_deg(1, 0), -0.7, 1e-12);
+  EXPECT_NEAR(d.misalignment_deg(1, 2), 0.3, 1e-12);
+  EXPECT_EQ(d.misalignment_deg(2, 0), 0.0);
 }
 
 class GyroBadInput : public ::testing::Test {
