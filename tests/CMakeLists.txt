@@ -76,7 +76,7 @@ if(VN_BENCHMARKS)
         target_link_libraries(${name} PRIVATE ${lib})
       endif()
     endforeach()
-    target_compile_definitions(${name} PRIVATE VN_DATA_DIR="${VN_DATA_DIR}")
+    target_compile_definitions(${name} PRIVATE VN_DATA_DIR="${VN_DATA_DIR}" VN_TEST_DATA_DIR="${VN_TEST_DATA_DIR}")
   endforeach()
 endif()
 

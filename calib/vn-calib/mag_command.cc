@@ -203,14 +203,14 @@ int runMag(const MagArgs& a) {
       return kExitInput;
     }
   } else if (!a.input.empty()) {
-    auto rows = readTimedVectors(a.input);
+    auto rows = readTextSamples(a.input);
     if (!rows) {
       spdlog::error("{}", rows.message());
       return kExitInput;
     }
-    for (const auto& row : *rows) samples.mag.push_back(row.value);
-    samples.first_ns = static_cast<std::int64_t>(rows->front().time * 1e9);
-    samples.last_ns = static_cast<std::int64_t>(rows->back().time * 1e9);
+    samples.mag = rows->value;
+    samples.first_ns = static_cast<std::int64_t>(rows->time.front() * 1e9);
+    samples.last_ns = static_cast<std::int64_t>(rows->time.back() * 1e9);
     samples.source = a.input;
   } else {
     samples.source = "live";
