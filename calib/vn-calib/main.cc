@@ -8,19 +8,6 @@
 #include "imu_command.h"
 #include "mag_command.h"
 
-namespace vn::calib_app {
-// Until the `imu` subcommand (imu_command.cc, its own branch) is linked in,
-// this weak stand-in says so; the real definition replaces it at link time.
-__attribute__((weak)) void addImuCommand(CLI::App& app, int& exit_code) {
-  auto* imu = app.add_subcommand("imu", "Accelerometer and gyro compensation (not built into this binary)");
-  imu->allow_extras();
-  imu->callback([&exit_code] {
-    std::fprintf(stderr, "vn-calib imu: not built into this binary (calib/vn-calib/imu_command.cc is missing)\n");
-    exit_code = kExitUsage;
-  });
-}
-}  // namespace vn::calib_app
-
 int main(int argc, char** argv) {
   CLI::App app{
       "vn-calib: VN-200 sensor calibration in the device's compensation model X = C (raw - B).\n"
