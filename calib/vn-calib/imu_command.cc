@@ -4,9 +4,11 @@
 // on request, gnuplot pictures of the per-interval errors.
 #include "imu_command.h"
 
+#include <lcm/lcm-cpp.hpp>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +22,7 @@
 #include "vn/calib/imu_log.h"
 #include "vn/calib/scale_misalignment.h"
 #include "vn/calib/text_samples.h"
+#include "vn/calibration_t.hpp"
 
 extern char** environ;
 
@@ -44,6 +47,8 @@ struct ImuArgs {
   double window = 1.0;
   double min_interval = 1.0;
   bool bias_all = false;
+  bool publish = false;
+  std::string lcm_url, channel = "CALIBRATION";
   // Text input only: the nominal conversion of the raw numbers, the "before" reference.
   double accel_scale = 1.0, accel_offset = 0.0, gyro_scale = 1.0, gyro_offset = 0.0;
 };
@@ -140,6 +145,34 @@ Status writePlot(const std::string& dir, const std::string& name, const std::str
   return runGnuplot(script);
 }
 
+vn::calibration_t toMessage(const vn::calib::CompensationResult& r, const vn::calib::Vector3Series& samples,
+                            const std::string& source) {
+  vn::calibration_t m{};
+  m.utime = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  m.first_time_startup_ns = static_cast<int64_t>(std::llround(samples.time.front() * 1e9));
+  m.last_time_startup_ns = static_cast<int64_t>(std::llround(samples.time.back() * 1e9));
+  m.source = source;
+  m.kind = r.kind == vn::calib::SensorKind::kAccel ? vn::calibration_t::KIND_ACCEL : vn::calibration_t::KIND_GYRO;
+  m.register_id = vn::calib::compensationRegister(r.kind);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m.c[i][j] = r.C(i, j);
+    m.b[i] = r.B(i);
+  }
+  m.reference_norm = r.reference_norm;
+  m.n_samples = r.n_samples;
+  m.residual_rms_before = r.residual_rms_before;
+  m.residual_rms_after = r.residual_rms_after;
+  m.residual_max_before = r.residual_max_before;
+  m.residual_max_after = r.residual_max_after;
+  m.coverage = r.coverage;
+  m.condition_number = r.condition_number;
+  m.verdict = r.verdict == vn::calib::Verdict::kAccept     ? vn::calibration_t::VERDICT_ACCEPT
+              : r.verdict == vn::calib::Verdict::kMarginal ? vn::calibration_t::VERDICT_MARGINAL
+                                                           : vn::calibration_t::VERDICT_REJECT;
+  m.reason = r.reason;
+  return m;
+}
+
 int run(const ImuArgs& a) {
   vn::calib::Vector3Series accel, gyro;
   if (Status s = readInput(a, accel, gyro); !s) {
@@ -190,6 +223,23 @@ int run(const ImuArgs& a) {
     return kExitInput;
   }
   std::printf("wrote %s\n", a.out.c_str());
+
+  if (a.publish) {
+    lcm::LCM lcm(a.lcm_url);
+    if (!lcm.good()) {
+      std::fprintf(stderr, "vn-calib imu: cannot open LCM (%s); check --lcm-url / LCM_DEFAULT_URL\n",
+                   a.lcm_url.empty() ? "default URL" : a.lcm_url.c_str());
+      return kExitInput;
+    }
+    const std::string source = a.log.empty() ? a.accel : a.log;
+    const vn::calibration_t acc = toMessage(c->accel.result, accel, source);
+    const vn::calibration_t gyr = toMessage(c->gyro.result, gyro, source);
+    if (lcm.publish(a.channel, &acc) != 0 || lcm.publish(a.channel, &gyr) != 0) {
+      std::fprintf(stderr, "vn-calib imu: publishing on %s failed\n", a.channel.c_str());
+      return kExitInput;
+    }
+    std::printf("published accel and gyro on %s\n", a.channel.c_str());
+  }
 
   if (!a.plots.empty()) {
     std::error_code ec;
@@ -247,6 +297,9 @@ void addImuCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--min-interval", args->min_interval, "shortest static interval used [s]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--publish", args->publish, "also publish both results as vn.calibration_t on --channel");
+  cmd->add_option("--channel", args->channel, "channel for --publish")->capture_default_str();
+  cmd->add_option("--lcm-url", args->lcm_url, "LCM URL for --publish (default: $LCM_DEFAULT_URL or LCM's default)");
   cmd->add_flag("--bias-all-intervals", args->bias_all,
                 "gyro bias from every static interval instead of the initial rest");
   cmd->add_option("--accel-nominal-scale", args->accel_scale,

@@ -5,13 +5,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <string>
 
+#include "../driver/sim_process.h"
 #include "multi_position_sim.h"
+#include "vn/calibration_t.hpp"
 #include "vn/calib/calibration_result.h"
 #include "vn/calib/scale_misalignment.h"
 #include "vn/imu_t.hpp"
@@ -50,7 +53,7 @@ TEST(ImuCommand, HelpNamesEveryFlagAndTheExitCodes) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   for (const char* flag : {"--log", "--prefix", "--accel", "--gyro", "--gravity", "--out", "--plots",
                            "--threshold-multiple", "--initial-static", "--window", "--min-interval",
-                           "--bias-all-intervals", "--accel-nominal-scale", "--gyro-nominal-offset", "Exit codes"}) {
+                           "--bias-all-intervals", "--publish", "--lcm-url", "--accel-nominal-scale", "--gyro-nominal-offset", "Exit codes"}) {
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   }
 }
@@ -116,6 +119,41 @@ TEST(ImuCommand, XsensTextFilesKeepAMagResultAndDrawPlots) {
     ASSERT_TRUE(std::filesystem::exists(dir + png)) << png;
     EXPECT_GT(std::filesystem::file_size(dir + png), 1000u) << png;
   }
+}
+
+TEST(ImuCommand, PublishesBothResultsOnCalibration) {
+  const std::string url = vn::driver::testing::uniqueLcm(120);
+  lcm::LCM lcm(url);
+  ASSERT_TRUE(lcm.good());
+  struct Sink {
+    std::vector<vn::calibration_t> got;
+    void on(const lcm::ReceiveBuffer*, const std::string&, const vn::calibration_t* m) { got.push_back(*m); }
+  } sink;
+  lcm.subscribe("CALIBRATION", &Sink::on, &sink);
+  const std::string dir = tempDir("publish");
+  const CalibRun r = runCalib("imu --accel " + kData + "xsens_acc.mat --gyro " + kData +
+                              "xsens_gyro.mat --gravity 9.81744 --publish --lcm-url '" + url + "' --out " + dir + "/r.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The datagrams wait in the socket; drain them with a bounded wait.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (sink.got.size() < 2 && std::chrono::steady_clock::now() < deadline) lcm.handleTimeout(100);
+  ASSERT_EQ(sink.got.size(), 2u);
+  auto file = readCalibrationFile(dir + "/r.yaml");
+  ASSERT_TRUE(file.ok()) << file.message();
+  const vn::calibration_t& acc = sink.got[0];
+  const vn::calibration_t& gyr = sink.got[1];
+  EXPECT_EQ(acc.kind, vn::calibration_t::KIND_ACCEL);
+  EXPECT_EQ(acc.register_id, 25);
+  EXPECT_EQ(gyr.kind, vn::calibration_t::KIND_GYRO);
+  EXPECT_EQ(gyr.register_id, 84);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(acc.b[i], file->accel->B(i));
+    EXPECT_DOUBLE_EQ(gyr.b[i], file->gyro->B(i));
+    for (int j = 0; j < 3; ++j) EXPECT_DOUBLE_EQ(gyr.c[i][j], file->gyro->C(i, j));
+  }
+  EXPECT_DOUBLE_EQ(acc.residual_rms_after, file->accel->residual_rms_after);
+  EXPECT_EQ(acc.verdict, vn::calibration_t::VERDICT_ACCEPT);
+  EXPECT_EQ(acc.first_time_startup_ns, 29'840'000);  // the first line's 2.984e-02 s
 }
 
 TEST(ImuCommand, LcmLogOfASimulatedRecording) {
