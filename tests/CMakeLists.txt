@@ -101,3 +101,8 @@ foreach(t device_session_test driver_process_test register_service_test)
     add_dependencies(${t} vn-sim vn-driver)
   endif()
 endforeach()
+# The driver latency benchmark runs vn-sim and vn-driver as processes.
+if(TARGET driver_latency_bench)
+  target_compile_definitions(driver_latency_bench PRIVATE VN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(driver_latency_bench vn-sim vn-driver)
+endif()

@@ -47,6 +47,8 @@ struct ImuSample {
 // Decodes what the runtime publishes; feeds it requests from the test.
 class Recorder : public Transport {
  public:
+  // Room for a 10-minute soak: growing the vector would stall the driver's thread.
+  Recorder() { imu_.reserve(300'000); }
   bool publish(const std::string& channel, std::span<const std::uint8_t> bytes) override {
     const int n = static_cast<int>(bytes.size());
     std::lock_guard lock(mutex_);
@@ -462,9 +464,11 @@ TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
   soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
 }
 
-// Ten minutes of device time at ten times real time, with rare corruption.
+// Ten minutes of device time at four times real time, with rare corruption.
+// Not faster: at 10x vn-sim's pty drops bytes even for `cat` (its writes
+// find the pty full), which would be losses no driver can avoid.
 TEST(DriverRuntime, TenMinuteAcceleratedSoak) {
-  soak("rt_soak", 26, 10, 0.00002, 600, 150s);
+  soak("rt_soak", 26, 4, 0.00002, 600, 200s);
 }
 
 }  // namespace
