@@ -120,9 +120,7 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
   const std::string cfg = "/tmp/vn_latency_cfg_" + tag + ".yaml";
   std::ofstream(cfg) << "outputs:\n"
                         "  - name: imu\n    rate_hz: 800\n"
-                        "    fields: [Time.TimeStartup, Time.TimeGps, Time.TimeStatus, Imu.ImuStatus, Imu.UncompMag,\n"
-                        "             Imu.UncompAccel, Imu.UncompGyro, Imu.Temp, Imu.Pres, Imu.DeltaTheta, Imu.DeltaVel,\n"
-                        "             Imu.Mag, Imu.Accel, Imu.AngularRate]\n"
+                        "    fields: [Time.TimeStartup, Imu.Accel, Imu.AngularRate, Imu.DeltaTheta, Imu.DeltaVel]\n"
                         "  - name: gnss\n    rate_hz: 5\n"
                         "    fields: [Time.TimeStartup, Gnss.Utc, Gnss.Tow, Gnss.Week, Gnss.NumSats, Gnss.Fix,\n"
                         "             Gnss.PosLla, Gnss.PosEcef, Gnss.VelNed, Gnss.VelEcef, Gnss.PosU, Gnss.VelU]\n"

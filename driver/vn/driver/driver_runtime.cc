@@ -301,9 +301,10 @@ Result<DriverRuntime> DriverRuntime::create(DriverRuntimeOptions options, Transp
     std::vector<protocol::binary::BinaryOutputConfig> configs;
     for (const auto& o : *outputs) configs.push_back(o.config);
     auto minimum = protocol::binary::minimumBaudRate(configs, options.config.device_port);
-    if (!minimum || *minimum > options.config.baud)
-      return Status::Error("the configured outputs need at least " +
-                           (minimum ? std::to_string(*minimum) : std::string("more than 921600")) + " baud; " +
+    if (!minimum)
+      return Status::Error(minimum.message() + "; lower the rates or drop fields");
+    if (*minimum > options.config.baud)
+      return Status::Error("the configured outputs need at least " + std::to_string(*minimum) + " baud; " +
                            std::to_string(options.config.baud) +
                            " cannot carry them: raise the baud or lower the rates");
   }
