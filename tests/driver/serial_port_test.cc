@@ -2,6 +2,7 @@
 // exclusive lock, the baud rates termios can set, and the hang-up when the
 // other end goes away.
 #include "vn/driver/serial_port.h"
+#include "vn/driver/custom_baud.h"
 
 #include <fcntl.h>
 #include <pty.h>
@@ -95,20 +96,35 @@ TEST(SerialPort, SecondOpenIsRefusedWhileTheFirstHoldsIt) {
   EXPECT_TRUE(third.ok()) << third.message();
 }
 
-TEST(SerialPort, EveryAcceptedBaudButOneCanBeSet) {
+TEST(SerialPort, EveryAcceptedBaudCanBeSet) {
   PtyPair pty;
   auto port = SerialPort::open(pty.path(), 9600);
   ASSERT_TRUE(port.ok()) << port.message();
-  // Manual register 5's rates; 128000 has no termios constant.
+  // Manual register 5's rates (ARCHITECTURE.md lists them).
   for (std::uint32_t baud : {9600u, 19200u, 38400u, 57600u, 115200u, 230400u, 460800u, 921600u}) {
     EXPECT_TRUE(port->setBaud(baud).ok()) << baud;
     EXPECT_EQ(port->baud(), baud);
   }
-  Status bad = port->setBaud(128000);
+  // 128000 has no termios constant: termios2/BOTHER.  A pty ignores the rate
+  // but keeps it, so the kernel's own view (TCGETS2 on the fd, and
+  // cfgetospeed's BOTHER through <termios.h>) shows what was set.
+  EXPECT_TRUE(termiosSupportsBaud(128000));
+  Status custom = port->setBaud(128000);
+  ASSERT_TRUE(custom.ok()) << custom.message();
+  EXPECT_EQ(port->baud(), 128000u);
+  std::uint32_t kernel = 0;
+  ASSERT_EQ(readCustomBaud(port->fd(), kernel), 0);
+  EXPECT_EQ(kernel, 128000u);
+  // And back to a standard rate through plain termios.
+  ASSERT_TRUE(port->setBaud(921600).ok());
+  ASSERT_EQ(readCustomBaud(port->fd(), kernel), 0);
+  EXPECT_EQ(kernel, 921600u);
+  // A rate register 5 does not accept stays refused.
+  Status bad = port->setBaud(12345);
   EXPECT_FALSE(bad.ok());
-  EXPECT_NE(bad.message().find("128000"), std::string::npos) << bad.message();
+  EXPECT_NE(bad.message().find("12345"), std::string::npos) << bad.message();
   EXPECT_EQ(port->baud(), 921600u);
-  EXPECT_FALSE(termiosSupportsBaud(128000));
+  EXPECT_FALSE(termiosSupportsBaud(12345));
   EXPECT_FALSE(SerialPort::open(pty.path(), 12345).ok());
 }
 

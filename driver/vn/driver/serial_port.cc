@@ -1,5 +1,7 @@
 #include "vn/driver/serial_port.h"
 
+#include "vn/driver/custom_baud.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/file.h>
@@ -33,13 +35,17 @@ bool meansLost(int err) { return err == EIO || err == ENODEV || err == ENXIO || 
 
 }  // namespace
 
-bool termiosSupportsBaud(std::uint32_t baud) { return speedConstant(baud) != B0; }
+bool termiosSupportsBaud(std::uint32_t baud) {
+  if (speedConstant(baud) != B0) return true;
+  // Register 5's one rate without a B* constant: termios2 (custom_baud.h).
+  return baud == 128000 && customBaudAvailable();
+}
 
 Result<SerialPort> SerialPort::open(const std::string& path, std::uint32_t baud) {
   if (!termiosSupportsBaud(baud))
     return Status::Error(path + ": baud " + std::to_string(baud) +
-                         " has no termios speed on this host; use 9600, 19200, 38400, 57600, 115200, 230400, 460800 "
-                         "or 921600");
+                         " cannot be set on this host; use 9600, 19200, 38400, 57600, 115200, 128000, 230400, "
+                         "460800 or 921600");
   int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return Status::Error("cannot open " + path + ": " + std::strerror(errno));
   SerialPort port(fd, path);
@@ -89,10 +95,15 @@ Status SerialPort::fail(const char* what, int err) {
 }
 
 Status SerialPort::setBaud(std::uint32_t baud) {
-  speed_t speed = speedConstant(baud);
-  if (speed == B0)
+  if (!termiosSupportsBaud(baud))
     return Status::Error(path_ + ": baud " + std::to_string(baud) +
-                         " has no termios speed on this host; use one of 9600-921600 except 128000");
+                         " cannot be set on this host; use one of register 5's rates (9600-921600)");
+  const speed_t speed = speedConstant(baud);
+  if (speed == B0) {
+    if (int err = setCustomBaud(fd_, baud); err != 0) return fail("cannot set the baud rate (TCSETSW2)", err);
+    baud_ = baud;
+    return Status::Ok();
+  }
   termios tio{};
   if (::tcgetattr(fd_, &tio) != 0) return fail("tcgetattr", errno);
   ::cfsetispeed(&tio, speed);

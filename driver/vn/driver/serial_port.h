@@ -16,8 +16,9 @@ namespace vn::driver {
 using protocol::Result;
 using protocol::Status;
 
-// True when termios on this host can set `baud` (a standard B* constant).
-// 128000, which the VN-200 accepts, has none on Linux.
+// True when this host can set `baud`: a standard B* constant, or 128000
+// (which the VN-200 accepts and termios has no constant for) through Linux's
+// termios2/BOTHER.
 bool termiosSupportsBaud(std::uint32_t baud);
 
 class SerialPort {
