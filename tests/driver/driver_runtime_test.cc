@@ -213,6 +213,8 @@ void expectPlausibleStatic(const std::vector<ImuSample>& imu) {
 
 struct GridCheck {
   std::int64_t missing = 0;      // grid slots without a sample
+  std::int64_t gaps = 0;         // runs of missing slots
+  std::int64_t longest_gap = 0;  // slots in the longest run
   std::int64_t off_grid = 0;     // samples not on the grid or not increasing
   std::int64_t device_resets = 0;
 };
@@ -230,7 +232,10 @@ GridCheck checkGrid(const std::vector<ImuSample>& imu) {
       ++c.off_grid;
       continue;
     }
-    c.missing += d / kImuPeriodNs - 1;
+    const std::int64_t run = d / kImuPeriodNs - 1;
+    c.missing += run;
+    if (run > 0) ++c.gaps;
+    c.longest_gap = std::max(c.longest_gap, run);
   }
   return c;
 }
@@ -442,9 +447,10 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
   const status_t last = rec.lastStatus();
   std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
   const GridCheck grid = checkGrid(window);
-  std::printf("%s: %.1f s of device time, %zu IMU samples published, %lld missing from the grid; parser: %lld CRC "
+  std::printf("%s: %.1f s of device time, %zu IMU samples published, %lld missing from the grid in %lld gaps (longest %lld); parser: %lld CRC "
               "failures, %lld resyncs, %lld bytes discarded of %lld\n",
               tag.c_str(), covered(all), window.size(), static_cast<long long>(grid.missing),
+              static_cast<long long>(grid.gaps), static_cast<long long>(grid.longest_gap),
               static_cast<long long>(last.crc_failures), static_cast<long long>(last.resyncs),
               static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
   EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
