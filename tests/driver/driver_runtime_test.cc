@@ -47,6 +47,8 @@ struct ImuSample {
 // Decodes what the runtime publishes; feeds it requests from the test.
 class Recorder : public Transport {
  public:
+  // Room for a 10-minute soak: growing the vector would stall the driver's thread.
+  Recorder() { imu_.reserve(300'000); }
   bool publish(const std::string& channel, std::span<const std::uint8_t> bytes) override {
     const int n = static_cast<int>(bytes.size());
     std::lock_guard lock(mutex_);
@@ -211,6 +213,8 @@ void expectPlausibleStatic(const std::vector<ImuSample>& imu) {
 
 struct GridCheck {
   std::int64_t missing = 0;      // grid slots without a sample
+  std::int64_t gaps = 0;         // runs of missing slots
+  std::int64_t longest_gap = 0;  // slots in the longest run
   std::int64_t off_grid = 0;     // samples not on the grid or not increasing
   std::int64_t device_resets = 0;
 };
@@ -228,7 +232,10 @@ GridCheck checkGrid(const std::vector<ImuSample>& imu) {
       ++c.off_grid;
       continue;
     }
-    c.missing += d / kImuPeriodNs - 1;
+    const std::int64_t run = d / kImuPeriodNs - 1;
+    c.missing += run;
+    if (run > 0) ++c.gaps;
+    c.longest_gap = std::max(c.longest_gap, run);
   }
   return c;
 }
@@ -440,9 +447,10 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
   const status_t last = rec.lastStatus();
   std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
   const GridCheck grid = checkGrid(window);
-  std::printf("%s: %.1f s of device time, %zu IMU samples published, %lld missing from the grid; parser: %lld CRC "
+  std::printf("%s: %.1f s of device time, %zu IMU samples published, %lld missing from the grid in %lld gaps (longest %lld); parser: %lld CRC "
               "failures, %lld resyncs, %lld bytes discarded of %lld\n",
               tag.c_str(), covered(all), window.size(), static_cast<long long>(grid.missing),
+              static_cast<long long>(grid.gaps), static_cast<long long>(grid.longest_gap),
               static_cast<long long>(last.crc_failures), static_cast<long long>(last.resyncs),
               static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
   EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
@@ -462,9 +470,11 @@ TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
   soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
 }
 
-// Ten minutes of device time at ten times real time, with rare corruption.
+// Ten minutes of device time at four times real time, with rare corruption.
+// Not faster: at 10x vn-sim's pty drops bytes even for `cat` (its writes
+// find the pty full), which would be losses no driver can avoid.
 TEST(DriverRuntime, TenMinuteAcceleratedSoak) {
-  soak("rt_soak", 26, 10, 0.00002, 600, 150s);
+  soak("rt_soak", 26, 4, 0.00002, 600, 200s);
 }
 
 }  // namespace
