@@ -244,6 +244,8 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
     worst_yaw = std::max(worst_yaw, std::abs(std::remainder(m.ypr_deg[0] - t.ypr_deg[0], 360.0)));
     ++compared;
   }
+  std::printf("last 10 s: %zu INS_STATE in Tracking, %zu compared with SIM_TRUTH: worst horizontal %.2f m, worst "
+              "heading %.3f deg\n", tracking, compared, worst_h, worst_yaw);
   EXPECT_GT(tracking, 3000u) << "INS_STATE in mode Tracking for the last 10 s (needs the real Navigator)";
   EXPECT_GT(compared, 500u) << "truth at the INS_STATE times";
   EXPECT_LT(worst_h, 3.0) << "horizontal error while tracking [m]";
