@@ -88,6 +88,29 @@ void pipelineMessages(benchmark::State& state) {
 }
 BENCHMARK(pipelineMessages)->Unit(benchmark::kMillisecond);
 
+// The navigator alone on the same samples (converted once, outside the
+// timing): what of pipelineMessages is the filter's own cost.
+void navigatorOnly(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  std::vector<vn::nav::ImuSample> imu;
+  std::vector<std::pair<std::size_t, vn::nav::GnssSample>> gnss;
+  for (std::size_t i = 0; i < in.imu.size(); ++i) imu.push_back(*vn::estimator::imuSampleFromMessage(in.imu[i], 0.00125));
+  const std::int64_t offset = in.imu.front().time.time_gps_ns - in.imu.front().time.time_startup_ns;
+  for (const auto& [at, g] : in.gnss) gnss.emplace_back(at, *vn::estimator::gnssSampleFromMessage(g, offset));
+  for (auto _ : state) {
+    auto nav = vn::nav::Navigator::create({}, &*wmm);
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < imu.size(); ++i) {
+      while (g < gnss.size() && gnss[g].first == i) (*nav)->addGnss(gnss[g++].second);
+      benchmark::DoNotOptimize((*nav)->addImu(imu[i]));
+    }
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(navigatorOnly)->Unit(benchmark::kMillisecond);
+
 void logFile(benchmark::State& state) {
   const Inputs& in = inputs();
   auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
