@@ -1,0 +1,77 @@
+// HEAVE through the whole pipeline: vn-sim's ship as driver messages, the
+// heave filter fed with the navigator's NED-down linear acceleration, against
+// the true heave at each message's device time.  The issue's system targets
+// on `ship`: real-time heave error <= 4 cm or 4 % of the heave amplitude
+// (whichever is greater), delayed <= 1.5 cm or 1.5 %.  Amplitude here: the
+// significant amplitude Hs / 2.  Errors are RMS after the first 150 s
+// (alignment, filter start-up and the delay line).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "../support/estimator_inputs.h"
+#include "vn/estimator/estimator_pipeline.h"
+
+namespace vn::estimator {
+namespace {
+
+TEST(EstimatorHeave, ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {
+  auto wmm = nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  ASSERT_TRUE(wmm);
+  auto created = EstimatorPipeline::create({}, &*wmm);
+  ASSERT_TRUE(created) << created.message();
+  EstimatorPipeline& p = **created;
+  auto config = testing::issueConfig("ship", 300.0, 4);
+  config.ship.significant_wave_height = 2.0;
+  config.ship.peak_period = 8.0;
+  auto sim = vn::sim::PhysicsSimulation::create(config, VN_DATA_DIR);
+  ASSERT_TRUE(sim) << sim.message();
+
+  std::vector<double> true_heave;  // by 800 Hz sample index
+  vn::imu_t imu;
+  vn::gnss_t gnss;
+  double sum_rt = 0, sum_delayed = 0;
+  std::size_t n_rt = 0, n_delayed = 0, heave_msgs = 0;
+  auto indexOf = [](std::int64_t startup_ns) {
+    return static_cast<long>(std::llround(static_cast<double>(startup_ns - testing::kBootOffsetNs) * 1e-9 * 800.0));
+  };
+  while (!sim->done()) {
+    const auto& s = sim->step();
+    true_heave.push_back(s.truth.truth.heave);
+    if (s.gnss) {
+      testing::toGnssMessage(s, *s.gnss, gnss);
+      p.addGnss(gnss);
+    }
+    if (s.imu.dt <= 0.0) continue;
+    testing::toImuMessage(s, imu);
+    if (!p.addImu(imu, 0).heave) continue;
+    const vn::heave_t& h = p.heave();
+    ++heave_msgs;
+    ASSERT_TRUE(std::isfinite(h.heave_m) && std::isfinite(h.delayed_heave_m));
+    if (s.truth.truth.time < 150.0 || !h.valid) continue;
+    const double e = h.heave_m - true_heave[static_cast<std::size_t>(indexOf(h.time_startup_ns))];
+    sum_rt += e * e;
+    ++n_rt;
+    if (h.has_delayed) {
+      const long k = indexOf(h.delayed_time_startup_ns);
+      ASSERT_GE(k, 0);
+      const double d = h.delayed_heave_m - true_heave[static_cast<std::size_t>(k)];
+      sum_delayed += d * d;
+      ++n_delayed;
+    }
+  }
+  const double amplitude = config.ship.significant_wave_height / 2.0;
+  const double rt = n_rt ? std::sqrt(sum_rt / static_cast<double>(n_rt)) : NAN;
+  const double delayed = n_delayed ? std::sqrt(sum_delayed / static_cast<double>(n_delayed)) : NAN;
+  std::printf("ship Hs 2 m Tp 8 s: %zu HEAVE, %zu valid after 150 s; RMS real-time error %.4f m, delayed %.4f m "
+              "(%zu)\n", heave_msgs, n_rt, rt, delayed, n_delayed);
+  EXPECT_GT(heave_msgs, 200000u) << "HEAVE with every INS_STATE";
+  ASSERT_GT(n_rt, 100000u) << "a valid heave after 150 s (needs the real HeaveFilter and Navigator)";
+  EXPECT_LE(rt, std::max(0.04, 0.04 * amplitude)) << "real-time heave RMS error [m]";
+  ASSERT_GT(n_delayed, 50000u) << "delayed heave after 150 s";
+  EXPECT_LE(delayed, std::max(0.015, 0.015 * amplitude)) << "delayed heave RMS error [m]";
+}
+
+}  // namespace
+}  // namespace vn::estimator
