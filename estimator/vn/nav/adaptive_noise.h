@@ -33,11 +33,19 @@ struct AdaptiveNoiseOptions {
   // 4 for 99% of undisturbed samples).
   double threshold = 4.0;
   // s: how fast the average follows a rise of e (a disturbance is tuned out
-  // within a few of these) and how slowly it decays again afterwards.
-  double attack_time = 0.02;
+  // within a few of these; long enough that single chi-square outliers of
+  // undisturbed noise at 100 Hz do not reach the threshold) and how slowly it
+  // decays again afterwards.
+  double attack_time = 0.05;
   double time_constant = 2.0;
   // Upper bound of the R scale (keeps the filter numerically sane).
   double max_scale = 1e6;
+  // A sensor tuned out (scale >= rejection_scale) for longer than
+  // max_rejection_time seconds is more likely right than the filter: a large
+  // attitude error with a small covariance also looks like a disturbance.
+  // The owner then reopens the uncertainty the sensor observes.  0: never.
+  double rejection_scale = 100.0;
+  double max_rejection_time = 30.0;
 };
 
 class AdaptiveNoise {
@@ -52,6 +60,10 @@ class AdaptiveNoise {
   double scale() const { return scale_; }
   // The averaged normalised innovation squared.
   double average() const { return average_; }
+  // True once the sensor has been tuned out for max_rejection_time.
+  bool rejectedTooLong() const {
+    return options_.max_rejection_time > 0.0 && rejected_time_ >= options_.max_rejection_time;
+  }
   const AdaptiveNoiseOptions& options() const { return options_; }
   void reset();
 
@@ -59,6 +71,7 @@ class AdaptiveNoise {
   AdaptiveNoiseOptions options_;
   double average_ = 1.0;
   double scale_ = 1.0;
+  double rejected_time_ = 0.0;  // s in a row with scale >= rejection_scale
 };
 
 }  // namespace vn::nav

@@ -15,6 +15,10 @@ namespace {
 // sqrt((2x - 3 + 4 e^-x - e^-2x) / x^2), at x = 1.8926.
 constexpr double kGaussMarkovAllanPeak = 0.617364;
 
+constexpr double kPi = 3.141592653589793;
+// Gauss; the earth's field is below 0.7 G everywhere.
+constexpr double kMaxReferenceField = 10.0;
+
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 Status validate(const AdaptiveNoiseOptions& o, const std::string& path) {
@@ -28,6 +32,10 @@ Status validate(const AdaptiveNoiseOptions& o, const std::string& path) {
     return Status::Error(path + ".attack_time and .time_constant must be >= 0 s");
   if (!(o.max_scale >= 1.0) || !std::isfinite(o.max_scale))
     return Status::Error(path + ".max_scale must be a finite number >= 1");
+  if (!(o.rejection_scale >= 1.0) || !std::isfinite(o.rejection_scale))
+    return Status::Error(path + ".rejection_scale must be a finite number >= 1");
+  if (!(o.max_rejection_time >= 0.0) || !std::isfinite(o.max_rejection_time))
+    return Status::Error(path + ".max_rejection_time must be >= 0 s (0: never)");
   return Status::Ok();
 }
 
@@ -38,7 +46,9 @@ Status readAdaptive(const YAML::Node& node, const std::string& path, AdaptiveNoi
                         {"threshold", &o.threshold, 0.0, 1e6},
                         {"attack_time", &o.attack_time, 0.0, 1e4},
                         {"time_constant", &o.time_constant, 0.0, 1e4},
-                        {"max_scale", &o.max_scale, 1.0, 1e12}});
+                        {"max_scale", &o.max_scale, 1.0, 1e12},
+                        {"rejection_scale", &o.rejection_scale, 1.0, 1e12},
+                        {"max_rejection_time", &o.max_rejection_time, 0.0, 1e6}});
 }
 
 // Positive definite and finite (a covariance a caller hands over).
@@ -147,6 +157,7 @@ void AhrsFilter::setNavigationFrameRate(const Eigen::Vector3d& w_in_n) {
 
 void AhrsFilter::propagate(const Eigen::Vector3d& delta_theta, double dt) {
   if (!initialized_ || !finite(delta_theta) || !std::isfinite(dt) || dt <= 0.0 || dt > 1.0) return;
+  if (delta_theta.norm() > kPi) return;  // not a rotation of one IMU interval
   // Attitude: body increment minus the bias on the right, the navigation
   // frame's own rotation on the left.
   const Eigen::Vector3d dtheta = delta_theta - gyro_bias_ * dt;
@@ -172,13 +183,13 @@ void AhrsFilter::propagate(const Eigen::Vector3d& delta_theta, double dt) {
 
 void AhrsFilter::updateAccel(const Eigen::Vector3d& f_b, double gravity) {
   if (!initialized_ || known_accel_disturbance_) return;
-  if (!finite(f_b) || !std::isfinite(gravity) || gravity <= 0.0) return;
+  if (!finite(f_b) || !std::isfinite(gravity) || gravity < 1.0 || gravity > 50.0) return;
   const double dt = time_since_accel_;
   time_since_accel_ = 0.0;
   if (std::abs(f_b.norm() - gravity) > options_.max_accel_norm_error * gravity) {
     // Far from 1 g: certainly not gravity.  Count it as a disturbance so the
     // accelerometer stays tuned out for a while afterwards.
-    accel_noise_.update(1e12, dt);
+    accel_noise_.update(1e6, dt);
     return;
   }
   const Eigen::Matrix3d C_bn = q_nb_.conjugate().toRotationMatrix();
@@ -192,6 +203,11 @@ void AhrsFilter::updateAccel(const Eigen::Vector3d& f_b, double gravity) {
   const Eigen::LDLT<Eigen::Matrix3d> S0_ldlt(S0);
   const double e = r.dot(S0_ldlt.solve(r)) / 3.0;
   const double scale = accel_noise_.update(e, dt);
+  if (accel_noise_.rejectedTooLong()) {
+    reopenAttitude(0, 2, options_.initial_tilt_sigma);
+    accel_noise_.reset();
+    return;
+  }
 
   const Eigen::Matrix3d R = scale * sigma2 * Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d S = H * P_ * H.transpose() + R;
@@ -207,10 +223,18 @@ void AhrsFilter::updateAccel(const Eigen::Vector3d& f_b, double gravity) {
 void AhrsFilter::updateMag(const Eigen::Vector3d& mag_b, const Eigen::Vector3d& mag_ref_n) {
   if (!initialized_ || known_mag_disturbance_) return;
   if (!finite(mag_b) || !finite(mag_ref_n)) return;
+  const double reference = mag_ref_n.norm();
   const double horizontal_ref = mag_ref_n.head<2>().norm();
-  if (!(horizontal_ref >= options_.min_horizontal_field) || horizontal_ref <= 0.0) return;
+  if (!(reference <= kMaxReferenceField) || !(horizontal_ref >= options_.min_horizontal_field) ||
+      horizontal_ref <= 0.0)
+    return;
   const double dt = time_since_mag_;
   time_since_mag_ = 0.0;
+  const double ratio = mag_b.norm() / reference;
+  if (!(ratio >= 0.1 && ratio <= 10.0)) {
+    mag_noise_.update(1e6, dt);  // nothing like the earth's field: disturbed
+    return;
+  }
 
   // Statistics from the whole field vector: a disturbance changes magnitude
   // and dip, which no attitude explains.
@@ -222,6 +246,11 @@ void AhrsFilter::updateMag(const Eigen::Vector3d& mag_b, const Eigen::Vector3d& 
       H_phi * P_.topLeftCorner<3, 3>() * H_phi.transpose() + sigma2 * Eigen::Matrix3d::Identity();
   const double e = r.dot(S0.ldlt().solve(r)) / 3.0;
   const double scale = mag_noise_.update(e, dt);
+  if (mag_noise_.rejectedTooLong()) {
+    reopenAttitude(2, 1, options_.initial_heading_sigma);
+    mag_noise_.reset();
+    return;
+  }
 
   // Heading only: the horizontal direction of the field in NED with the
   // estimated tilt, against the reference's.  A rotation phi about down turns
@@ -248,6 +277,16 @@ void AhrsFilter::updateMag(const Eigen::Vector3d& mag_b, const Eigen::Vector3d& 
   keepCovarianceSane();
 }
 
+void AhrsFilter::reopenAttitude(int first, int count, double sigma) {
+  // The gyro bias drove the attitude away unnoticed, so it is suspect too.
+  P_.middleRows(first, count).setZero();
+  P_.middleCols(first, count).setZero();
+  P_.bottomRows<3>().setZero();
+  P_.rightCols<3>().setZero();
+  for (int i = first; i < first + count; ++i) P_(i, i) = sigma * sigma;
+  P_.diagonal().tail<3>().setConstant(options_.initial_gyro_bias_sigma * options_.initial_gyro_bias_sigma);
+}
+
 void AhrsFilter::correct(const Vector6& dx) {
   if (!dx.allFinite()) return;
   q_nb_ = quaternionFromRotationVector(dx.head<3>()) * q_nb_;
@@ -256,7 +295,9 @@ void AhrsFilter::correct(const Vector6& dx) {
 }
 
 void AhrsFilter::keepCovarianceSane() {
-  P_ = 0.5 * (P_ + P_.transpose());
+  // Through a temporary: P_ + P_.transpose() written into P_ aliases.
+  const Matrix6 symmetric = 0.5 * (P_ + P_.transpose());
+  P_ = symmetric;
   if (!P_.allFinite() || (P_.diagonal().array() <= 0.0).any()) {
     // Cannot happen with finite inputs; if it does, restart the uncertainty
     // rather than propagate garbage.

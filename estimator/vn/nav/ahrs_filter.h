@@ -45,11 +45,18 @@ struct AhrsOptions {
   double initial_heading_sigma = 0.087;
   // Accelerometer as gravity reference (m/s^2 per axis): the base noise covers
   // sensor noise and small vibration; accelerations inflate it.
-  AdaptiveNoiseOptions accel{0.05, 10.0, 4.0, 0.02, 2.0, 1e6};
+  // Rejected for 20 s in a row, the tilt uncertainty is reopened.
+  AdaptiveNoiseOptions accel{.base_sigma = 0.05, .adaptive_gain = 10.0, .threshold = 4.0, .attack_time = 0.05,
+                             .time_constant = 2.0, .max_scale = 1e6, .rejection_scale = 100.0,
+                             .max_rejection_time = 20.0};
   // Magnetometer (Gauss per axis, compensated field): noise plus the residual
   // of a hard/soft-iron calibration.  The heading sigma is base_sigma divided
   // by the horizontal reference field.
-  AdaptiveNoiseOptions mag{0.005, 10.0, 4.0, 0.02, 5.0, 1e6};
+  // Rejected for 60 s in a row, the heading uncertainty is reopened (a
+  // disturbance that lasts is the new field).
+  AdaptiveNoiseOptions mag{.base_sigma = 0.005, .adaptive_gain = 10.0, .threshold = 4.0, .attack_time = 0.05,
+                           .time_constant = 5.0, .max_scale = 1e6, .rejection_scale = 100.0,
+                           .max_rejection_time = 60.0};
   // Below this horizontal reference field (Gauss) the magnetometer carries no
   // usable heading (near the magnetic poles) and is not used.
   double min_horizontal_field = 0.02;
@@ -78,12 +85,15 @@ class AhrsFilter {
                   const Eigen::Matrix3d& attitude_cov);
 
   // Body rotation increment (rad, coning-corrected) over dt seconds.  Ignored
-  // before initialisation and for non-finite values or dt outside (0, 1] s.
+  // before initialisation, for non-finite values, |delta_theta| > pi, or dt
+  // outside (0, 1] s.
   void propagate(const Eigen::Vector3d& delta_theta, double dt);
-  // Specific force in body axes (m/s^2) and the local gravity magnitude.
+  // Specific force in body axes (m/s^2) and the local gravity magnitude
+  // (used only inside [1, 50] m/s^2).
   void updateAccel(const Eigen::Vector3d& f_b, double gravity);
-  // Compensated magnetometer (body) and the reference field (NED), Gauss; any
-  // common scale works as long as both use it.
+  // Compensated magnetometer (body) and the reference field (NED), Gauss.  A
+  // reference outside (0, 10] G, or a measurement whose magnitude is not
+  // within 10x of it, is not used (the latter counts as a disturbance).
   void updateMag(const Eigen::Vector3d& mag_b, const Eigen::Vector3d& mag_ref_n);
 
   // The manual's KMD / KAD commands: while set, the magnetometer /
@@ -112,6 +122,8 @@ class AhrsFilter {
   using Matrix6 = Eigen::Matrix<double, 6, 6>;
   using Vector6 = Eigen::Matrix<double, 6, 1>;
   void correct(const Vector6& dx);
+  // Forget what is known about attitude errors first..first+count-1 and the gyro bias.
+  void reopenAttitude(int first, int count, double sigma);
   void keepCovarianceSane();
 
   AhrsOptions options_;
