@@ -202,6 +202,30 @@ TEST(EstimatorPipeline, NaNFieldsAreRejectedAndNamed) {
   EXPECT_TRUE(p->addImu(imuAt(10'000'000'000 + kStep), 0).ins_state);
 }
 
+// An output with angular rate and acceleration only (no delta time): the
+// first sample starts the clock, each later one integrates over the interval
+// since the previous -- also after a restart.
+TEST(EstimatorPipeline, RateOnlyOutputIntegratesOverTheIntervalSinceThePreviousSample) {
+  auto p = makePipeline();
+  vn::imu_t m{};
+  m.time.has_time_startup = 1;
+  m.has_angular_rate = m.has_accel = 1;
+  m.accel_mps2[2] = -9.8f;
+  for (int i = 0; i < 5; ++i) {
+    m.time.time_startup_ns = 50'000'000'000 + i * 2'500'000;
+    p->addImu(m, 0);
+  }
+  EXPECT_EQ(p->stats().imu_accepted, 4u);
+  EXPECT_EQ(p->stats().imu_rejected, 0u);
+  m.time.time_startup_ns = 100'000'000;  // restarted device
+  p->addImu(m, 0);
+  m.time.time_startup_ns += 2'500'000;
+  EXPECT_TRUE(p->addImu(m, 0).ins_state);
+  EXPECT_EQ(p->stats().device_restarts, 1u);
+  EXPECT_EQ(p->stats().imu_accepted, 5u);
+  EXPECT_EQ(p->stats().imu_rejected, 0u);
+}
+
 bool finiteMessage(const vn::ins_state_t& m) {
   const double* first = &m.quat_xyzw[0];
   const double* last = &m.vel_sigma_ned_mps[2];

@@ -109,6 +109,14 @@ EstimatorPipeline::Output EstimatorPipeline::addImu(const vn::imu_t& msg, std::i
   }
   std::int64_t gap_ns = 0;
   if (!admitImuTime(msg.time.time_startup_ns, gap_ns)) return {};
+  const bool own_interval = msg.has_delta_time && msg.delta_time_s > 0.0f;
+  if (!have_imu_ && !own_interval) {
+    // A rate-only output: the first sample has no interval to integrate
+    // over, it only starts the clock for the next one.
+    have_imu_ = true;
+    last_imu_ns_ = msg.time.time_startup_ns;
+    return {};
+  }
   auto sample = imuSampleFromMessage(msg, static_cast<double>(gap_ns) * 1e-9);
   if (!sample) {
     reject(stats_.imu_rejected, sample.message());
