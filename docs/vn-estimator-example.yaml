@@ -1,8 +1,8 @@
 # vn-estimator configuration (vn-estimator --config FILE).  Every key is
 # optional; the values below are the defaults.  Unknown keys are refused.
-# navigator:                   # the INS filter's options: see estimator/vn/nav/navigator.h
-#   antenna_offset: [0, 0, 0]  #   m, body (register 57)
-#   gnss_loss_timeout: 45      #   s without fixes -> Loss of GNSS
+navigator:                     # the INS filter's options, every one in estimator/vn/nav/navigator.h
+  antenna_offset: [0, 0, 0]    #   m, body (register 57)
+  gnss_loss_timeout: 45        #   s without fixes -> Loss of GNSS
 # heave:                       # register 116's parameters: see estimator/vn/nav/heave_filter.h
 #   delay: 50                  #   s
 heave_enabled: true            # run the heave filter, publish HEAVE

@@ -73,9 +73,12 @@ TEST(EstimatorConfig, SyntaxErrorNamesTheLine) { expectError("output_divisor: 2\
 
 // The navigator's and heave filter's own readers refuse unknown keys
 // (navigator.h, heave_filter.h); the estimator says in which section.
-// (Passes once the real Navigator / HeaveFilter replace the placeholders.)
-TEST(EstimatorConfig, UnknownKeysInsideTheFilterSectionsAreErrors) {
+TEST(EstimatorConfig, UnknownKeyInTheNavigatorSectionIsAnError) {
   expectError("navigator: {no_such_option: 1}\n", "no_such_option");
+  expectError("navigator: {no_such_option: 1}\n", "navigator:");
+}
+// (Passes once the real HeaveFilter replaces the placeholder.)
+TEST(EstimatorConfig, UnknownKeyInTheHeaveSectionIsAnError) {
   expectError("heave: {no_such_option: 1}\n", "no_such_option");
 }
 
@@ -106,6 +109,8 @@ TEST(EstimatorConfig, ExampleFileParsesAndStatesTheDefaults) {
   EXPECT_DOUBLE_EQ(c->gnss_time_window_s, d.gnss_time_window_s);
   EXPECT_EQ(c->i2nav_gps_week, d.i2nav_gps_week);
   EXPECT_EQ(c->i2nav_num_sats, d.i2nav_num_sats);
+  EXPECT_DOUBLE_EQ(c->navigator.gnss_loss_timeout, 45.0);
+  EXPECT_EQ(c->navigator.antenna_offset, Eigen::Vector3d::Zero());
 }
 
 }  // namespace
