@@ -45,8 +45,9 @@ void logStats(const vn::estimator::PipelineStats& s) {
 // message costs no allocation beyond LCM's own.
 class LiveNode {
  public:
-  LiveNode(lcm::LCM& lcm, vn::estimator::EstimatorPipeline& pipeline, vn::estimator::ChannelNames channels)
-      : lcm_(lcm), pipeline_(pipeline), channels_(std::move(channels)), buffer_(4096) {}
+  LiveNode(lcm::LCM& lcm, vn::estimator::EstimatorPipeline& pipeline, vn::estimator::ChannelNames channels,
+           lcm::LogFile* record)
+      : lcm_(lcm), pipeline_(pipeline), channels_(std::move(channels)), record_(record), buffer_(4096) {}
 
   void subscribe() {
     lcm_.subscribe(channels_.imu, &LiveNode::onImu, this);
@@ -55,32 +56,54 @@ class LiveNode {
   }
 
  private:
-  void onImu(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onImu(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    record(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size);
     if (imu_.decode(rbuf->data, 0, rbuf->data_size) < 0) return;
     const auto out = pipeline_.addImu(imu_, nowMicros());
     if (out.ins_state) publish(channels_.ins_state, pipeline_.insState());
     if (out.heave) publish(channels_.heave, pipeline_.heave());
   }
-  void onGnss(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onGnss(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    record(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size);
     if (gnss_.decode(rbuf->data, 0, rbuf->data_size) >= 0) pipeline_.addGnss(gnss_);
   }
-  void onRegRequest(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+  void onRegRequest(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    record(channel, rbuf->recv_utime, rbuf->data, rbuf->data_size);
     if (request_.decode(rbuf->data, 0, rbuf->data_size) >= 0) pipeline_.addRegRequest(request_);
   }
   template <typename Msg>
   void publish(const std::string& channel, const Msg& msg) {
     const int size = msg.getEncodedSize();
     if (buffer_.size() < static_cast<std::size_t>(size)) buffer_.resize(static_cast<std::size_t>(size));
-    if (msg.encode(buffer_.data(), 0, size) == size) lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(size));
+    if (msg.encode(buffer_.data(), 0, size) != size) return;
+    lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(size));
+    record(channel, msg.utime, buffer_.data(), static_cast<unsigned>(size));
+  }
+  // --record: exactly what this process received and published, for a
+  // --log replay on the very same inputs.
+  void record(const std::string& channel, std::int64_t utime, const void* data, unsigned size) {
+    if (record_ == nullptr) return;
+    lcm::LogEvent e;
+    e.eventnum = 0;
+    e.timestamp = utime;
+    e.channel = channel;
+    e.datalen = static_cast<std::int32_t>(size);
+    e.data = const_cast<void*>(data);
+    if (record_->writeEvent(&e) != 0 && !record_failed_) {
+      record_failed_ = true;
+      spdlog::error("--record: writing the log failed (disk full?); recording stops, estimation goes on");
+    }
   }
 
   lcm::LCM& lcm_;
   vn::estimator::EstimatorPipeline& pipeline_;
   vn::estimator::ChannelNames channels_;
+  lcm::LogFile* record_;
   std::vector<std::uint8_t> buffer_;
   vn::imu_t imu_;
   vn::gnss_t gnss_;
   vn::reg_request_t request_;
+  bool record_failed_ = false;
 };
 
 }  // namespace
@@ -95,7 +118,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 finished, or stopped by SIGINT/SIGTERM; 1 bad flags, configuration or input files;\n"
       "2 runtime error (LCM unavailable, an output that cannot be written)."};
   std::string prefix = "VN200", output_prefix, lcm_url, config_path, data_dir = VN_DATA_DIR;
-  std::string log_path, out_path, imu_path, gnss_path;
+  std::string log_path, out_path, imu_path, gnss_path, record_path;
   double stats_interval = 10.0;
   app.add_option("--prefix", prefix, "Input channel prefix: <prefix>_IMU, <prefix>_GNSS, <prefix>_REG_REQ")
       ->capture_default_str();
@@ -113,9 +136,13 @@ int main(int argc, char** argv) {
                       ->check(CLI::ExistingFile);
   auto* gnss_opt = app.add_option("--gnss", gnss_path, "i2Nav GNSS .pos file (t lat lon h sigmaN sigmaE sigmaD)")
                        ->check(CLI::ExistingFile);
+  auto* record_opt = app.add_option("--record", record_path,
+                                    "Live: also write every input received and output published to this LCM log "
+                                    "(replay it with --log for the same results)");
   app.add_option("--stats-interval", stats_interval, "Live: seconds between statistics log lines (0: never)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  log_opt->excludes(imu_opt)->excludes(gnss_opt);
+  log_opt->excludes(imu_opt)->excludes(gnss_opt)->excludes(record_opt);
+  imu_opt->excludes(record_opt);
   imu_opt->needs(gnss_opt);
   gnss_opt->needs(imu_opt);
   try {
@@ -201,7 +228,15 @@ int main(int argc, char** argv) {
     spdlog::error("cannot open LCM{}", lcm_url.empty() ? "" : " at " + lcm_url);
     return kExitRuntime;
   }
-  LiveNode node(lcm, **pipeline, channels);
+  std::unique_ptr<lcm::LogFile> record;
+  if (!record_path.empty()) {
+    record = std::make_unique<lcm::LogFile>(record_path, "w");
+    if (!record->good()) {
+      spdlog::error("--record {}: cannot open for writing", record_path);
+      return kExitRuntime;
+    }
+  }
+  LiveNode node(lcm, **pipeline, channels, record.get());
   node.subscribe();
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -1,7 +1,8 @@
 // vn-estimator as a process: live behind vn-sim (drive) + vn-driver, its
-// INS_STATE against SIM_TRUTH, the live inputs recorded with lcm::LogFile and
-// replayed with --log (bit-identical INS_STATE), KMD/KAD over REG_REQ, the
-// command line (help, exit codes, signals) and the i2Nav mode.
+// INS_STATE against SIM_TRUTH, the inputs it received recorded with
+// lcm::LogFile (--record) and replayed with --log (bit-identical INS_STATE),
+// KMD/KAD over REG_REQ, and the command line (help, exit codes, signals,
+// prefixes).
 #include <lcm/lcm-cpp.hpp>
 
 #include <gtest/gtest.h>
@@ -146,13 +147,14 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
   const std::string url = uniqueLcm(100);
   const std::string dir = uniquePath("est_live_dir");
   std::filesystem::create_directories(dir);
-  const std::string sim_yaml = dir + "/sim.yaml", live_log = dir + "/live.lcm", replay_log = dir + "/replay.lcm";
+  const std::string sim_yaml = dir + "/sim.yaml", live_log = dir + "/live.lcm", replay_log = dir + "/replay.lcm",
+                    own_log = dir + "/estimator_record.lcm";
   std::ofstream(sim_yaml) << "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, "
                              "velocity_noise: 0.05}\n";
   auto recorder = std::make_unique<Recorder>(url, live_log);
   ASSERT_TRUE(recorder->good());
   auto estimator = std::make_unique<Process>(
-      kEstimator, std::vector<std::string>{"--lcm-url", url + "&recv_buf_size=4194304"}, true);
+      kEstimator, std::vector<std::string>{"--lcm-url", url + "&recv_buf_size=4194304", "--record", own_log}, true);
   std::this_thread::sleep_for(1s);  // subscribed before the first message
   Process sim(kSim, {"--port", port, "--scenario", "drive", "--config", sim_yaml, "--speed", "1", "--lcm-url", url,
                      "--duration", "300", "--seed", "5"});
@@ -185,23 +187,25 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
   const auto& truth = recording.truth;
   const auto& imu_times = recording.imu_times;
   ASSERT_GT(live.size(), 15000u) << "INS_STATE at the IMU rate (400 Hz) for ~50 s";
-  // The replay can only reproduce the live states while both saw the same
-  // inputs.  UDP multicast may lose a datagram on either socket on a loaded
-  // machine (both use a 4 MB buffer), so the comparison runs up to the first
-  // IMU message one of them missed (the estimator answers each IMU message
-  // with one INS_STATE at divisor 1): normally the whole run.
+  // The bit-identity check runs on the inputs the estimator itself received
+  // (--record): UDP multicast may lose a datagram on any one socket on a
+  // loaded machine, so the test's own recording can differ from what the
+  // estimator saw.  How long the two agreed is printed for information.
   std::size_t upstream_gaps = 0;
   for (std::size_t i = 1; i < imu_times.size(); ++i) upstream_gaps += imu_times[i] - imu_times[i - 1] > 3'000'000;
   std::size_t same_inputs = 0;
   while (same_inputs < live.size() && same_inputs < imu_times.size() &&
          live[same_inputs].time_startup_ns == imu_times[same_inputs])
     ++same_inputs;
-  std::printf("%zu IMU messages recorded, %zu gaps upstream, %zu INS_STATE, the first %zu on the same inputs\n",
-              imu_times.size(), upstream_gaps, live.size(), same_inputs);
-  ASSERT_GE(same_inputs, live.size() / 4) << "the recorder and the estimator saw different IMU messages early on";
+  const Recording own = readRecording(own_log);
+  std::printf("test recorder: %zu IMU messages, %zu gaps upstream, %zu INS_STATE, the first %zu on the same inputs; "
+              "estimator --record: %zu IMU, %zu INS_STATE\n",
+              imu_times.size(), upstream_gaps, live.size(), same_inputs, own.imu_times.size(), own.ins.size());
+  ASSERT_GT(own.ins.size(), 10000u);
+  EXPECT_EQ(own.ins.size(), own.imu_times.size()) << "one INS_STATE per IMU message received (divisor 1)";
 
-  // Replay the recording.
-  Process replay(kEstimator, {"--log", live_log, "--out", replay_log});
+  // Replay the estimator's own recording.
+  Process replay(kEstimator, {"--log", own_log, "--out", replay_log});
   ASSERT_EQ(replay.waitExit(120s), 0);
   lcm::LogFile out(replay_log, "r");
   ASSERT_TRUE(out.good());
@@ -216,14 +220,15 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
       ++inputs_copied;
     }
   }
-  EXPECT_EQ(inputs_copied, imu_times.size()) << "OUT.lcm holds the inputs too";
-  EXPECT_GE(replayed.size(), same_inputs);
+  EXPECT_EQ(inputs_copied, own.imu_times.size()) << "OUT.lcm holds the inputs too";
+  EXPECT_EQ(replayed.size(), own.ins.size());
   std::size_t identical = 0;
-  for (std::size_t i = 0; i < same_inputs; ++i) {
-    auto it = replayed.find(live[i].time_startup_ns);
-    if (it != replayed.end() && it->second == bytesWithoutUtime(live[i])) ++identical;
+  for (const auto& m : own.ins) {
+    auto it = replayed.find(m.time_startup_ns);
+    if (it != replayed.end() && it->second == bytesWithoutUtime(m)) ++identical;
   }
-  EXPECT_EQ(identical, same_inputs) << "log mode must reproduce every live INS_STATE bit for bit";
+  std::printf("--log replay: %zu of %zu INS_STATE bit-identical (utime apart)\n", identical, own.ins.size());
+  EXPECT_EQ(identical, own.ins.size()) << "log mode must reproduce every live INS_STATE bit for bit";
 
   // Tracking: the last 10 s of the live run against the truth at the same device time.
   std::map<std::int64_t, const vn::sim_truth_t*> by_time;
@@ -261,7 +266,7 @@ TEST(EstimatorProcess, HelpDocumentsEveryFlagAndTheExitCodes) {
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const char* flag : {"--prefix", "--output-prefix", "--lcm-url", "--config", "--data-dir", "--log", "--out",
-                           "--imu", "--gnss", "--stats-interval", "Exit codes", "0 ", "1 ", "2 ", "SIGINT", "SIGTERM"}) {
+                           "--imu", "--gnss", "--record", "--stats-interval", "Exit codes", "0 ", "1 ", "2 ", "SIGINT", "SIGTERM"}) {
     EXPECT_NE(text.find(flag), std::string::npos) << "--help lacks " << flag;
   }
   std::filesystem::remove(out);
