@@ -120,8 +120,11 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
   const Eigen::Vector3d f_b(1.0, 0.5, -9.7);     // m/s^2
   const int steps = 800;
 
-  ErrorVector eps = ErrorVector::Zero();
-  eps << 1.0, 1.0, 1.0, 0.05, 0.05, 0.05, 1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3, 0.0;
+  ErrorVector eps = ErrorVector::Constant(1e-3);
+  eps.segment<3>(ekf::kPos).setConstant(1.0);
+  eps.segment<3>(ekf::kVel).setConstant(0.05);
+  eps.segment<3>(ekf::kGyroBias).setConstant(1e-4);
+  eps(ekf::kBaroBias) = 0.0;
 
   // Linear propagation along the computed trajectory.
   ErrorMatrix Phi = ErrorMatrix::Identity();
@@ -134,7 +137,7 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
       const InsState before = s;
       mechanize(inc, gravityNed(s.latitude, s.height), s, out);
       const ErrorMatrix F = errorDynamics(before.latitude, before.height, before.v_n, C0, out.f_n,
-                                          normalGravity(before.latitude, before.height));
+                                          normalGravity(before.latitude, before.height), w_b);
       Phi = ((ErrorMatrix::Identity() + F * dt) * Phi).eval();
     }
   }
@@ -146,7 +149,8 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
                 out);
     }
   }
-  for (int j = 0; j < 15; ++j) {
+  for (int j = 0; j < ekf::kStates; ++j) {
+    if (j == ekf::kBaroBias) continue;
     ErrorVector dx0 = ErrorVector::Zero();
     dx0(j) = eps(j);
     // The truth that this error describes.
@@ -158,13 +162,16 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
     truth.v_n -= dx0.segment<3>(ekf::kVel);
     truth.q_nb = quaternionFromRotationVector(dx0.segment<3>(ekf::kAtt)) * est.q_nb;
     const Eigen::Vector3d dbg = dx0.segment<3>(ekf::kGyroBias), dba = dx0.segment<3>(ekf::kAccelBias);
+    Eigen::Matrix3d dS;
+    for (int i = 0; i < 3; ++i) dS.row(i) = dx0.segment<3>(ekf::kGyroScale + 3 * i).transpose();
     MechanizationOutput out;
     for (int k = 0; k < steps; ++k) {
       // The compensated reading is off by +d_b: the truth felt reading - d_b.
-      mechanize(InertialIncrement{(w_b - dbg) * dt, (f_b - dba) * dt, dt}, gravityNed(truth.latitude, truth.height),
-                truth, out);
+      mechanize(InertialIncrement{(w_b - dbg - dS * w_b) * dt, (f_b - dba) * dt, dt},
+                gravityNed(truth.latitude, truth.height), truth, out);
     }
-    const ErrorVector numeric = errorBetween(computed, truth, dbg, dba);
+    ErrorVector numeric = errorBetween(computed, truth, dbg, dba);
+    numeric.segment<9>(ekf::kGyroScale) = dx0.segment<9>(ekf::kGyroScale);
     const ErrorVector linear = Phi.col(j) * eps(j);
     // Second-order terms are of order eps^2; the tolerance is 1 % of the response.
     const double tol = 0.01 * linear.norm() + 1e-9;

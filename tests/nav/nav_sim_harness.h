@@ -136,7 +136,7 @@ inline RunResult runNavigator(const vn::sim::SimConfig& config, const NavigatorO
           e.att_err = Eigen::Vector3d(wrapPi(sol.ypr.x() - ypr_t.x()), sol.ypr.y() - ypr_t.y(),
                                       wrapPi(sol.ypr.z() - ypr_t.z()));
           const Eigen::MatrixXd P = (*nav)->covariance();
-          if (P.rows() == 16) {
+          if (P.rows() >= 9) {
             // phi: C_true = (I + [phi x]) C_est, i.e. q_true = q(phi) q_est.
             const Eigen::Vector3d phi = rotationVectorFromQuaternion(t.q_nb * sol.q_nb.conjugate());
             e.nees_pos = e.pos_err.dot(P.block(0, 0, 3, 3).ldlt().solve(e.pos_err));

@@ -18,7 +18,7 @@ struct AlignmentOptions {
   double quiet_gyro = 0.02;            // rad/s: mean |w| below this counts as quiet (about 1.1 deg/s)
   double quiet_accel = 0.2;            // m/s^2: | |f| - g | below this counts as quiet
   double min_speed = 3.0;              // m/s for a course over ground
-  double position_fit_time = 3.0;      // s of GNSS positions in the straight-line fit
+  double position_fit_time = 4.0;      // s of GNSS positions in the straight-line fit
 };
 
 class Alignment {
@@ -35,6 +35,13 @@ class Alignment {
   double tiltSigma() const { return tilt_sigma_; }
   // Replaces the yaw (3-2-1) keeping roll and pitch.
   void setHeading(double yaw);
+  // Re-levels from the newest window's specific force with the GNSS-derived
+  // acceleration removed (f_b - C_bn a_n senses gravity alone), at heading
+  // `yaw`: levelling while the vehicle accelerates.  False without an
+  // acceleration estimate or a complete window.
+  bool levelWithAcceleration(double yaw, double gravity);
+  bool hasAcceleration() const { return has_accel_; }
+  double accelerationSigma() const { return accel_sigma_; }  // m/s^2
 
   // GNSS inputs (antenna).  The velocity overrides the position fit.
   void addVelocity(double time, const Eigen::Vector3d& v_ned, double sigma);
@@ -59,6 +66,14 @@ class Alignment {
   Eigen::Quaterniond q_window_ = Eigen::Quaterniond::Identity();  // body(window start) -> body(now)
   double sum_dt_ = 0.0;
   double max_accel_dev_ = 0.0;
+  Eigen::Vector3d f_last_ = Eigen::Vector3d::Zero();  // newest window's mean force, body frame at its end
+  bool has_f_last_ = false;
+  bool has_accel_ = false;
+  Eigen::Vector3d accel_n_ = Eigen::Vector3d::Zero();
+  double accel_sigma_ = 0.0;
+  struct Vel { double time; Eigen::Vector3d v; };
+  std::array<Vel, 16> vels_{};
+  std::size_t vel_head_ = 0, vel_count_ = 0;
 
   struct Fix { double time; Eigen::Vector3d p; };
   std::array<Fix, 64> fixes_{};

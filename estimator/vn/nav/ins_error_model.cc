@@ -8,7 +8,7 @@
 namespace vn::nav {
 
 ErrorMatrix errorDynamics(double lat, double h, const Eigen::Vector3d& v, const Eigen::Matrix3d& C_nb,
-                          const Eigen::Vector3d& f_n, double g) {
+                          const Eigen::Vector3d& f_n, double g, const Eigen::Vector3d& w_ib_b) {
   using namespace ekf;
   const double rm = meridianRadius(lat), rn = primeVerticalRadius(lat);
   const double rmh = rm + h, rnh = rn + h;
@@ -62,6 +62,10 @@ ErrorMatrix errorDynamics(double lat, double h, const Eigen::Vector3d& v, const 
   const Eigen::Vector3d w_in = earthRateNed(lat) + transportRateNed(lat, h, v);
   F.block<3, 3>(kAtt, kAtt) = -skew(w_in);
   F.block<3, 3>(kAtt, kGyroBias) = -C_nb;
+  // The compensated rate errs by d_S w: element (i, j) moves axis i by w_j.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) F.block<3, 1>(kAtt, kGyroScale + 3 * i + j) = -C_nb.col(i) * w_ib_b(j);
+  }
   // Biases are random walks: no deterministic dynamics.
   return F;
 }

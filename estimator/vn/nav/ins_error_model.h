@@ -1,7 +1,8 @@
-// The linearised INS error dynamics dx/dt = F dx + G w of the 16-state
+// The linearised INS error dynamics dx/dt = F dx + G w of the 25-state
 // phi-angle model (Shin 2001; KF-GINS): position dr (NED, m), velocity dv,
 // attitude phi, gyro bias, accelerometer bias (random walks driven by the
-// sensors' bias instability) and the barometer bias (a slow random walk).
+// sensors' bias instability), the barometer bias (a slow random walk) and the
+// gyro scale/misalignment (constants).
 // Conventions in ins_state.h.
 #pragma once
 #include <Eigen/Core>
@@ -19,10 +20,11 @@ struct ProcessNoise {
   double baro_bias_drive = 0.0;       // m/sqrt(s)
 };
 
-// F at the linearisation point: position/velocity, the attitude C_nb and the
-// NED specific force f_n (averaged over the covariance step by the caller).
+// F at the linearisation point: position/velocity, the attitude C_nb, the
+// NED specific force f_n and the compensated body rate w_ib_b (averaged over
+// the covariance step by the caller).
 ErrorMatrix errorDynamics(double latitude, double height, const Eigen::Vector3d& v_n, const Eigen::Matrix3d& C_nb,
-                          const Eigen::Vector3d& f_n, double gravity);
+                          const Eigen::Vector3d& f_n, double gravity, const Eigen::Vector3d& w_ib_b);
 
 // The diagonal of G Qc G^T.  Isotropic white sensor noise is unchanged by the
 // rotation C_nb that G carries, so the matrix is diagonal.

@@ -22,9 +22,14 @@ struct InsState {
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();       // rad/s, body
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();      // m/s^2, body
   double baro_bias = 0.0;                                    // m, barometric minus ellipsoidal height
+  // Gyro scale factor and misalignment S_g (the reading is (I + S_g) w + b):
+  // a 0.05 deg cross-axis term turns every 90 deg of heading change into
+  // 0.08 deg of tilt, more than the tilt target, so it is estimated.
+  Eigen::Matrix3d gyro_scale = Eigen::Matrix3d::Zero();
 };
 
-// Error-state indices: dr, dv, phi, d_bg, d_ba (3 each) and the barometer bias.
+// Error-state indices: dr, dv, phi, d_bg, d_ba (3 each), the barometer bias
+// and the gyro scale/misalignment S_g (9, row-major: output axis i, input axis j).
 namespace ekf {
 inline constexpr int kPos = 0;
 inline constexpr int kVel = 3;
@@ -32,9 +37,8 @@ inline constexpr int kAtt = 6;
 inline constexpr int kGyroBias = 9;
 inline constexpr int kAccelBias = 12;
 inline constexpr int kBaroBias = 15;
-inline constexpr int kStates = 16;
-// Process noise inputs: accel white, gyro white, gyro/accel bias drive, baro bias drive.
-inline constexpr int kNoiseInputs = 13;
+inline constexpr int kGyroScale = 16;
+inline constexpr int kStates = 25;
 }  // namespace ekf
 
 using ErrorVector = Eigen::Matrix<double, ekf::kStates, 1>;

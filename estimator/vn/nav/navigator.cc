@@ -1,4 +1,4 @@
-// The navigator: alignment, the 16-state error-state EKF around the strapdown
+// The navigator: alignment, the 25-state error-state EKF around the strapdown
 // mechanisation, GNSS/baro/magnetometer aiding and the manual's INS mode logic.
 #include "vn/nav/navigator.h"
 
@@ -103,15 +103,17 @@ class InsNavigator final : public Navigator {
     qc_ = processNoiseDiagonal(noise_);
     ErrorVector floor, ceiling;
     floor << Eigen::Vector3d::Constant(1e-6), Eigen::Vector3d::Constant(1e-8), Eigen::Vector3d::Constant(1e-12),
-        Eigen::Vector3d::Constant(1e-16), Eigen::Vector3d::Constant(1e-12), 1e-6;
+        Eigen::Vector3d::Constant(1e-16), Eigen::Vector3d::Constant(1e-12), 1e-6, Eigen::Matrix<double, 9, 1>::Constant(1e-14);
     ceiling << Eigen::Vector3d::Constant(1e12), Eigen::Vector3d::Constant(1e6), Eigen::Vector3d::Constant(1.0),
-        Eigen::Vector3d::Constant(std::pow(5.0 * kDeg, 2)), Eigen::Vector3d::Constant(std::pow(0.5, 2)), 1e6;
+        Eigen::Vector3d::Constant(std::pow(5.0 * kDeg, 2)), Eigen::Vector3d::Constant(std::pow(0.5, 2)), 1e6,
+        Eigen::Matrix<double, 9, 1>::Constant(1e-4);
     kf_.setBounds(floor, ceiling);
     reset();
   }
 
   void reset() override {
     x_ = InsState{};
+    gyro_compensation_.setIdentity();
     running_ = false;
     have_imu_ = false;
     last_imu_time_ = 0.0;
@@ -188,7 +190,7 @@ class InsNavigator final : public Navigator {
     InertialIncrement inc = raw;
     if (!o_.increments_coning_corrected && !first) inc = twoSampleCorrected(prev_raw_, raw);
     prev_raw_ = raw;
-    inc.delta_theta -= x_.gyro_bias * inc.dt;
+    inc.delta_theta = gyro_compensation_ * (inc.delta_theta - x_.gyro_bias * inc.dt);
     inc.delta_v -= x_.accel_bias * inc.dt;
     w_ib_ = inc.delta_theta / inc.dt;
     f_b_ = inc.delta_v / inc.dt;
@@ -242,6 +244,7 @@ class InsNavigator final : public Navigator {
     acc_T_ += elapsed;
     acc_C_ += x_.q_nb.toRotationMatrix() * elapsed;
     acc_fn_ += mech.f_n * elapsed;
+    acc_w_ += w_ib_ * elapsed;
     pushHistory();
     if (acc_T_ >= o_.covariance_interval) propagateCovariance();
 
@@ -342,8 +345,9 @@ class InsNavigator final : public Navigator {
                       const Eigen::Vector3d& att_sigma) {
     using namespace ekf;
     ErrorVector d;
+    const double sf = o_.initial_gyro_scale_sigma * 1e-6, mis = o_.initial_gyro_misalignment_sigma * kDeg;
     d << pos_sigma, vel_sigma, att_sigma, Eigen::Vector3d::Constant(o_.initial_gyro_bias_sigma * kDeg),
-        Eigen::Vector3d::Constant(o_.initial_accel_bias_sigma * kMg), 10.0;
+        Eigen::Vector3d::Constant(o_.initial_accel_bias_sigma * kMg), 10.0, sf, mis, mis, mis, sf, mis, mis, mis, sf;
     kf_.covariance() = d.cwiseProduct(d).asDiagonal();
     resetAccumulators();
     hist_count_ = hist_head_ = 0;
@@ -370,8 +374,9 @@ class InsNavigator final : public Navigator {
 
   void tryStartFromCourse(const GnssSample& g, const Eigen::Vector3d& sigma_p) {
     if (!align_.levelled() || !align_.hasCourse() || !have_imu_) return;
-    // The antenna's course is the body's heading for a vehicle without sideslip.
-    align_.setHeading(align_.course());
+    // The antenna's course is the body's heading for a vehicle without sideslip;
+    // tilt from the specific force with the GNSS acceleration taken out.
+    if (!align_.levelWithAcceleration(align_.course(), gravity_.norm())) align_.setHeading(align_.course());
     x_.q_nb = align_.attitude();
     x_.latitude = g.latitude;
     x_.longitude = g.longitude;
@@ -389,7 +394,7 @@ class InsNavigator final : public Navigator {
     x_.longitude += x_.v_n.y() * lag / ((primeVerticalRadius(x_.latitude) + x_.height) * std::cos(x_.latitude));
     x_.height -= x_.v_n.z() * lag;
     gravity_ = gravityNed(x_.latitude, x_.height);
-    const double tilt = std::max(align_.tiltSigma(), 0.5 * kDeg);
+    const double tilt = std::max(align_.tiltSigma(), 0.3 * kDeg);
     const double yaw = std::max(align_.courseSigma() * 2.0, 1.0 * kDeg);
     const double vs = std::max(align_.velocitySigma(), 0.1);
     initCovariance(sigma_p + Eigen::Vector3d::Constant(vs * lag), Eigen::Vector3d::Constant(vs),
@@ -445,14 +450,16 @@ class InsNavigator final : public Navigator {
     acc_T_ = 0.0;
     acc_C_.setZero();
     acc_fn_.setZero();
+    acc_w_.setZero();
   }
 
   void propagateCovariance() {
     if (!(acc_T_ > 0.0)) return;
     const Eigen::Matrix3d C = acc_C_ / acc_T_;
     const Eigen::Vector3d f_n = acc_fn_ / acc_T_;
+    const Eigen::Vector3d w_b = acc_w_ / acc_T_;
     gravity_ = gravityNed(x_.latitude, x_.height);
-    const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm());
+    const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm(), w_b);
     ErrorMatrix Phi, Qd;
     discretize(F, qc_, acc_T_, Phi, Qd);
     kf_.predict(Phi, Qd);
@@ -482,6 +489,8 @@ class InsNavigator final : public Navigator {
     x_.gyro_bias += dx.segment<3>(kGyroBias);
     x_.accel_bias += dx.segment<3>(kAccelBias);
     x_.baro_bias += dx(kBaroBias);
+    for (int i = 0; i < 3; ++i) x_.gyro_scale.row(i) += dx.segment<3>(kGyroScale + 3 * i).transpose();
+    gyro_compensation_ = (Eigen::Matrix3d::Identity() + x_.gyro_scale).inverse();
     // The history stays consistent with the corrected state.
     for (std::size_t i = 0; i < hist_count_; ++i) {
       History& h = hist_[i];
@@ -689,6 +698,8 @@ class InsNavigator final : public Navigator {
   double acc_T_ = 0.0;
   Eigen::Matrix3d acc_C_ = Eigen::Matrix3d::Zero();
   Eigen::Vector3d acc_fn_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_w_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d gyro_compensation_ = Eigen::Matrix3d::Identity();  // (I + S_g)^-1
   std::array<History, 1024> hist_{};
   std::size_t hist_head_ = 0, hist_count_ = 0;
 
@@ -745,6 +756,8 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"bias_correlation_time", positive(o.bias_correlation_time)},
       {"initial_gyro_bias_sigma", positive(o.initial_gyro_bias_sigma)},
       {"initial_accel_bias_sigma", positive(o.initial_accel_bias_sigma)},
+      {"initial_gyro_scale_sigma", positive(o.initial_gyro_scale_sigma)},
+      {"initial_gyro_misalignment_sigma", positive(o.initial_gyro_misalignment_sigma)},
       {"increments_coning_corrected", boolean(o.increments_coning_corrected)},
       {"covariance_interval", positive(o.covariance_interval)},
       {"gnss_position_sigma_floor", positive(o.gnss_position_sigma_floor)},

@@ -34,6 +34,8 @@ struct NavigatorOptions {
   double bias_correlation_time = 100.0;     // s: the bias drives are 2 sigma^2 / T with sigma = instability / 0.617
   double initial_gyro_bias_sigma = 0.03;    // deg/s, turn-on bias uncertainty (1 sigma)
   double initial_accel_bias_sigma = 1.5;    // mg
+  double initial_gyro_scale_sigma = 1000.0; // ppm, gyro scale-factor uncertainty (1 sigma)
+  double initial_gyro_misalignment_sigma = 0.1;  // deg, per cross-axis term (1 sigma)
   bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
   double covariance_interval = 0.01;        // s between covariance propagations (and always before an update)
 
@@ -47,7 +49,7 @@ struct NavigatorOptions {
   // Alignment and modes.
   double alignment_level_time = 1.0;        // s of averaged specific force for levelling
   double alignment_min_speed = 3.0;         // m/s: course over ground used for heading above this
-  double alignment_position_fit_time = 3.0; // s of positions fitted when the GNSS has no velocity
+  double alignment_position_fit_time = 4.0; // s of positions fitted when the GNSS has no velocity
   double tracking_attitude_sigma = 2.0;     // deg: Aligning -> Tracking when every attitude 1 sigma is below
 
   // Barometer (used when samples carry pressure).
@@ -97,7 +99,7 @@ class Navigator {
 
   virtual const NavSolution& solution() const = 0;
 
-  // The full error covariance (16 x 16, order of ins_state.h), for
+  // The full error covariance (25 x 25, order of ins_state.h), for
   // consistency checks and smoothers.  Empty before the filter runs.
   virtual Eigen::MatrixXd covariance() const = 0;
 };

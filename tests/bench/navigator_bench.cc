@@ -1,0 +1,89 @@
+// Offline speed of the host INS: 800 Hz IMU + 5 Hz GNSS from vn-sim's drive,
+// recorded first so only the navigator is timed.  Target: >= 1000x real time
+// on one core, i.e. <= 1.25 us per IMU sample.
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+#include "vn/nav/navigator.h"
+#include "vn/sim/physics.h"
+
+namespace {
+
+struct Recording {
+  std::vector<vn::nav::ImuSample> imu;
+  std::vector<vn::nav::GnssSample> gnss;
+  std::vector<std::size_t> gnss_after;  // index of the IMU sample each fix follows
+  double duration = 0.0;
+};
+
+const Recording& recording() {
+  static const Recording r = [] {
+    Recording rec;
+    auto c = vn::sim::simConfigFromYamlText(
+        "seed: 1\nscenario: {name: drive, duration: 120}\n"
+        "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001}\n");
+    auto sim = vn::sim::PhysicsSimulation::create(*c, VN_DATA_DIR);
+    const Eigen::Matrix3d C = c->mag.soft_iron.inverse();
+    while (!sim->done()) {
+      const auto& s = sim->step();
+      vn::nav::ImuSample imu;
+      imu.time = s.truth.truth.time;
+      imu.dt = s.imu.dt;
+      imu.delta_theta = s.imu.delta_theta;
+      imu.delta_v = s.imu.delta_v;
+      imu.has_mag = true;
+      imu.mag = C * (s.mag - c->mag.hard_iron);
+      imu.has_pressure = true;
+      imu.pressure = s.baro.pressure;
+      rec.imu.push_back(imu);
+      if (s.gnss) {
+        vn::nav::GnssSample g;
+        g.time = s.gnss->time;
+        g.fix = static_cast<int>(s.gnss->fix);
+        g.latitude = s.gnss->latitude;
+        g.longitude = s.gnss->longitude;
+        g.height = s.gnss->height;
+        g.position_sigma = s.gnss->position_sigma_ned;
+        g.has_velocity = true;
+        g.velocity_ned = s.gnss->velocity_ned;
+        g.velocity_sigma = 0.05;
+        rec.gnss.push_back(g);
+        rec.gnss_after.push_back(rec.imu.size() - 1);
+      }
+    }
+    rec.duration = rec.imu.back().time;
+    return rec;
+  }();
+  return r;
+}
+
+void BM_NavigatorOffline(benchmark::State& state) {
+  const Recording& rec = recording();
+  auto wmm = vn::nav::MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
+  vn::nav::NavigatorOptions o;
+  o.decimal_year = 2026.0;
+  o.covariance_interval = static_cast<double>(state.range(0)) / 800.0;
+  for (auto _ : state) {
+    auto nav = vn::nav::Navigator::create(o, &*wmm);
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < rec.imu.size(); ++i) {
+      (*nav)->addImu(rec.imu[i]);
+      while (g < rec.gnss.size() && rec.gnss_after[g] == i) (*nav)->addGnss(rec.gnss[g++]);
+    }
+    benchmark::DoNotOptimize((*nav)->solution());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * rec.imu.size()));
+  state.counters["us_per_imu"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * rec.imu.size()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert, benchmark::Counter::kIs1000);
+  state.counters["x_realtime"] = benchmark::Counter(static_cast<double>(state.iterations()) * rec.duration,
+                                                    benchmark::Counter::kIsRate);
+}
+// Argument: IMU samples per covariance propagation (8 = the default 10 ms).
+BENCHMARK(BM_NavigatorOffline)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
