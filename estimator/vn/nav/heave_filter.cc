@@ -1,10 +1,265 @@
-// PLACEHOLDER until the heave implementation lands: never valid.
 #include "vn/nav/heave_filter.h"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "vn/nav/option_yaml.h"
+
 namespace vn::nav {
-Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node&) { return HeaveOptions{}; }
-Status validate(const HeaveOptions&) { return Status::Ok(); }
-HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {}
-void HeaveFilter::update(double time, double, double) { output_.time = time; }
-void HeaveFilter::reset() { output_ = HeaveOutput{}; }
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr double kDecimatedStep = 0.05;  // s: 20 Hz for the delayed heave (waves are below 1 Hz)
+constexpr double kShortestPeriod = 1.0;  // s, the tracker's lower bound
+constexpr double kMaxGap = 1.0;          // s without samples restarts the filter
+
+// Samples of odd-reflection padding at each window end: three time constants
+// of the high-pass, so its start-up transient has died out in the window.
+std::size_t paddingFor(const HeaveOptions& o, std::size_t window) {
+  const double samples = 3.0 / (o.delayed_heave_cutoff_freq * kDecimatedStep);
+  return std::min(window - 1, static_cast<std::size_t>(std::ceil(samples)));
+}
+
+std::size_t windowFor(const HeaveOptions& o) {
+  return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
+}
+
+}  // namespace
+
+Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
+  HeaveOptions o;
+  if (Status s = readNumberMap(node, "heave",
+                               {{"initial_wave_period", &o.initial_wave_period, 0.0, 1000.0},
+                                {"initial_wave_amplitude", &o.initial_wave_amplitude, 0.0, 100.0},
+                                {"max_wave_period", &o.max_wave_period, 0.0, 1000.0},
+                                {"min_wave_amplitude", &o.min_wave_amplitude, 0.0, 100.0},
+                                {"delayed_heave_cutoff_freq", &o.delayed_heave_cutoff_freq, 0.0, 100.0},
+                                {"heave_cutoff_freq", &o.heave_cutoff_freq, 0.0, 100.0},
+                                {"heave_rate_cutoff_freq", &o.heave_rate_cutoff_freq, 0.0, 100.0},
+                                {"delay", &o.delay, 0.0, 1000.0},
+                                {"adaptive_cutoff_ratio", &o.adaptive_cutoff_ratio, 0.0, 10.0},
+                                {"min_cutoff_freq", &o.min_cutoff_freq, 0.0, 100.0},
+                                {"bias_time_constant", &o.bias_time_constant, 0.0, 1e6}});
+      !s.ok())
+    return s;
+  if (Status s = validate(o); !s.ok()) return s;
+  return o;
+}
+
+Status validate(const HeaveOptions& o) {
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(o.initial_wave_period) || o.initial_wave_period < 0.0)
+    return Status::Error("heave.initial_wave_period must be >= 0 s (0 turns heave off; recommended 5.0)");
+  if (o.initial_wave_period > 0.0 && o.initial_wave_period < kShortestPeriod)
+    return Status::Error("heave.initial_wave_period must be 0 (off) or >= 1 s");
+  if (!finite(o.max_wave_period) || o.max_wave_period < std::max(kShortestPeriod, o.initial_wave_period))
+    return Status::Error("heave.max_wave_period must be >= 1 s and >= initial_wave_period");
+  if (!finite(o.initial_wave_amplitude) || o.initial_wave_amplitude < 0.0)
+    return Status::Error("heave.initial_wave_amplitude must be >= 0 m");
+  if (!finite(o.min_wave_amplitude) || o.min_wave_amplitude < 0.0)
+    return Status::Error("heave.min_wave_amplitude must be >= 0 m");
+  if (!finite(o.delayed_heave_cutoff_freq) || o.delayed_heave_cutoff_freq <= 0.0)
+    return Status::Error("heave.delayed_heave_cutoff_freq must be > 0 rad/s (factory 0.08)");
+  if (!finite(o.heave_cutoff_freq) || o.heave_cutoff_freq < 0.0)
+    return Status::Error("heave.heave_cutoff_freq must be >= 0 rad/s (0: adaptive)");
+  if (!finite(o.heave_rate_cutoff_freq) || o.heave_rate_cutoff_freq < 0.0)
+    return Status::Error("heave.heave_rate_cutoff_freq must be >= 0 rad/s (0: adaptive)");
+  if (!finite(o.delay) || o.delay < 5.0 || o.delay > 300.0)
+    return Status::Error("heave.delay must be within [5, 300] s (the manual's is 50)");
+  if (!finite(o.adaptive_cutoff_ratio) || o.adaptive_cutoff_ratio <= 0.0 || o.adaptive_cutoff_ratio > 1.0)
+    return Status::Error("heave.adaptive_cutoff_ratio must be within (0, 1]");
+  if (!finite(o.min_cutoff_freq) || o.min_cutoff_freq < 0.0)
+    return Status::Error("heave.min_cutoff_freq must be >= 0 rad/s");
+  if (!finite(o.bias_time_constant) || o.bias_time_constant < 10.0)
+    return Status::Error("heave.bias_time_constant must be >= 10 s");
+  return Status::Ok();
+}
+
+HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
+  enabled_ = validate(options_).ok() && options_.initial_wave_period > 0.0;
+  if (!enabled_) return;
+  const std::size_t window = windowFor(options_);
+  ring_.assign(window, 0.0);
+  work_.assign(window + 2 * paddingFor(options_, window), 0.0);
+  reset();
+}
+
+void HeaveFilter::reset() {
+  output_ = HeaveOutput{};
+  started_ = false;
+  last_time_ = elapsed_ = bias_ = 0.0;
+  heave_chain_ = rate_chain_ = Chain{};
+  omega0_ = enabled_ ? kTwoPi / options_.initial_wave_period : 0.0;
+  last_crossing_ = -1.0;
+  peak_ = 0.0;
+  was_positive_ = false;
+  block_sum_ = block_time_ = 0.0;
+  ring_head_ = ring_count_ = 0;
+  ring_last_time_ = 0.0;
+}
+
+double HeaveFilter::cutoff(double fixed) const {
+  if (fixed > 0.0) return fixed;
+  return std::max(options_.min_cutoff_freq, options_.adaptive_cutoff_ratio * omega0_);
+}
+
+void HeaveFilter::update(double time, double dt, double accel_down) {
+  if (!enabled_) {
+    output_.time = time;
+    return;
+  }
+  if (!std::isfinite(time) || !std::isfinite(dt) || !std::isfinite(accel_down) || dt <= 0.0 || dt > kMaxGap)
+    return;
+  if (started_ && time <= last_time_) return;  // out of order or duplicated
+  if (started_ && time - last_time_ > kMaxGap) reset();
+  started_ = true;
+  last_time_ = time;
+  elapsed_ += dt;
+
+  // The mean of the input is sensor bias (wave acceleration averages to zero):
+  // a running mean at first, then exponential.
+  const double tau = std::min(options_.bias_time_constant, elapsed_);
+  bias_ += dt / tau * (accel_down - bias_);
+  const double a = accel_down - bias_;
+
+  const auto step = [a, dt](Chain& c, double w) {
+    const double x3 = a - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;
+    c.x2 += dt * x3;
+    c.x1 += dt * c.x2;
+    c.x += dt * c.x1;
+    return a - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;  // x''' after the step
+  };
+  const double wh = cutoff(options_.heave_cutoff_freq);
+  const double wr = cutoff(options_.heave_rate_cutoff_freq);
+  step(heave_chain_, wh);
+  const double r3 = step(rate_chain_, wr);
+  const double inv_w02 = 1.0 / (omega0_ * omega0_);
+  const Chain& h = heave_chain_;
+  const Chain& r = rate_chain_;
+  output_.heave = h.x1 - (3.0 * wh * h.x2 + 3.0 * wh * wh * h.x1 + wh * wh * wh * h.x) * inv_w02;
+  output_.heave_rate = r.x2 - (3.0 * wr * r3 + 3.0 * wr * wr * r.x2 + wr * wr * wr * r.x1) * inv_w02;
+  output_.time = time;
+  // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
+  output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
+  trackPeriod(time);
+  output_.wave_period = kTwoPi / omega0_;
+
+  block_sum_ += a * dt;
+  block_time_ += dt;
+  if (block_time_ >= kDecimatedStep - 1e-9) {
+    pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_);
+    block_sum_ = block_time_ = 0.0;
+  }
+}
+
+void HeaveFilter::trackPeriod(double time) {
+  const double z = output_.heave;
+  peak_ = std::max(peak_, std::abs(z));
+  const bool positive = z > 0.0;
+  if (positive == was_positive_) return;
+  was_positive_ = positive;
+  // A crossing: half a wave since the previous one, if the oscillation in
+  // between was a wave and not noise.
+  if (last_crossing_ >= 0.0 && peak_ >= options_.min_wave_amplitude && output_.valid) {
+    const double period = 2.0 * (time - last_crossing_);
+    if (period >= kShortestPeriod && period <= options_.max_wave_period) {
+      const double current = kTwoPi / omega0_;
+      omega0_ = kTwoPi / (current + 0.1 * (period - current));
+    }
+  }
+  last_crossing_ = time;
+  peak_ = 0.0;
+}
+
+void HeaveFilter::pushDelayed(double time, double accel) {
+  ring_[ring_head_] = accel;
+  ring_head_ = (ring_head_ + 1) % ring_.size();
+  ring_count_ = std::min(ring_count_ + 1, ring_.size());
+  ring_last_time_ = time;
+  if (ring_count_ == ring_.size()) computeDelayed();
+}
+
+void HeaveFilter::computeDelayed() {
+  const std::size_t n = ring_.size();
+  const std::size_t pad = (work_.size() - n) / 2;
+  const double h = kDecimatedStep;
+  // Double integration (trapezoidal) of the window, oldest first, into the
+  // middle of the work buffer.
+  double v = 0.0, z = 0.0, a_prev = ring_[ring_head_];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = ring_[(ring_head_ + i) % n];
+    if (i > 0) {
+      const double v_new = v + 0.5 * h * (a_prev + a);
+      z += 0.5 * h * (v + v_new);
+      v = v_new;
+    }
+    a_prev = a;
+    work_[pad + i] = z;
+  }
+  // Remove a least-squares quadratic (the unknown initial heave and rate, and
+  // residual bias, make the integral a steep ramp).  The zero-phase high-pass
+  // below removes polynomials up to degree 2 anyway in its steady state; this
+  // only keeps its start-up transients (amplitude ~ slope / cut-off) small.
+  double s[5] = {0, 0, 0, 0, 0}, b[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 2.0 * static_cast<double>(i) / static_cast<double>(n - 1) - 1.0;
+    double p = 1.0;
+    for (int k = 0; k < 5; ++k) {
+      s[k] += p;
+      if (k < 3) b[k] += p * work_[pad + i];
+      p *= t;
+    }
+  }
+  // Normal equations [s0 s1 s2; s1 s2 s3; s2 s3 s4] c = b, by Cramer's rule.
+  const auto det3 = [](double a11, double a12, double a13, double a21, double a22, double a23, double a31,
+                       double a32, double a33) {
+    return a11 * (a22 * a33 - a23 * a32) - a12 * (a21 * a33 - a23 * a31) + a13 * (a21 * a32 - a22 * a31);
+  };
+  const double d = det3(s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4]);
+  const double c0 = det3(b[0], s[1], s[2], b[1], s[2], s[3], b[2], s[3], s[4]) / d;
+  const double c1 = det3(s[0], b[0], s[2], s[1], b[1], s[3], s[2], b[2], s[4]) / d;
+  const double c2 = det3(s[0], s[1], b[0], s[1], s[2], b[1], s[2], s[3], b[2]) / d;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 2.0 * static_cast<double>(i) / static_cast<double>(n - 1) - 1.0;
+    work_[pad + i] -= c0 + t * (c1 + t * c2);
+  }
+  // Odd reflection at both ends, so the high-pass starts without a step.
+  for (std::size_t k = 1; k <= pad; ++k) {
+    work_[pad - k] = 2.0 * work_[pad] - work_[pad + k];
+    work_[pad + n - 1 + k] = 2.0 * work_[pad + n - 1] - work_[pad + n - 1 - k];
+  }
+  // Second-order Butterworth high-pass (bilinear, pre-warped), forward then
+  // backward: zero phase, gain |H|^2.
+  const double K = std::tan(0.5 * options_.delayed_heave_cutoff_freq * h);
+  const double norm = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
+  const double b0 = norm, b1 = -2.0 * norm, b2 = norm;
+  const double a1 = 2.0 * (K * K - 1.0) * norm, a2 = (1.0 - std::sqrt(2.0) * K + K * K) * norm;
+  // Each pass starts in the steady state of the ramp it sees first (a
+  // high-pass outputs 0 for a ramp): the window's double integral is a steep
+  // ramp (the unknown initial rate), and starting it cold would ring for
+  // minutes with an amplitude of rate / cut-off.
+  const auto pass = [&](auto index, std::size_t count) {
+    const double slope = work_[index(1)] - work_[index(0)];
+    double x1 = work_[index(0)] - slope, x2 = x1 - slope, y1 = 0.0, y2 = 0.0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t j = index(i);
+      const double x0 = work_[j];
+      const double y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = x0;
+      y2 = y1;
+      y1 = y0;
+      work_[j] = y0;
+    }
+  };
+  const std::size_t total = work_.size();
+  pass([](std::size_t i) { return i; }, total);
+  pass([total](std::size_t i) { return total - 1 - i; }, total);
+  const std::size_t centre = (n - 1) / 2;
+  output_.delayed_heave = work_[pad + centre];
+  output_.delayed_time = ring_last_time_ - static_cast<double>(n - 1 - centre) * h;
+  output_.has_delayed = true;
+}
+
 }  // namespace vn::nav

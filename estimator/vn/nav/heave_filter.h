@@ -4,16 +4,49 @@
 // the tracked dominant wave period, and a delayed (non-causal, about 50 s)
 // estimate that is more accurate, each with the device time it refers to.
 // Parameters are those of the Heave Configuration register (116).
+//
+// Real time: the acceleration, its long-term mean removed (a sensor bias; the
+// heave acceleration of waves averages to zero), drives one third-order chain
+// X = a / (s + w_c)^3 that yields two heave sources blended complementarily:
+//   double integration, high-passed:   s^3 / (s + w_c)^3 * a / s^2
+//   the wave model a = -w0^2 z:        (1 - s^3 / (s + w_c)^3) * (-a / w0^2)
+// The first is exact at high frequency but drifts with noise and bias below
+// w_c; the second is exact at the dominant wave frequency w0 (no phase error)
+// and bounded.  w0 tracks the zero-crossing period of the estimate; the
+// cut-off w_c follows w0 unless register 116 fixes it.
+// Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
+// twice over a window of 2 x delay seconds, detrended (quadratic least
+// squares) and high-passed forward and backward (zero phase, cut-off
+// DelayedHeaveCutoffFreq); the value at the window centre is the delayed heave.
 #pragma once
+#include <vector>
+
 #include <yaml-cpp/yaml.h>
+
 #include "vn/nav/status.h"
 
 namespace vn::nav {
 
 struct HeaveOptions {
-  // Fields named after register 116's (the implementation documents each
-  // default and its unit).
-  double delay = 50.0;  // s, of the delayed heave
+  // Register 116 (Heave Basic Configuration), factory default
+  // 0.0, 0.05, 20.0, 0.05, 0.08, 0.0, 0.0.
+  // s: wave period the real-time filter starts with.  The device's factory
+  // value 0 turns heave off; 0 does the same here (output never valid).  The
+  // default is the manual's recommended 5.0, since a HeaveFilter exists to run.
+  double initial_wave_period = 5.0;
+  double initial_wave_amplitude = 0.05;   // m, amplitude assumed at start
+  double max_wave_period = 20.0;          // s, longest period the tracker accepts
+  double min_wave_amplitude = 0.05;       // m, smaller oscillations do not retune the period
+  double delayed_heave_cutoff_freq = 0.08;  // rad/s, of the delayed heave's zero-phase high-pass
+  double heave_cutoff_freq = 0.0;         // rad/s, fixed real-time cut-off; 0: adaptive
+  double heave_rate_cutoff_freq = 0.0;    // rad/s, fixed cut-off for the rate; 0: adaptive
+  // Not in register 116: the manual's "50 seconds old".
+  double delay = 50.0;                    // s, of the delayed heave
+  // Adaptive cut-off = adaptive_cutoff_ratio * w0, never below min_cutoff_freq
+  // (below it accelerometer noise, double integrated, dominates).
+  double adaptive_cutoff_ratio = 0.1;
+  double min_cutoff_freq = 0.06;          // rad/s
+  double bias_time_constant = 200.0;      // s, of the acceleration mean removed as bias
 };
 
 // Reads the `heave` mapping (unknown keys are an error naming the key).
@@ -36,14 +69,41 @@ class HeaveFilter {
   explicit HeaveFilter(const HeaveOptions& options);
   // One sample: `accel_down` is the linear acceleration along NED down
   // (gravity removed) [m/s^2] at device time `time` [s], `dt` since the last.
-  // Allocation-free after construction.
+  // Allocation-free after construction.  Non-finite input, dt <= 0 or a time
+  // going backwards is ignored; a gap longer than 1 s restarts the filter.
   void update(double time, double dt, double accel_down);
   void reset();
   const HeaveOutput& output() const { return output_; }
 
  private:
+  // One third-order chain x''' = a - 3w x'' - 3w^2 x' - w^3 x.
+  struct Chain {
+    double x = 0.0, x1 = 0.0, x2 = 0.0;
+  };
+  double cutoff(double fixed) const;
+  void trackPeriod(double time);
+  void pushDelayed(double time, double accel);
+  void computeDelayed();
+
   HeaveOptions options_;
   HeaveOutput output_;
+  bool enabled_ = true;
+  bool started_ = false;
+  double last_time_ = 0.0;
+  double elapsed_ = 0.0;        // s since (re)start
+  double bias_ = 0.0;           // m/s^2, running mean of the input
+  Chain heave_chain_, rate_chain_;
+  double omega0_ = 0.0;         // rad/s, tracked wave frequency
+  // Zero-crossing tracker (downward crossings of the real-time heave).
+  double last_crossing_ = -1.0;
+  double peak_ = 0.0;           // m, largest |heave| since the last crossing
+  bool was_positive_ = false;
+  // Delayed heave: decimated samples in a ring, and work buffers.
+  double block_sum_ = 0.0, block_time_ = 0.0;
+  std::vector<double> ring_;    // decimated mean-removed acceleration
+  std::size_t ring_head_ = 0, ring_count_ = 0;
+  double ring_last_time_ = 0.0;
+  std::vector<double> work_;
 };
 
 }  // namespace vn::nav

@@ -1,0 +1,116 @@
+// The heave filter against vn-sim's `ship` scenario truth, in-process.  The
+// input is what the navigator will give it: the simulated IMU specific force
+// (with its bias and noise) rotated by the TRUE attitude, gravity removed, so
+// this measures the heave filter and not an attitude estimate.
+//
+// Score: RMS error after the start-up (200 s), against the amplitude Hs / 2.
+// Targets (issue 5): real time <= max(4 cm, 4 %), delayed <= max(1.5 cm, 1.5 %).
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "vn/nav/heave_filter.h"
+#include "vn/sim/physics.h"
+
+namespace vn::nav {
+namespace {
+
+struct Score {
+  double realtime_rms = 0.0, realtime_max = 0.0, rate_rms = 0.0;
+  double delayed_rms = 0.0, delayed_max = 0.0;
+  double tracked_period = 0.0;
+  int delayed_count = 0;
+};
+
+Score runShip(double hs, double tp, int seed, double duration = 500.0, double score_from = 200.0) {
+  Score sc;
+  const std::string yaml = "seed: " + std::to_string(seed) + "\nscenario: {name: ship, duration: " +
+                           std::to_string(duration) + ", ship: {significant_wave_height: " + std::to_string(hs) +
+                           ", peak_period: " + std::to_string(tp) + "}}\n";
+  auto config = vn::sim::simConfigFromYamlText(yaml);
+  EXPECT_TRUE(config.ok()) << config.message();
+  if (!config.ok()) return sc;
+  auto sim = vn::sim::PhysicsSimulation::create(*config, VN_DATA_DIR);
+  EXPECT_TRUE(sim.ok()) << sim.message();
+  if (!sim.ok()) return sc;
+  HeaveFilter heave(HeaveOptions{});
+  std::vector<double> truth_time, truth_heave;
+  truth_time.reserve(static_cast<std::size_t>(duration * 800 + 10));
+  truth_heave.reserve(truth_time.capacity());
+  double se = 0.0, sr = 0.0, sd = 0.0;
+  int n = 0;
+  double last_delayed_time = -1.0;
+  while (!sim->done()) {
+    const vn::sim::PhysicsSample& s = sim->step();
+    const vn::sim::TruthState& t = s.truth.truth;
+    truth_time.push_back(t.time);
+    truth_heave.push_back(t.heave);
+    if (s.imu.dt <= 0.0) continue;
+    const double a_down = std::getenv("HEAVE_TRUTH_ACCEL") ? t.acceleration_ned.z() : (t.q_nb * s.imu.accel).z() + t.gravity_ned.z();
+    heave.update(t.time, s.imu.dt, a_down);
+    const HeaveOutput& o = heave.output();
+    if (t.time < score_from) continue;
+    EXPECT_TRUE(o.valid);
+    const double e = o.heave - t.heave;
+    se += e * e;
+    sr += (o.heave_rate - t.heave_rate) * (o.heave_rate - t.heave_rate);
+    sc.realtime_max = std::max(sc.realtime_max, std::abs(e));
+    ++n;
+    if (o.has_delayed && o.delayed_time != last_delayed_time && o.delayed_time >= score_from) {
+      last_delayed_time = o.delayed_time;
+      // Truth at the delayed time stamp, linearly interpolated between IMU samples.
+      const double idx = o.delayed_time * 800.0;
+      const std::size_t i = static_cast<std::size_t>(std::floor(idx));
+      if (i + 1 < truth_heave.size()) {
+        const double f = idx - static_cast<double>(i);
+        const double truth = truth_heave[i] + f * (truth_heave[i + 1] - truth_heave[i]);
+        const double d = o.delayed_heave - truth;
+        sd += d * d;
+        sc.delayed_max = std::max(sc.delayed_max, std::abs(d));
+        ++sc.delayed_count;
+      }
+    }
+  }
+  EXPECT_GT(n, 0);
+  sc.realtime_rms = std::sqrt(se / std::max(n, 1));
+  sc.rate_rms = std::sqrt(sr / std::max(n, 1));
+  sc.delayed_rms = std::sqrt(sd / std::max(sc.delayed_count, 1));
+  sc.tracked_period = heave.output().wave_period;
+  return sc;
+}
+
+struct Case {
+  double hs, tp;
+  int seed;
+};
+
+class HeaveShip : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HeaveShip, RealTimeAndDelayedHeaveWithinTheTargets) {
+  const Case c = GetParam();
+  const Score s = runShip(c.hs, c.tp, c.seed);
+  const double amplitude = c.hs / 2.0;
+  const double rt_limit = std::max(0.04, 0.04 * amplitude);
+  const double d_limit = std::max(0.015, 0.015 * amplitude);
+  std::printf("[ HEAVE ] Hs %.1f m Tp %4.1f s: real-time RMS %.4f m (max %.4f, limit %.4f), rate RMS %.4f m/s, "
+              "delayed RMS %.4f m (max %.4f, limit %.4f, %d samples), tracked period %.2f s\n",
+              c.hs, c.tp, s.realtime_rms, s.realtime_max, rt_limit, s.rate_rms, s.delayed_rms, s.delayed_max,
+              d_limit, s.delayed_count, s.tracked_period);
+  EXPECT_GT(s.delayed_count, 100);
+  EXPECT_LE(s.realtime_rms, rt_limit);
+  EXPECT_LE(s.delayed_rms, d_limit);
+  // The delayed heave is the more accurate one.
+  EXPECT_LT(s.delayed_rms, s.realtime_rms);
+}
+
+INSTANTIATE_TEST_SUITE_P(WavePeriodsAndHeights, HeaveShip,
+                         ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
+                                           Case{2.0, 8.0, 14}, Case{5.0, 10.0, 15}, Case{3.0, 14.0, 16},
+                                           Case{5.0, 20.0, 17}, Case{0.5, 20.0, 18}));
+
+}  // namespace
+}  // namespace vn::nav
