@@ -29,6 +29,11 @@ TEST(EstimatorHeave, ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {
   ASSERT_TRUE(sim) << sim.message();
 
   std::vector<double> true_heave;  // by 800 Hz sample index
+  // For attribution: the same heave filter fed with the TRUE down acceleration.
+  nav::HeaveFilter reference(p.config().heave);
+  double sum_ref = 0, accel_diff_sum = 0, accel_diff_sq = 0;
+  std::size_t accel_n = 0;
+  std::size_t n_ref = 0;
   vn::imu_t imu;
   vn::gnss_t gnss;
   double sum_rt = 0, sum_delayed = 0;
@@ -44,8 +49,21 @@ TEST(EstimatorHeave, ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {
       p.addGnss(gnss);
     }
     if (s.imu.dt <= 0.0) continue;
+    reference.update(s.truth.truth.time, s.imu.dt, s.truth.truth.acceleration_ned.z());
+    if (s.truth.truth.time >= 150.0 && reference.output().valid) {
+      const double e = reference.output().heave - s.truth.truth.heave;
+      sum_ref += e * e;
+      ++n_ref;
+    }
     testing::toImuMessage(s, imu);
-    if (!p.addImu(imu, 0).heave) continue;
+    const bool published = p.addImu(imu, 0).heave;
+    if (p.solution().valid && s.truth.truth.time >= 150.0) {
+      const double d = p.solution().linear_accel_ned.z() - s.truth.truth.acceleration_ned.z();
+      accel_diff_sum += d;
+      accel_diff_sq += d * d;
+      ++accel_n;
+    }
+    if (!published) continue;
     const vn::heave_t& h = p.heave();
     ++heave_msgs;
     ASSERT_TRUE(std::isfinite(h.heave_m) && std::isfinite(h.delayed_heave_m));
@@ -65,7 +83,11 @@ TEST(EstimatorHeave, ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {
   const double rt = n_rt ? std::sqrt(sum_rt / static_cast<double>(n_rt)) : NAN;
   const double delayed = n_delayed ? std::sqrt(sum_delayed / static_cast<double>(n_delayed)) : NAN;
   std::printf("ship Hs 2 m Tp 8 s: %zu HEAVE, %zu valid after 150 s; RMS real-time error %.4f m, delayed %.4f m "
-              "(%zu)\n", heave_msgs, n_rt, rt, delayed, n_delayed);
+              "(%zu); the heave filter on the true acceleration: real-time %.4f m; navigator's down linear "
+              "acceleration - true: mean %.4f, RMS %.4f m/s^2\n",
+              heave_msgs, n_rt, rt, delayed, n_delayed, n_ref ? std::sqrt(sum_ref / static_cast<double>(n_ref)) : NAN,
+              accel_n ? accel_diff_sum / static_cast<double>(accel_n) : NAN,
+              accel_n ? std::sqrt(accel_diff_sq / static_cast<double>(accel_n)) : NAN);
   EXPECT_GT(heave_msgs, 200000u) << "HEAVE with every INS_STATE";
   ASSERT_GT(n_rt, 100000u) << "a valid heave after 150 s (needs the real HeaveFilter and Navigator)";
   EXPECT_LE(rt, std::max(0.04, 0.04 * amplitude)) << "real-time heave RMS error [m]";
