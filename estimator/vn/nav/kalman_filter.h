@@ -28,6 +28,27 @@ class KalmanFilter {
     condition();
   }
 
+  // The same when the last N - A states are constants (their rows of Phi are
+  // the identity, e.g. scale factors): Phi = [Phi_aa Phi_as; 0 I].  Skips the
+  // products with the identity block, about half of the work.
+  template <int A>
+  void predictConstantTail(const Eigen::Matrix<double, A, A>& Phi_aa, const Eigen::Matrix<double, A, N - A>& Phi_as,
+                           const Matrix& Q) {
+    constexpr int B = N - A;
+    const Eigen::Matrix<double, A, A> Paa = P_.template topLeftCorner<A, A>();
+    const Eigen::Matrix<double, A, B> Pas = P_.template topRightCorner<A, B>();
+    const Eigen::Matrix<double, B, B> Pss = P_.template bottomRightCorner<B, B>();
+    // Rows of the new upper blocks: [Phi_aa Phi_as] P.
+    const Eigen::Matrix<double, A, A> Ma = Phi_aa * Paa + Phi_as * Pas.transpose();
+    const Eigen::Matrix<double, A, B> Ms = Phi_aa * Pas + Phi_as * Pss;
+    const Eigen::Matrix<double, A, A> new_aa = Ma * Phi_aa.transpose() + Ms * Phi_as.transpose();
+    P_.template topLeftCorner<A, A>() = new_aa;
+    P_.template topRightCorner<A, B>() = Ms;
+    P_.template bottomLeftCorner<B, A>() = Ms.transpose();
+    P_ += Q;
+    condition();
+  }
+
   // The innovation's covariance S = H P H^T + R and the squared Mahalanobis
   // distance dz^T S^-1 dz.  Returns a negative distance when S is not
   // positive definite (the update must then be skipped).

@@ -92,6 +92,7 @@ class InsNavigator final : public Navigator {
         wmm_(wmm),
         align_(AlignmentOptions{o.alignment_level_time, 0.02, 0.2, o.alignment_min_speed,
                                 o.alignment_position_fit_time}),
+        ahrs_(o.ahrs),
         mag_variance_(std::pow(o.mag_heading_sigma * kDeg, 2), 50.0) {
     const double gyro_bias_sigma = o.gyro_bias_instability * kDeg / 3600.0 / kGaussMarkovAllanPeak;
     const double accel_bias_sigma = o.accel_bias_instability * kMg / kGaussMarkovAllanPeak;
@@ -113,6 +114,7 @@ class InsNavigator final : public Navigator {
 
   void reset() override {
     x_ = InsState{};
+    ahrs_ = AhrsFilter(o_.ahrs);
     gyro_compensation_.setIdentity();
     running_ = false;
     have_imu_ = false;
@@ -141,6 +143,7 @@ class InsNavigator final : public Navigator {
     imu_error_ = mag_error_ = gnss_error_ = false;
     mode_ = InsMode::kNotTracking;
     sol_ = NavSolution{};
+    sol_dirty_ = true;
     w_ib_.setZero();
     f_b_.setZero();
     gravity_ = gravityNed(0.0, 0.0);
@@ -148,7 +151,15 @@ class InsNavigator final : public Navigator {
 
   void setKnownMagneticDisturbance(bool present) override { kmd_ = present; }
   void setKnownAccelerationDisturbance(bool present) override { kad_ = present; }
-  const NavSolution& solution() const override { return sol_; }
+  // The solution is assembled on demand: offline users that decimate the
+  // output do not pay for the conversions of every sample.
+  const NavSolution& solution() const override {
+    if (sol_dirty_) {
+      fillSolution();
+      sol_dirty_ = false;
+    }
+    return sol_;
+  }
   Eigen::MatrixXd covariance() const override {
     if (!running_) return Eigen::MatrixXd();
     return kf_.covariance();
@@ -158,13 +169,13 @@ class InsNavigator final : public Navigator {
     if (!std::isfinite(imu.time) || !(imu.dt > 0.0) || !(imu.dt <= 1.0) || !finite(imu.delta_theta) ||
         !finite(imu.delta_v)) {
       imu_error_ = true;
-      fillStatus();
+      sol_dirty_ = true;
       return false;
     }
     // A gyro beyond 2000 deg/s or an accelerometer beyond 16 g cannot be a VN-200 reading.
     if (imu.delta_theta.norm() > 40.0 * imu.dt || imu.delta_v.norm() > 200.0 * imu.dt) {
       imu_error_ = true;
-      fillStatus();
+      sol_dirty_ = true;
       return false;
     }
     imu_error_ = false;
@@ -223,16 +234,19 @@ class InsNavigator final : public Navigator {
       if (!running_) {
         x_.time = imu.time;
         mag_t_ += imu.dt;
+        bool new_mag = false;
         if (mag_t_ >= o_.mag_interval) {
           mag_last_ = mag_n_ > 0 ? Eigen::Vector3d(mag_sum_ / mag_n_) : Eigen::Vector3d::Zero();
           mag_last_valid_ = mag_n_ > 0;
+          new_mag = mag_last_valid_;
           mag_sum_.setZero();
           mag_n_ = 0;
           mag_t_ = 0.0;
         }
+        runAhrs(inc, new_mag);
         baro_sum_ = 0.0;
         baro_n_ = 0;
-        fillSolution();
+        sol_dirty_ = true;
         return true;
       }
     }
@@ -254,7 +268,7 @@ class InsNavigator final : public Navigator {
     if (baro_t_ >= o_.baro_interval) baroUpdate();
 
     updateMode();
-    fillSolution();
+    sol_dirty_ = true;
     return true;
   }
 
@@ -264,7 +278,7 @@ class InsNavigator final : public Navigator {
         std::abs(g.longitude) > 2.0 * std::numbers::pi || std::abs(g.height) > 1e6 ||
         (g.has_velocity && (!finite(g.velocity_ned) || !std::isfinite(g.velocity_sigma)))) {
       gnss_error_ = true;
-      fillStatus();
+      sol_dirty_ = true;
       return false;
     }
     gnss_error_ = false;
@@ -298,7 +312,7 @@ class InsNavigator final : public Navigator {
       tryStartFromCourse(g, sigma_p);
       if (!running_) tryStartFromMagnetometer(have_imu_ ? last_imu_time_ : g.time);
       updateMode();
-      fillSolution();
+      sol_dirty_ = true;
       return true;
     }
 
@@ -335,7 +349,7 @@ class InsNavigator final : public Navigator {
       }
     }
     updateMode();
-    fillSolution();
+    sol_dirty_ = true;
     return used;
   }
 
@@ -372,7 +386,79 @@ class InsNavigator final : public Navigator {
     initCovariance(o_.initial_position_sigma, o_.initial_velocity_sigma, o_.initial_attitude_sigma * kDeg);
   }
 
+  // ---------------------------------------------------------------- AHRS fallback
+  bool ahrsReference(Eigen::Vector3d& ref) {
+    if (!o_.use_ahrs || wmm_ == nullptr || !mag_last_valid_) return false;
+    if (o_.decimal_year <= 0.0 && decimal_year_ <= 0.0) return false;
+    Eigen::Vector3d lla;
+    if (have_position_) {
+      lla = running_ ? Eigen::Vector3d(x_.latitude, x_.longitude, x_.height) : last_lla_;
+    } else if (o_.has_ahrs_position) {
+      lla = Eigen::Vector3d(o_.ahrs_position.x() * kDeg, o_.ahrs_position.y() * kDeg, o_.ahrs_position.z());
+    } else {
+      return false;
+    }
+    ref = referenceField(lla);
+    ahrs_.setNavigationFrameRate(earthRateNed(lla.x()));
+    return true;
+  }
+
+  void runAhrs(const InertialIncrement& inc, bool new_mag) {
+    Eigen::Vector3d ref;
+    if (!ahrsReference(ref)) return;
+    ahrs_.setKnownMagneticDisturbance(kmd_);
+    ahrs_.setKnownAccelerationDisturbance(kad_);
+    if (!ahrs_.initialized()) {
+      if (new_mag) (void)ahrs_.initialize(f_b_, mag_last_, ref);
+      return;
+    }
+    ahrs_.propagate(inc.delta_theta, inc.dt);
+    ahrs_.updateAccel(f_b_, gravity_.norm());
+    if (new_mag) ahrs_.updateMag(mag_last_, ref);
+  }
+
+  // GNSS is back (or there for the first time) while the AHRS holds the
+  // attitude: the INS starts from the AHRS attitude, bias and covariance.
+  void tryStartFromAhrs(const GnssSample& g, const Eigen::Vector3d& sigma_p) {
+    if (!ahrs_.initialized() || !have_imu_) return;
+    const bool have_velocity = g.has_velocity || align_.hasCourse();
+    if (!have_velocity) return;
+    x_.q_nb = ahrs_.attitude();
+    x_.gyro_bias = ahrs_.gyroBias();
+    x_.v_n = g.has_velocity ? g.velocity_ned : align_.velocity();
+    const Eigen::Vector3d l_n = x_.q_nb * o_.antenna_offset;
+    const double lag = std::max(0.0, last_imu_time_ - g.time);
+    const double dn = x_.v_n.x() * lag - l_n.x(), de = x_.v_n.y() * lag - l_n.y();
+    x_.latitude = g.latitude + dn / (meridianRadius(g.latitude) + g.height);
+    x_.longitude = g.longitude + de / ((primeVerticalRadius(g.latitude) + g.height) * std::cos(g.latitude));
+    x_.height = g.height - x_.v_n.z() * lag + l_n.z();
+    x_.time = last_imu_time_;
+    gravity_ = gravityNed(x_.latitude, x_.height);
+    const double vs = g.has_velocity ? std::max(g.velocity_sigma, 0.05) : std::max(align_.velocitySigma(), 0.2);
+    initCovariance(sigma_p + Eigen::Vector3d::Constant(vs * lag), Eigen::Vector3d::Constant(vs),
+                   Eigen::Vector3d::Constant(1.0));
+    ErrorMatrix& P = kf_.covariance();
+    const Eigen::Matrix3d Pa = ahrs_.attitudeCovariance();
+    if (Pa.allFinite() && Pa.trace() > 0.0) P.block<3, 3>(ekf::kAtt, ekf::kAtt) = 0.5 * (Pa + Pa.transpose());
+    kf_.condition();
+  }
+
+  // A loss of GNSS long past the INS's usefulness: the AHRS takes over the attitude.
+  void handOverToAhrs() {
+    const Eigen::Matrix3d Pa = kf_.covariance().block<3, 3>(ekf::kAtt, ekf::kAtt);
+    ahrs_.initialize(x_.q_nb, x_.gyro_bias, Pa);
+    running_ = false;
+    align_.reset();
+    last_lla_ = Eigen::Vector3d(x_.latitude, x_.longitude, x_.height);
+    mode_ = InsMode::kNotTracking;
+  }
+
   void tryStartFromCourse(const GnssSample& g, const Eigen::Vector3d& sigma_p) {
+    if (running_) return;
+    if (ahrs_.initialized()) {
+      tryStartFromAhrs(g, sigma_p);
+      return;
+    }
     if (!align_.levelled() || !align_.hasCourse() || !have_imu_) return;
     // The antenna's course is the body's heading for a vehicle without sideslip;
     // tilt from the specific force with the GNSS acceleration taken out.
@@ -402,7 +488,7 @@ class InsNavigator final : public Navigator {
   }
 
   void tryStartFromMagnetometer(double time) {
-    if (running_ || !o_.use_mag || kmd_ || wmm_ == nullptr || !have_position_ || !align_.levelled() ||
+    if (running_ || ahrs_.initialized() || !o_.use_mag || kmd_ || wmm_ == nullptr || !have_position_ || !align_.levelled() ||
         !mag_last_valid_) {
       return;
     }
@@ -462,7 +548,9 @@ class InsNavigator final : public Navigator {
     const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm(), w_b);
     ErrorMatrix Phi, Qd;
     discretize(F, qc_, acc_T_, Phi, Qd);
-    kf_.predict(Phi, Qd);
+    // The gyro scale states are constants: their rows of Phi are the identity.
+    kf_.predictConstantTail<ekf::kGyroScale>(Phi.topLeftCorner<ekf::kGyroScale, ekf::kGyroScale>(),
+                                             Phi.topRightCorner<ekf::kGyroScale, ekf::kStates - ekf::kGyroScale>(), Qd);
     resetAccumulators();
   }
 
@@ -560,6 +648,8 @@ class InsNavigator final : public Navigator {
     mag_sum_.setZero();
     mag_n_ = 0;
     mag_t_ = 0.0;
+    mag_last_ = m_b;
+    mag_last_valid_ = have;
     if (!have || !o_.use_mag || kmd_ || wmm_ == nullptr) return;
     if (o_.decimal_year <= 0.0 && decimal_year_ <= 0.0) return;
     const ErrorMatrix& P = kf_.covariance();
@@ -625,9 +715,13 @@ class InsNavigator final : public Navigator {
     }
     if (mode_ == InsMode::kTracking && gnss_lost) mode_ = InsMode::kLossOfGnss;
     if (mode_ == InsMode::kLossOfGnss && !gnss_lost) mode_ = InsMode::kTracking;
+    if (mode_ == InsMode::kLossOfGnss && o_.use_ahrs && wmm_ != nullptr && mag_last_valid_ &&
+        now - last_fix_imu_time_ > o_.gnss_loss_timeout + o_.ahrs_after_gnss_loss) {
+      handOverToAhrs();
+    }
   }
 
-  void fillStatus() {
+  void fillStatus() const {
     NavSolution& s = sol_;
     const double now = have_imu_ ? last_imu_time_ : x_.time;
     std::uint16_t status = static_cast<std::uint16_t>(mode_);
@@ -638,7 +732,7 @@ class InsNavigator final : public Navigator {
     s.ins_status = status;
   }
 
-  void fillSolution() {
+  void fillSolution() const {
     NavSolution& s = sol_;
     s.time = have_imu_ ? last_imu_time_ : x_.time;
     s.mode = mode_;
@@ -649,6 +743,32 @@ class InsNavigator final : public Navigator {
     s.angular_rate = w_ib_;
     s.accel_body = f_b_;
     if (!running_) {
+      if (ahrs_.initialized()) {
+        // The AHRS solution: attitude only; the position is the last known.
+        s.valid = true;
+        s.ahrs = true;
+        s.q_nb = ahrs_.attitude();
+        s.C_bn = s.q_nb.toRotationMatrix().transpose();
+        s.ypr = yprFromDcm(s.C_bn);
+        s.gyro_bias = ahrs_.gyroBias();
+        s.angular_rate = w_ib_;
+        s.velocity_ned.setZero();
+        s.velocity_body.setZero();
+        s.velocity_ecef.setZero();
+        s.accel_ned = s.q_nb * f_b_;
+        s.linear_accel_ned = s.accel_ned + gravity_;
+        s.linear_accel_body = s.C_bn * s.linear_accel_ned;
+        const Eigen::Matrix3d Pa = ahrs_.attitudeCovariance();
+        s.attitude_sigma = Eigen::Vector3d(std::sqrt(std::max(0.0, Pa(2, 2))), std::sqrt(std::max(0.0, Pa(1, 1))),
+                                           std::sqrt(std::max(0.0, Pa(0, 0))));
+        if (have_position_) {
+          s.latitude = last_lla_.x();
+          s.longitude = last_lla_.y();
+          s.height = last_lla_.z();
+          s.position_ecef = ecefFromLla(last_lla_);
+        }
+        return;
+      }
       // Levelled but without heading there is no attitude yet.
       s.valid = false;
       return;
@@ -688,6 +808,7 @@ class InsNavigator final : public Navigator {
   InsState x_;
   KalmanFilter<ekf::kStates> kf_;
   Alignment align_;
+  AhrsFilter ahrs_;
   bool running_ = false;
   bool have_imu_ = false;
   double last_imu_time_ = 0.0;
@@ -729,7 +850,8 @@ class InsNavigator final : public Navigator {
   bool kmd_ = false, kad_ = false;
   bool imu_error_ = false, mag_error_ = false, gnss_error_ = false;
   InsMode mode_ = InsMode::kNotTracking;
-  NavSolution sol_;
+  mutable NavSolution sol_;
+  mutable bool sol_dirty_ = true;
 };
 
 }  // namespace
@@ -779,6 +901,16 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"mag_yaw_sigma_threshold", positive(o.mag_yaw_sigma_threshold)},
       {"mag_low_speed", nonneg(o.mag_low_speed)},
       {"mag_field_tolerance", positive(o.mag_field_tolerance)},
+      {"use_ahrs", boolean(o.use_ahrs)},
+      {"ahrs_after_gnss_loss", nonneg(o.ahrs_after_gnss_loss)},
+      {"has_ahrs_position", boolean(o.has_ahrs_position)},
+      {"ahrs_position", vec(o.ahrs_position)},
+      {"ahrs", Reader([&o](const YAML::Node& n, const std::string&) -> Status {
+         auto a = ahrsOptionsFromYaml(n);
+         if (!a.ok()) return a.status();
+         o.ahrs = *a;
+         return Status::Ok();
+       })},
       {"has_initial_state", boolean(o.has_initial_state)},
       {"initial_time", number(o.initial_time)},
       {"initial_lla", vec(o.initial_lla)},
@@ -823,6 +955,7 @@ Result<std::unique_ptr<Navigator>> Navigator::create(const NavigatorOptions& o, 
        !(o.initial_attitude_sigma.minCoeff() > 0.0))) {
     return Status::Error("navigator.initial_*: latitude within +-90 deg, finite values, sigmas > 0");
   }
+  if (Status s = validate(o.ahrs); !s) return s;
   return std::unique_ptr<Navigator>(new InsNavigator(o, wmm));
 }
 

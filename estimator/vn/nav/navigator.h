@@ -11,6 +11,7 @@
 #pragma once
 #include <memory>
 #include <yaml-cpp/yaml.h>
+#include "vn/nav/ahrs_filter.h"
 #include "vn/nav/nav_types.h"
 #include "vn/nav/status.h"
 #include "vn/nav/wmm.h"
@@ -37,7 +38,7 @@ struct NavigatorOptions {
   double initial_gyro_scale_sigma = 1000.0; // ppm, gyro scale-factor uncertainty (1 sigma)
   double initial_gyro_misalignment_sigma = 0.1;  // deg, per cross-axis term (1 sigma)
   bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
-  double covariance_interval = 0.01;        // s between covariance propagations (and always before an update)
+  double covariance_interval = 0.02;        // s between covariance propagations (and always before an update)
 
   // GNSS.
   double gnss_position_sigma_floor = 0.1;   // m: the receiver's claimed sigma is never taken below this
@@ -65,6 +66,16 @@ struct NavigatorOptions {
   double mag_yaw_sigma_threshold = 1.0;     // deg: heading aiding once yaw 1 sigma exceeds this (weakly observable)
   double mag_low_speed = 0.5;               // m/s: ...or below this speed when yaw 1 sigma exceeds half the threshold
   double mag_field_tolerance = 0.15;        // relative |m| departure from the WMM magnitude taken as a disturbance
+
+  // AHRS fallback (accelerometer + magnetometer attitude) while the INS has no
+  // GNSS: before the first fix and after a loss longer than
+  // gnss_loss_timeout + ahrs_after_gnss_loss.  The hand-over both ways passes
+  // the attitude, gyro bias and attitude covariance, so the output does not jump.
+  bool use_ahrs = true;
+  double ahrs_after_gnss_loss = 60.0;       // s in Loss of GNSS before the AHRS takes the attitude over
+  bool has_ahrs_position = false;           // a position for the WMM reference when no fix was ever seen
+  Eigen::Vector3d ahrs_position = Eigen::Vector3d::Zero();  // deg, deg, m
+  AhrsOptions ahrs;                         // YAML: `ahrs:` mapping (ahrs_filter.h)
 
   // Optional initial state (skips the self-alignment); sigmas are 1 sigma.
   bool has_initial_state = false;

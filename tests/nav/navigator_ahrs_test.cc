@@ -1,0 +1,89 @@
+// The AHRS fallback inside the navigator: without any GNSS the attitude comes
+// from the accelerometer and magnetometer; when fixes arrive the INS takes
+// over from the AHRS attitude without a jump in the output.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "nav_sim_harness.h"
+
+namespace vn::nav::testing {
+namespace {
+
+TEST(NavigatorAhrs, NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
+  auto c = vn::sim::simConfigFromYamlText(
+      "seed: 5\nscenario: {name: static, duration: 45, static: {heading: 70, pitch: 2, roll: -3}}\n"
+      "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, outages: [\"0:30\"]}\n");
+  ASSERT_TRUE(c.ok()) << c.message();
+  auto sim = vn::sim::PhysicsSimulation::create(*c, VN_DATA_DIR);
+  ASSERT_TRUE(sim.ok()) << sim.message();
+  auto wmm = MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
+  ASSERT_TRUE(wmm.ok());
+  NavigatorOptions o;
+  o.decimal_year = c->scenario_options.decimal_year;
+  o.has_ahrs_position = true;
+  o.ahrs_position = Eigen::Vector3d(c->scenario_options.latitude_deg, c->scenario_options.longitude_deg,
+                                    c->scenario_options.height);
+  auto nav = Navigator::create(o, &*wmm);
+  ASSERT_TRUE(nav.ok()) << nav.message();
+  const Eigen::Matrix3d mag_C = c->mag.soft_iron.inverse();
+  bool prev_valid = false;
+  Eigen::Quaterniond prev_q = Eigen::Quaterniond::Identity();
+  double max_step = 0.0, max_ahrs_tilt_err = 0.0, max_ahrs_yaw_err = 0.0;
+  bool saw_ahrs = false, saw_ins = false;
+  double handover_time = -1.0;
+  while (!sim->done()) {
+    const vn::sim::PhysicsSample& s = sim->step();
+    ImuSample imu;
+    imu.time = s.truth.truth.time;
+    imu.dt = s.imu.dt;
+    imu.delta_theta = s.imu.delta_theta;
+    imu.delta_v = s.imu.delta_v;
+    imu.has_mag = true;
+    imu.mag = mag_C * (s.mag - c->mag.hard_iron);
+    (*nav)->addImu(imu);
+    if (s.gnss) {
+      GnssSample g;
+      g.time = s.gnss->time;
+      g.fix = static_cast<int>(s.gnss->fix);
+      g.latitude = s.gnss->latitude;
+      g.longitude = s.gnss->longitude;
+      g.height = s.gnss->height;
+      g.position_sigma = s.gnss->position_sigma_ned;
+      g.has_velocity = g.fix >= 2;
+      g.velocity_ned = s.gnss->velocity_ned;
+      g.velocity_sigma = 0.05;
+      (*nav)->addGnss(g);
+    }
+    const NavSolution& sol = (*nav)->solution();
+    const double t = imu.time;
+    if (sol.valid && sol.ahrs && t > 10.0) {
+      saw_ahrs = true;
+      EXPECT_LT(t, 30.5) << "AHRS only while there is no GNSS";
+      const Eigen::Vector3d e = sol.ypr - yprFromQuaternion(s.truth.truth.q_nb);
+      max_ahrs_tilt_err = std::max({max_ahrs_tilt_err, std::abs(e.y()), std::abs(wrapPi(e.z()))});
+      max_ahrs_yaw_err = std::max(max_ahrs_yaw_err, std::abs(wrapPi(e.x())));
+    }
+    if (sol.valid && !sol.ahrs) {
+      if (!saw_ins) handover_time = t;
+      saw_ins = true;
+    }
+    // At rest the attitude does not change: once the AHRS has settled (15 s),
+    // every change between outputs is a jump.
+    if (sol.valid && prev_valid && t > 15.0) max_step = std::max(max_step, rotationVectorFromQuaternion(sol.q_nb * prev_q.conjugate()).norm());
+    prev_valid = sol.valid;
+    prev_q = sol.q_nb;
+  }
+  EXPECT_TRUE(saw_ahrs);
+  EXPECT_TRUE(saw_ins);
+  EXPECT_GT(handover_time, 30.0);
+  std::printf("AHRS: max tilt error %.3f deg, max yaw error %.3f deg; largest output step %.4f deg (hand-over at %.2f s)\n",
+              max_ahrs_tilt_err / kDeg, max_ahrs_yaw_err / kDeg, max_step / kDeg, handover_time);
+  EXPECT_LT(max_ahrs_tilt_err, 0.5 * kDeg);
+  EXPECT_LT(max_ahrs_yaw_err, 3.0 * kDeg);
+  EXPECT_LT(max_step, 0.05 * kDeg) << "no jump in the attitude output, hand-over included";
+}
+
+}  // namespace
+}  // namespace vn::nav::testing
