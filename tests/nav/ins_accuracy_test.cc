@@ -16,6 +16,7 @@ struct Scores {
   double h_pos = 0, v_pos = 0, h_vel = 0, pitch = 0, roll = 0, heading = 0;
   double nees_pos = 0, nees_vel = 0, nees_att = 0;  // fraction inside the 95 % interval
   int n = 0;
+  int invalid = 0;  // epochs after the start of scoring without an INS solution
 };
 
 // Two-sided 95 % interval of chi-square with 3 degrees of freedom.
@@ -23,9 +24,13 @@ constexpr double kChi3Low = 0.2158, kChi3High = 9.348;
 
 Scores score(const RunResult& r, double after, bool skip_outages = false) {
   std::vector<double> hp, vp, hv, p, ro, y;
-  int in_pos = 0, in_vel = 0, in_att = 0;
+  int in_pos = 0, in_vel = 0, in_att = 0, invalid = 0;
   for (const Epoch& e : r.epochs) {
     if (e.time < after || (skip_outages && e.in_outage)) continue;
+    if (!e.valid || e.ahrs) {
+      ++invalid;
+      continue;
+    }
     hp.push_back(e.pos_err.head<2>().norm());
     vp.push_back(e.pos_err.z());
     hv.push_back(e.vel_err.head<2>().norm());
@@ -38,6 +43,7 @@ Scores score(const RunResult& r, double after, bool skip_outages = false) {
   }
   Scores s;
   s.n = static_cast<int>(hp.size());
+  s.invalid = invalid;
   s.h_pos = rms(hp);
   s.v_pos = rms(vp);
   s.h_vel = rms(hv);
@@ -52,14 +58,15 @@ Scores score(const RunResult& r, double after, bool skip_outages = false) {
 }
 
 void print(const char* name, const Scores& s) {
-  std::printf("%s: n=%d  horiz pos RMS %.3f m  vert %.3f m  horiz vel %.4f m/s  pitch %.4f deg  roll %.4f deg  "
+  std::printf("%s: n=%d invalid=%d  horiz pos RMS %.3f m  vert %.3f m  horiz vel %.4f m/s  pitch %.4f deg  roll %.4f deg  "
               "heading %.4f deg  NEES in 95%%: pos %.2f vel %.2f att %.2f\n",
-              name, s.n, s.h_pos, s.v_pos, s.h_vel, s.pitch, s.roll, s.heading, s.nees_pos, s.nees_vel, s.nees_att);
+              name, s.n, s.invalid, s.h_pos, s.v_pos, s.h_vel, s.pitch, s.roll, s.heading, s.nees_pos, s.nees_vel, s.nees_att);
   std::fflush(stdout);
 }
 
 void expectTargets(const Scores& s) {
   EXPECT_GT(s.n, 100);
+  EXPECT_EQ(s.invalid, 0) << "an INS solution at every scored epoch";
   EXPECT_LE(s.h_pos, 0.35) << "target: horizontal position RMS <= 0.35 m";
   EXPECT_LE(s.v_pos, 0.35) << "target: vertical position RMS <= 0.35 m";
   EXPECT_LE(s.h_vel, 0.04) << "target: horizontal velocity RMS <= 0.04 m/s";

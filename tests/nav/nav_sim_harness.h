@@ -38,6 +38,8 @@ struct Epoch {
   double nees_pos = 0.0, nees_vel = 0.0, nees_att = 0.0;
   InsMode mode = InsMode::kNotTracking;
   bool in_outage = false;
+  bool valid = false;
+  bool ahrs = false;
 };
 
 struct RunResult {
@@ -122,6 +124,8 @@ inline RunResult runNavigator(const vn::sim::SimConfig& config, const NavigatorO
         Epoch e;
         e.time = t.time;
         e.mode = sol.mode;
+        e.valid = sol.valid;
+        e.ahrs = sol.ahrs;
         e.in_outage = false;
         for (const auto& o : config.gnss.outages) {
           if (t.time >= o.start && t.time < o.start + o.duration) e.in_outage = true;
