@@ -37,7 +37,10 @@ Score runShip(double hs, double tp, int seed, double duration = 500.0, double sc
   auto sim = vn::sim::PhysicsSimulation::create(*config, VN_DATA_DIR);
   EXPECT_TRUE(sim.ok()) << sim.message();
   if (!sim.ok()) return sc;
-  HeaveFilter heave(HeaveOptions{});
+  HeaveOptions options;
+  if (const char* r = std::getenv("HEAVE_RATIO")) options.adaptive_cutoff_ratio = std::atof(r);
+  if (const char* m = std::getenv("HEAVE_MINC")) options.min_cutoff_freq = std::atof(m);
+  HeaveFilter heave(options);
   std::vector<double> truth_time, truth_heave;
   truth_time.reserve(static_cast<std::size_t>(duration * 800 + 10));
   truth_heave.reserve(truth_time.capacity());

@@ -9,17 +9,11 @@
 namespace vn::nav {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
+constexpr double kPi = 3.141592653589793;
+constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDecimatedStep = 0.05;  // s: 20 Hz for the delayed heave (waves are below 1 Hz)
 constexpr double kShortestPeriod = 1.0;  // s, the tracker's lower bound
 constexpr double kMaxGap = 1.0;          // s without samples restarts the filter
-
-// Samples of odd-reflection padding at each window end: three time constants
-// of the high-pass, so its start-up transient has died out in the window.
-std::size_t paddingFor(const HeaveOptions& o, std::size_t window) {
-  const double samples = 3.0 / (o.delayed_heave_cutoff_freq * kDecimatedStep);
-  return std::min(window - 1, static_cast<std::size_t>(std::ceil(samples)));
-}
 
 std::size_t windowFor(const HeaveOptions& o) {
   return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
@@ -81,7 +75,7 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   if (!enabled_) return;
   const std::size_t window = windowFor(options_);
   ring_.assign(window, 0.0);
-  work_.assign(window + 2 * paddingFor(options_, window), 0.0);
+  work_.assign(window, 0.0);
   reset();
 }
 
@@ -182,7 +176,6 @@ void HeaveFilter::pushDelayed(double time, double accel) {
 
 void HeaveFilter::computeDelayed() {
   const std::size_t n = ring_.size();
-  const std::size_t pad = (work_.size() - n) / 2;
   const double h = kDecimatedStep;
   // Double integration (trapezoidal) of the window, oldest first, into the
   // middle of the work buffer.
@@ -195,69 +188,36 @@ void HeaveFilter::computeDelayed() {
       v = v_new;
     }
     a_prev = a;
-    work_[pad + i] = z;
+    work_[i] = z;
   }
-  // Remove a least-squares quadratic (the unknown initial heave and rate, and
-  // residual bias, make the integral a steep ramp).  The zero-phase high-pass
-  // below removes polynomials up to degree 2 anyway in its steady state; this
-  // only keeps its start-up transients (amplitude ~ slope / cut-off) small.
+  // Remove the quadratic that the unknown initial heave and rate and the
+  // residual bias leave in the integral, fitted by least squares with a Hann
+  // taper: the taper keeps the waves' own projection on the polynomial (the
+  // leakage that shifts the centre value) at ~(period / window)^3 instead of
+  // ~period / window.  Zero phase by construction: the centre value uses the
+  // window symmetrically.
   double s[5] = {0, 0, 0, 0, 0}, b[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
-    const double t = 2.0 * static_cast<double>(i) / static_cast<double>(n - 1) - 1.0;
-    double p = 1.0;
+    const double u = static_cast<double>(i) / static_cast<double>(n - 1);
+    const double t = 2.0 * u - 1.0;
+    const double taper = std::sin(kPi * u) * std::sin(kPi * u);
+    double p = taper;
     for (int k = 0; k < 5; ++k) {
       s[k] += p;
-      if (k < 3) b[k] += p * work_[pad + i];
+      if (k < 3) b[k] += p * work_[i];
       p *= t;
     }
   }
-  // Normal equations [s0 s1 s2; s1 s2 s3; s2 s3 s4] c = b, by Cramer's rule.
+  // Normal equations [s0 s1 s2; s1 s2 s3; s2 s3 s4] c = b, by Cramer's rule;
+  // only the value at the centre (t = 0), c0, is needed.
   const auto det3 = [](double a11, double a12, double a13, double a21, double a22, double a23, double a31,
                        double a32, double a33) {
     return a11 * (a22 * a33 - a23 * a32) - a12 * (a21 * a33 - a23 * a31) + a13 * (a21 * a32 - a22 * a31);
   };
   const double d = det3(s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4]);
   const double c0 = det3(b[0], s[1], s[2], b[1], s[2], s[3], b[2], s[3], s[4]) / d;
-  const double c1 = det3(s[0], b[0], s[2], s[1], b[1], s[3], s[2], b[2], s[4]) / d;
-  const double c2 = det3(s[0], s[1], b[0], s[1], s[2], b[1], s[2], s[3], b[2]) / d;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = 2.0 * static_cast<double>(i) / static_cast<double>(n - 1) - 1.0;
-    work_[pad + i] -= c0 + t * (c1 + t * c2);
-  }
-  // Odd reflection at both ends, so the high-pass starts without a step.
-  for (std::size_t k = 1; k <= pad; ++k) {
-    work_[pad - k] = 2.0 * work_[pad] - work_[pad + k];
-    work_[pad + n - 1 + k] = 2.0 * work_[pad + n - 1] - work_[pad + n - 1 - k];
-  }
-  // Second-order Butterworth high-pass (bilinear, pre-warped), forward then
-  // backward: zero phase, gain |H|^2.
-  const double K = std::tan(0.5 * options_.delayed_heave_cutoff_freq * h);
-  const double norm = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
-  const double b0 = norm, b1 = -2.0 * norm, b2 = norm;
-  const double a1 = 2.0 * (K * K - 1.0) * norm, a2 = (1.0 - std::sqrt(2.0) * K + K * K) * norm;
-  // Each pass starts in the steady state of the ramp it sees first (a
-  // high-pass outputs 0 for a ramp): the window's double integral is a steep
-  // ramp (the unknown initial rate), and starting it cold would ring for
-  // minutes with an amplitude of rate / cut-off.
-  const auto pass = [&](auto index, std::size_t count) {
-    const double slope = work_[index(1)] - work_[index(0)];
-    double x1 = work_[index(0)] - slope, x2 = x1 - slope, y1 = 0.0, y2 = 0.0;
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t j = index(i);
-      const double x0 = work_[j];
-      const double y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
-      x2 = x1;
-      x1 = x0;
-      y2 = y1;
-      y1 = y0;
-      work_[j] = y0;
-    }
-  };
-  const std::size_t total = work_.size();
-  pass([](std::size_t i) { return i; }, total);
-  pass([total](std::size_t i) { return total - 1 - i; }, total);
   const std::size_t centre = (n - 1) / 2;
-  output_.delayed_heave = work_[pad + centre];
+  output_.delayed_heave = work_[centre] - c0;
   output_.delayed_time = ring_last_time_ - static_cast<double>(n - 1 - centre) * h;
   output_.has_delayed = true;
 }

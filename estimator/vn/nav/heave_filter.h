@@ -15,9 +15,12 @@
 // and bounded.  w0 tracks the zero-crossing period of the estimate; the
 // cut-off w_c follows w0 unless register 116 fixes it.
 // Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
-// twice over a window of 2 x delay seconds, detrended (quadratic least
-// squares) and high-passed forward and backward (zero phase, cut-off
-// DelayedHeaveCutoffFreq); the value at the window centre is the delayed heave.
+// twice over a window of 2 x delay seconds and detrended by a Hann-tapered
+// least-squares quadratic (the unknown initial heave, rate and residual
+// bias); the value at the window centre is the delayed heave (zero phase).
+// Its effective cut-off is set by the window (about 2 pi / (2 delay) =
+// 0.063 rad/s for 50 s, near register 116's 0.08 rad/s DelayedHeaveCutoffFreq,
+// which is validated but not otherwise used yet).
 #pragma once
 #include <vector>
 
@@ -37,14 +40,14 @@ struct HeaveOptions {
   double initial_wave_amplitude = 0.05;   // m, amplitude assumed at start
   double max_wave_period = 20.0;          // s, longest period the tracker accepts
   double min_wave_amplitude = 0.05;       // m, smaller oscillations do not retune the period
-  double delayed_heave_cutoff_freq = 0.08;  // rad/s, of the delayed heave's zero-phase high-pass
+  double delayed_heave_cutoff_freq = 0.08;  // rad/s (see above: the window sets the cut-off)
   double heave_cutoff_freq = 0.0;         // rad/s, fixed real-time cut-off; 0: adaptive
   double heave_rate_cutoff_freq = 0.0;    // rad/s, fixed cut-off for the rate; 0: adaptive
   // Not in register 116: the manual's "50 seconds old".
   double delay = 50.0;                    // s, of the delayed heave
   // Adaptive cut-off = adaptive_cutoff_ratio * w0, never below min_cutoff_freq
   // (below it accelerometer noise, double integrated, dominates).
-  double adaptive_cutoff_ratio = 0.1;
+  double adaptive_cutoff_ratio = 0.03;
   double min_cutoff_freq = 0.06;          // rad/s
   double bias_time_constant = 200.0;      // s, of the acceleration mean removed as bias
 };

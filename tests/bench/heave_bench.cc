@@ -1,0 +1,48 @@
+// HeaveFilter::update per 800 Hz sample, including the delayed heave's window
+// work (one recomputation per 20 Hz decimated sample, amortised); and one
+// AhrsFilter propagate + accel + mag update.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "vn/nav/ahrs_filter.h"
+#include "vn/nav/heave_filter.h"
+
+namespace {
+
+void BM_HeaveUpdate(benchmark::State& state) {
+  vn::nav::HeaveFilter f(vn::nav::HeaveOptions{});
+  const double dt = 1.0 / 800.0, w = 6.283185307179586 / 8.0;
+  double t = 0.0;
+  // Fill the delay line first so every sample pays the full cost.
+  for (int i = 0; i < 800 * 110; ++i) {
+    t += dt;
+    f.update(t, dt, -w * w * std::cos(w * t));
+  }
+  for (auto _ : state) {
+    t += dt;
+    f.update(t, dt, -w * w * std::cos(w * t));
+    benchmark::DoNotOptimize(f.output().heave);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HeaveUpdate);
+
+void BM_AhrsPropagateAndUpdate(benchmark::State& state) {
+  vn::nav::AhrsFilter ahrs(vn::nav::AhrsOptions{});
+  const Eigen::Vector3d ref(0.21, 0.01, 0.42);
+  (void)ahrs.initialize(Eigen::Vector3d(0, 0, -9.81), ref, ref);
+  const Eigen::Vector3d dtheta(1e-5, -2e-5, 3e-5);
+  for (auto _ : state) {
+    ahrs.propagate(dtheta, 1.0 / 800.0);
+    ahrs.updateAccel(Eigen::Vector3d(0.01, -0.02, -9.8), 9.81);
+    ahrs.updateMag(ref, ref);
+    benchmark::DoNotOptimize(ahrs.attitude().coeffs());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AhrsPropagateAndUpdate);
+
+}  // namespace
+
+BENCHMARK_MAIN();
