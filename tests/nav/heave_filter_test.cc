@@ -66,19 +66,17 @@ TEST_P(HeaveSine, TracksThePeriodAndTheDelayedHeaveIsExact) {
   EXPECT_LT(s.delayed_rms, 0.005);
 }
 
-// NOT MET (measured, defaults, 1 m sine with 0.02 m/s^2 bias, RMS 200-400 s):
-// 5.4 cm at 4 s, 2.8 cm at 8 s, 4.0 cm at 15 s.  The blend is exact at w0 in
-// steady state; what is left looks like the slow (1 / w_c, triple pole)
-// start-up transient of the chain at the 0.06 rad/s cut-off.  Kept with its
-// bound, disabled, so the suite stays green: run with
-// --gtest_also_run_disabled_tests.
-TEST_P(HeaveSine, DISABLED_RealTimeHeaveWithinOneCentimetre) {
+// At the tracked period the blend has no phase error in steady state.
+TEST_P(HeaveSine, RealTimeHeaveWithinOneCentimetre) {
   const SineScore s = sineRun(GetParam());
   EXPECT_LT(s.realtime_rms, 0.01);
 }
 
-// 15 s: the delayed heave measured 8.6 mm (window 100 s = 6.7 periods; the
-// taper's leakage grows with period / window).
+// NOT MET at 15 s (measured, defaults, RMS 200-400 s): real time 3.7 cm (the
+// cut-off clamps at min_cutoff_freq = 0.06 rad/s, 14 % of w0, and the tracked
+// period is still 0.8 % short), delayed 8.6 mm (window 100 s = 6.7 periods;
+// the taper's leakage grows with period / window).  Kept with the bounds,
+// disabled so the suite stays green: --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSine, ::testing::Values(4.0, 8.0));
 INSTANTIATE_TEST_SUITE_P(DISABLED_LongPeriod, HeaveSine, ::testing::Values(15.0));
 

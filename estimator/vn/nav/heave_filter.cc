@@ -117,12 +117,17 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   bias_ += dt / tau * (accel_down - bias_);
   const double a = accel_down - bias_;
 
-  const auto step = [a, dt](Chain& c, double w) {
-    const double x3 = a - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;
+  // The chains see the raw input: their high-pass branch removes a constant
+  // bias by itself, and feeding them a bias estimate that still drifts would
+  // amplify its rate by 1 / w_c^3.  Only the wave-model branch passes the
+  // bias (as -bias / w0^2), so the estimate is subtracted there.
+  const double raw = accel_down;
+  const auto step = [raw, dt](Chain& c, double w) {
+    const double x3 = raw - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;
     c.x2 += dt * x3;
     c.x1 += dt * c.x2;
     c.x += dt * c.x1;
-    return a - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;  // x''' after the step
+    return raw - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;  // x''' after the step
   };
   const double wh = cutoff(options_.heave_cutoff_freq);
   const double wr = cutoff(options_.heave_rate_cutoff_freq);
@@ -131,7 +136,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   const double inv_w02 = 1.0 / (omega0_ * omega0_);
   const Chain& h = heave_chain_;
   const Chain& r = rate_chain_;
-  output_.heave = h.x1 - (3.0 * wh * h.x2 + 3.0 * wh * wh * h.x1 + wh * wh * wh * h.x) * inv_w02;
+  output_.heave = h.x1 - (3.0 * wh * h.x2 + 3.0 * wh * wh * h.x1 + wh * wh * wh * h.x - bias_) * inv_w02;
   output_.heave_rate = r.x2 - (3.0 * wr * r3 + 3.0 * wr * wr * r.x2 + wr * wr * wr * r.x1) * inv_w02;
   output_.time = time;
   // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.

@@ -5,14 +5,15 @@
 // estimate that is more accurate, each with the device time it refers to.
 // Parameters are those of the Heave Configuration register (116).
 //
-// Real time: the acceleration, its long-term mean removed (a sensor bias; the
-// heave acceleration of waves averages to zero), drives one third-order chain
+// Real time: the acceleration drives one third-order chain
 // X = a / (s + w_c)^3 that yields two heave sources blended complementarily:
 //   double integration, high-passed:   s^3 / (s + w_c)^3 * a / s^2
 //   the wave model a = -w0^2 z:        (1 - s^3 / (s + w_c)^3) * (-a / w0^2)
 // The first is exact at high frequency but drifts with noise and bias below
 // w_c; the second is exact at the dominant wave frequency w0 (no phase error)
-// and bounded.  w0 tracks the zero-crossing period of the estimate; the
+// and bounded; it passes a sensor bias as -bias / w0^2, so the long-term mean
+// of the input (the heave acceleration of waves averages to zero) is
+// subtracted there.  w0 tracks the zero-crossing period of the estimate; the
 // cut-off w_c follows w0 unless register 116 fixes it.
 // Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
 // twice over a window of 2 x delay seconds and detrended by a Hann-tapered
