@@ -17,6 +17,13 @@ file(GLOB test_areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} 
 if(VN_TEST_AREAS)
   set(test_areas ${VN_TEST_AREAS})
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12's -O2 flow analysis reports std::string's own memcpy as out of
+  # bounds in some tests (GCC bugs 105329, 105651: false positives inside
+  # libstdc++).
+  add_compile_options(-Wno-array-bounds -Wno-stringop-overflow -Wno-restrict)
+endif()
+
 # One precompiled header (GoogleTest, GoogleMock, Eigen) reused by every test
 # program: parsing those headers was most of the suite's build time.
 add_library(vn_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_pch.cc)
