@@ -120,11 +120,12 @@ std::vector<Ref> refs(AsyncPayload& payload) {
           r.push_back({&m.pos_uncertainty, 0, 99});
           r.push_back({&m.vel_uncertainty, 0, 9.99});
         } else if constexpr (std::is_same_v<T, InsStateLla>) {
-          add3(r, m.ypr, -180, 180); addLla(r, m.lla); add3(r, m.vel_ned, -500, 500);
-          add3(r, m.accel, -99, 99); add3(r, m.gyro, -5, 5);
+          // The manual's examples' order: rates second (docs/manual-errata.md).
+          add3(r, m.ypr, -180, 180); add3(r, m.gyro, -5, 5); addLla(r, m.lla);
+          add3(r, m.vel_ned, -500, 500); add3(r, m.accel, -99, 99);
         } else if constexpr (std::is_same_v<T, InsStateEcef>) {
-          add3(r, m.ypr, -180, 180); add3(r, m.position, -7e6, 7e6); add3(r, m.velocity, -500, 500);
-          add3(r, m.accel, -99, 99); add3(r, m.gyro, -5, 5);
+          add3(r, m.ypr, -180, 180); add3(r, m.gyro, -5, 5); add3(r, m.position, -7e6, 7e6);
+          add3(r, m.velocity, -500, 500); add3(r, m.accel, -99, 99);
         } else if constexpr (std::is_same_v<T, DeltaThetaVelocity>) {
           r.push_back({&m.delta_time, 0, 1});
           add3(r, m.delta_theta, -180, 180); add3(r, m.delta_velocity, -99, 99);
@@ -200,13 +201,13 @@ const Example kRegisterExamples[] = {
     {"$VNRRG,64,333837.222917,1694,0004,+009.315,-004.767,-000.193,-0626356.433,-5320530.947,+3449961.679,"
      "-000.224,-000.476,-000.564,07.7,01.5,0.22*65",
      AsyncType::kIne},
-    // 9.2.3/9.2.4 print the angular rates second; here in the register
-    // table's order (rates last).  The XOR does not depend on the order.
-    {"$VNRRG,72,+170.420,+001.398,+001.806,+32.95680804,-096.71414860,+00179.592,+000.181,-000.073,-000.050,"
-     "+00.209,-00.322,-10.040,+00.000295,-00.000911,-00.000905*52",
+    // 9.2.3/9.2.4 as printed: the angular rates second (ASCII order; the
+    // binary offset table puts them last; docs/manual-errata.md).
+    {"$VNRRG,72,+170.420,+001.398,+001.806,+00.000295,-00.000911,-00.000905,+32.95680804,-096.71414860,"
+     "+00179.592,+000.181,-000.073,-000.050,+00.209,-00.322,-10.040*52",
      AsyncType::kIsl},
-    {"$VNRRG,73,+170.558,+001.267,+001.762,-626343.88590823,-5320499.92650050,+3450022.606,+000.001,-000.010,"
-     "+000.094,+00.255,-00.308,-10.060,+00.001502,-00.000403,+00.000394*50",
+    {"$VNRRG,73,+170.558,+001.267,+001.762,+00.001502,-00.000403,+00.000394,-626343.88590823,-5320499.92650050,"
+     "+3450022.606,+000.001,-000.010,+000.094,+00.255,-00.308,-10.060*50",
      AsyncType::kIse},
 };
 
@@ -218,7 +219,7 @@ TEST(AsyncAscii, RegisterExamplesChecksumsVerify) {
     std::snprintf(cs, sizeof cs, "%02X", xorOf(body));
     EXPECT_EQ(std::string(t.substr(t.find('*') + 1)), cs) << ex.text;
   }
-  // The manual's own texts that the entries above reorder or repair verify as printed too.
+  // The manual's own texts that the entries above repair verify as printed too.
   EXPECT_EQ(xorOf("VNRRG,72,+170.420,+001.398,+001.806,+00.000295,-00.000911,-00.000905,+32.95680804,"
                   "-096.71414860,+00179.592,+000.181,-000.073,-000.050,+00.209,-00.322,-10.040"),
             0x52u);
@@ -316,10 +317,10 @@ TEST(AsyncAscii, YbaExampleIsRegister239) {
 }
 
 TEST(AsyncAscii, IseAsyncExample) {
-  // 9.2.4's async example, "*XX" as printed, fields in the register table's order.
+  // 9.2.4's async example, "*XX" and field order as printed (rates second).
   const char* text =
-      "$VNISE,+170.558,+001.267,+001.762,-626343.88590823,-5320499.92650050,+3450022.606,+000.001,-000.010,"
-      "+000.094,+00.255,-00.308,-10.060,+00.001502,-00.000403,+00.000394*XX";
+      "$VNISE,+170.558,+001.267,+001.762,+00.001502,-00.000403,+00.000394,-626343.88590823,-5320499.92650050,"
+      "+3450022.606,+000.001,-000.010,+000.094,+00.255,-00.308,-10.060*XX";
   EXPECT_FALSE(parseAsync(text).ok());  // a host does not take XX from the device by default
   auto m = parseAsync(text, ParseOptions::fromHost());
   ASSERT_TRUE(m.ok()) << m.message();

@@ -132,17 +132,18 @@ template <class F> void fields(F& f, InsEcef& m) {
   f(m.att_uncertainty, kAttPosUncertainty); f(m.pos_uncertainty, kAttPosUncertainty);
   f(m.vel_uncertainty, kVelUncertainty);
 }
-// Register-table order (ypr, position, velocity, accel, rate); the manual's
-// examples print the rates second (docs/manual-errata.md).
+// ASCII order as the manual's examples print it (ypr, rate, position,
+// velocity, accel), which the register catalogue also parses; the binary
+// register layout keeps the offset table's order (docs/manual-errata.md).
 template <class F> void fields(F& f, InsStateLla& m) {
-  f(m.ypr, kAngle); f(m.lla[0], kLatitude); f(m.lla[1], kLongitude); f(m.lla[2], kAltitude);
-  f(m.vel_ned, kVelocity); f(m.accel, kAccel); f(m.gyro, kStateRate);
+  f(m.ypr, kAngle); f(m.gyro, kStateRate); f(m.lla[0], kLatitude); f(m.lla[1], kLongitude);
+  f(m.lla[2], kAltitude); f(m.vel_ned, kVelocity); f(m.accel, kAccel);
 }
 // The device prints the ECEF position of ISE with the ISL latitude/longitude/
 // altitude formats: -626343.88590823,-5320499.92650050,+3450022.606.
 template <class F> void fields(F& f, InsStateEcef& m) {
-  f(m.ypr, kAngle); f(m.position[0], kLatitude); f(m.position[1], kLongitude); f(m.position[2], kAltitude);
-  f(m.velocity, kVelocity); f(m.accel, kAccel); f(m.gyro, kStateRate);
+  f(m.ypr, kAngle); f(m.gyro, kStateRate); f(m.position[0], kLatitude); f(m.position[1], kLongitude);
+  f(m.position[2], kAltitude); f(m.velocity, kVelocity); f(m.accel, kAccel);
 }
 template <class F> void fields(F& f, DeltaThetaVelocity& m) {
   f(m.delta_time, kDeltaTime); f(m.delta_theta, kDelta); f(m.delta_velocity, kDelta);
