@@ -122,6 +122,17 @@ struct DriverRuntime::State {
     ++status.packets_binary;
     rates.count(packets_rate, now);
     if (!protocol::binary::decodePacket(m.bytes, decoded).ok()) return;
+    // Only the selections of registers 75-77 as the driver configured them
+    // (or a tool changed them through it) are published: a sync byte inside
+    // corrupted bytes passes the CRC-16 by chance once in 65536 candidates,
+    // and such a packet would also have to carry one of these headers.
+    const bool expected = std::any_of(outputs.begin(), outputs.end(), [this](const OutputRequest& o) {
+      return o.config.selection == decoded.present;
+    });
+    if (!expected) {
+      ++status.packets_unexpected;
+      return;
+    }
     std::optional<std::int64_t> device_host;
     if (decoded.present.has(protocol::binary::Group::kTime, protocol::binary::time::kTimeStartup)) {
       const auto startup = static_cast<std::int64_t>(decoded.time.startup_ns);
