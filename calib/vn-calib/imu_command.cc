@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "vn/calib/calibration_message.h"
 #include "vn/calib/imu_calibration.h"
 #include "vn/calib/imu_log.h"
 #include "vn/calib/scale_misalignment.h"
@@ -147,30 +148,10 @@ Status writePlot(const std::string& dir, const std::string& name, const std::str
 
 vn::calibration_t toMessage(const vn::calib::CompensationResult& r, const vn::calib::Vector3Series& samples,
                             const std::string& source) {
-  vn::calibration_t m{};
-  m.utime = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  m.first_time_startup_ns = static_cast<int64_t>(std::llround(samples.time.front() * 1e9));
-  m.last_time_startup_ns = static_cast<int64_t>(std::llround(samples.time.back() * 1e9));
-  m.source = source;
-  m.kind = r.kind == vn::calib::SensorKind::kAccel ? vn::calibration_t::KIND_ACCEL : vn::calibration_t::KIND_GYRO;
-  m.register_id = vn::calib::compensationRegister(r.kind);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) m.c[i][j] = r.C(i, j);
-    m.b[i] = r.B(i);
-  }
-  m.reference_norm = r.reference_norm;
-  m.n_samples = r.n_samples;
-  m.residual_rms_before = r.residual_rms_before;
-  m.residual_rms_after = r.residual_rms_after;
-  m.residual_max_before = r.residual_max_before;
-  m.residual_max_after = r.residual_max_after;
-  m.coverage = r.coverage;
-  m.condition_number = r.condition_number;
-  m.verdict = r.verdict == vn::calib::Verdict::kAccept     ? vn::calibration_t::VERDICT_ACCEPT
-              : r.verdict == vn::calib::Verdict::kMarginal ? vn::calibration_t::VERDICT_MARGINAL
-                                                           : vn::calibration_t::VERDICT_REJECT;
-  m.reason = r.reason;
-  return m;
+  return vn::calib::toCalibrationMessage(
+      r, static_cast<int64_t>(std::llround(samples.time.front() * 1e9)),
+      static_cast<int64_t>(std::llround(samples.time.back() * 1e9)), source,
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 }
 
 int run(const ImuArgs& a) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "vn/calib/calibration_message.h"
 #include "vn/calib/calibration_plots.h"
 #include "vn/calib/calibration_result.h"
 #include "vn/calib/ellipsoid_fit.h"
@@ -119,30 +120,7 @@ double progressCoverage(const std::vector<Eigen::Vector3d>& mag) {
 }
 
 vn::calibration_t toMessage(const CompensationResult& r, const Samples& s) {
-  vn::calibration_t m{};
-  m.utime = nowMicros();
-  m.first_time_startup_ns = s.first_ns;
-  m.last_time_startup_ns = s.last_ns;
-  m.source = s.source;
-  m.kind = vn::calibration_t::KIND_MAG;
-  m.register_id = compensationRegister(r.kind);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) m.c[i][j] = r.C(i, j);
-    m.b[i] = r.B(i);
-  }
-  m.reference_norm = r.reference_norm;
-  m.n_samples = r.n_samples;
-  m.residual_rms_before = r.residual_rms_before;
-  m.residual_rms_after = r.residual_rms_after;
-  m.residual_max_before = r.residual_max_before;
-  m.residual_max_after = r.residual_max_after;
-  m.coverage = r.coverage;
-  m.condition_number = r.condition_number;
-  m.verdict = static_cast<std::int8_t>(r.verdict == Verdict::kAccept ? vn::calibration_t::VERDICT_ACCEPT
-                                       : r.verdict == Verdict::kMarginal ? vn::calibration_t::VERDICT_MARGINAL
-                                                                         : vn::calibration_t::VERDICT_REJECT);
-  m.reason = r.reason;
-  return m;
+  return toCalibrationMessage(r, s.first_ns, s.last_ns, s.source, nowMicros());
 }
 
 void printResult(const MagCalibration& cal, const std::string& reference) {
