@@ -6,14 +6,19 @@
 #include <lcm/lcm-cpp.hpp>
 #include <spdlog/spdlog.h>
 
+#include <sched.h>
+
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <string>
 
 #include "vn/driver/capture_decoder.h"
+#include "vn/driver/channel_filter.h"
 #include "vn/driver/driver_config.h"
 #include "vn/driver/driver_runtime.h"
 #include "vn/reg_request_t.hpp"
@@ -41,6 +46,7 @@ class LcmTransport : public vn::driver::Transport {
     return lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0;
   }
   void poll(std::chrono::milliseconds timeout) override { lcm_.handleTimeout(static_cast<int>(timeout.count())); }
+  int fileno() const override { return lcm_.getFileno(); }
 
  private:
   void onRequest(const lcm::ReceiveBuffer*, const std::string&, const vn::reg_request_t* request) {
@@ -77,7 +83,8 @@ int decode(const std::string& capture, const std::string& out, bool text, bool s
 int main(int argc, char** argv) {
   CLI::App app{
       "vn-driver: talks to a VectorNav VN-200 on a serial port, configures its binary outputs, publishes\n"
-      "what it sends on <prefix>_IMU, _GNSS, _GNSS_SATINFO, _GNSS_RAW, _INS and _TIME, its health on\n"
+      "what it sends on <prefix>_IMU, _GNSS, _GNSS_SATINFO, _GNSS_RAW, _INS and _TIME (packets with only\n"
+      "time fields; every packet with --time-every-packet), its health on\n"
       "<prefix>_STATUS (1 Hz) and serves <prefix>_REG_REQ -> <prefix>_REG_REPLY.  Reconnects with back-off\n"
       "when the port vanishes and reconfigures after a device reset.\n"
       "With --decode it reads a --raw-log capture instead: text lines (--text, the default) or an LCM log\n"
@@ -87,7 +94,7 @@ int main(int argc, char** argv) {
       "4 decode failed (capture unreadable, output not writable)."};
   std::string config_path, port, prefix, lcm_url, raw_log, capture, out;
   std::uint32_t baud = 0;
-  bool allow_writes = false, text = false, stats = false;
+  bool allow_writes = false, text = false, stats = false, time_every_packet = false, realtime = false;
   app.add_option("--port", port, "Serial port of the VN-200 (e.g. /dev/ttyUSB0 or a vn-sim pty)");
   app.add_option("--baud", baud, "Baud rate to run the link at (default: config, 921600)");
   app.add_option("--config", config_path, "Driver YAML (port, baud, prefix, outputs, timeouts)")
@@ -95,6 +102,12 @@ int main(int argc, char** argv) {
   app.add_option("--prefix", prefix, "Channel prefix (default: config, VN200): <prefix>_STATUS, ...");
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   app.add_flag("--allow-writes", allow_writes, "Accept register writes and state-changing commands");
+  app.add_flag("--time-every-packet", time_every_packet,
+               "Publish <prefix>_TIME for every packet with a time field, not only for packets that make no "
+               "IMU/GNSS/INS message (their time block is in those messages already)");
+  app.add_flag("--realtime", realtime,
+               "Try to run the streaming thread SCHED_FIFO (priority 10; needs CAP_SYS_NICE or an rtprio limit); "
+               "says so and carries on normally when the system refuses");
   app.add_option("--raw-log", raw_log, "Append every byte read from the port to this file (a raw capture)");
   auto* decode_opt = app.add_option("--decode", capture, "Decode this raw capture instead of running a port")
                          ->check(CLI::ExistingFile);
@@ -138,8 +151,12 @@ int main(int argc, char** argv) {
     options.raw_log = &raw;
   }
   options.allow_writes = allow_writes;
+  options.time_for_every_packet = time_every_packet;
   options.on_event = [](const std::string& event) { spdlog::info("{}", event); };
 
+  // UDP sockets inherited from a parent are its own: the filter below must not touch them.
+  const auto udp_port = vn::driver::lcmUdpPort(lcm_url);
+  const auto inherited = udp_port ? vn::driver::udpSocketsBoundTo(*udp_port) : std::vector<std::uint64_t>{};
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
     spdlog::error("cannot reach LCM at '{}'", lcm_url.empty() ? "default" : lcm_url);
@@ -152,6 +169,23 @@ int main(int argc, char** argv) {
     return kExitConfig;
   }
   transport.bind(*runtime);
+  // Only <prefix>_REG_REQ is for us: the kernel drops the rest of the bus
+  // (our own IMU stream included) instead of waking LCM's receive thread.
+  if (udp_port) {
+    auto filtered = vn::driver::keepOnlyLcmChannel(*udp_port, runtime->requestChannel(), inherited);
+    if (!filtered)
+      spdlog::warn("receiving every LCM channel (costs CPU, works): {}", filtered.message());
+  }
+  if (realtime) {
+    // This thread only (set after LCM started its receive thread): the
+    // serial read -> publish path, not the bus traffic LCM receives.
+    sched_param param{};
+    param.sched_priority = 10;
+    if (::sched_setscheduler(0, SCHED_FIFO, &param) == 0)
+      spdlog::info("--realtime: streaming thread runs SCHED_FIFO priority 10");
+    else
+      spdlog::warn("--realtime: SCHED_FIFO refused ({}); running at normal priority", std::strerror(errno));
+  }
 
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -7,11 +7,29 @@
 // The proxy forwards both directions (mirroring the baud the driver sets on
 // B to A, as vn-sim garbles bytes at a mismatched rate), time-stamps each
 // chunk it writes to B, and parses it with the StreamParser to learn which
-// packet (its TimeStartup) ended in that chunk.  Latency of an IMU message =
-// its arrival on the bus - the write of its packet's last byte.  CPU = the
-// driver's utime + stime (/proc/PID/stat) over the measured span.
+// packet (its TimeStartup) ended in that chunk.  Both ends on the host's
+// realtime clock:
+//   start = just after write() of the chunk holding the packet's last byte
+//           returned (so the proxy's own read of vn-sim's pty is not counted);
+//   end   = LCM's recv_utime of the IMU message: the kernel's SO_TIMESTAMP
+//           of the datagram reaching this process's socket, i.e. when the
+//           driver's publish was complete.  The proxy's own wake-up after
+//           that is reported apart (handled_*), as it is the proxy's, not
+//           the driver's.
+// CPU = the driver's utime + stime (/proc/PID/stat) over the measured span;
+// wake-ups = its voluntary + involuntary context switches (/proc/PID/status).
 //
-//   build/tests/driver_latency_bench [--benchmark_min_time=...]   (env VN_LATENCY_SECONDS, default 20)
+//   build/tests/driver_latency_bench      (env VN_LATENCY_SECONDS, default 20)
+//   VN_LATENCY_CALLGRIND=1 ...: the driver runs under valgrind --tool=callgrind,
+//     its counters are zeroed when measuring starts and dumped when it ends:
+//     instr_per_imu = user-space instructions / IMU messages received in the
+//     span (repeatable on a loaded machine; latency figures are then meaningless).
+//     The dump is left in /tmp/vn_latency_cg.<pid>.* for callgrind_annotate.
+//   VN_LATENCY_DRIVER=PATH ...: measure that vn-driver binary (e.g. an older build) instead.
+//   VN_LATENCY_PERF=1 ...: `perf stat` counts the driver's system calls
+//     (tracepoints; needs root or perf_event_paranoid <= -1) and context
+//     switches over the span: <name>_per_imu = count / IMU messages received.
+//     Counts, unlike times, do not depend on the machine's load.
 #define VN_SIM_PROCESS_NO_GTEST
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
@@ -22,7 +40,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -56,6 +76,74 @@ long cpuTicks(pid_t pid) {
   return utime + stime;
 }
 
+// Voluntary + involuntary context switches of `pid`: one per wake-up at least.
+long contextSwitches(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  long total = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("voluntary_ctxt_switches:", 0) == 0 || line.rfind("nonvoluntary_ctxt_switches:", 0) == 0)
+      total += std::stol(line.substr(line.find(':') + 1));
+  }
+  return total;
+}
+
+double loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double one = 0;
+  in >> one;
+  return one;
+}
+
+// The "totals:" (or "summary:") line of the newest callgrind dump named prefix.*; -1 if none.
+double callgrindTotal(const std::string& prefix) {
+  namespace fs = std::filesystem;
+  const fs::path base(prefix);
+  fs::path newest;
+  fs::file_time_type newest_time{};
+  for (const auto& e : fs::directory_iterator(base.parent_path())) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(base.filename().string() + ".", 0) != 0) continue;
+    if (newest.empty() || e.last_write_time() > newest_time) {
+      newest = e.path();
+      newest_time = e.last_write_time();
+    }
+  }
+  if (newest.empty()) return -1;
+  std::ifstream in(newest);
+  std::string line;
+  double total = -1;
+  while (std::getline(in, line)) {
+    if (line.rfind("totals:", 0) == 0 || line.rfind("summary:", 0) == 0) total = std::stod(line.substr(line.find(':') + 1));
+  }
+  return total;
+}
+
+// `perf stat -x,` output: event name -> count.
+std::unordered_map<std::string, double> perfCounts(const std::string& path) {
+  std::unordered_map<std::string, double> counts;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string col; std::getline(ss, col, ',');) cols.push_back(col);
+    if (cols.size() < 3 || cols[0].empty() || cols[0][0] == '<') continue;  // <not counted>
+    counts[cols[2]] = std::atof(cols[0].c_str());
+  }
+  return counts;
+}
+
+// Event -> counter name of the perf mode.
+const std::vector<std::pair<std::string, std::string>> kPerfEvents = {
+    {"raw_syscalls:sys_enter", "syscalls"},        {"syscalls:sys_enter_sendmsg", "sendmsg"},
+    {"syscalls:sys_enter_recvmsg", "recvmsg"},     {"syscalls:sys_enter_poll", "poll"},
+    {"syscalls:sys_enter_pselect6", "select"},     {"syscalls:sys_enter_read", "read"},
+    {"context-switches", "ctxsw"}};
+
+int runQuiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()); }
+
 struct Proxy {
   int a = -1;          // vn-sim's pty, opened as a host would
   int b_master = -1;   // the driver's pty, master side
@@ -63,7 +151,8 @@ struct Proxy {
   vn::protocol::StreamParser parser;
   vn::protocol::binary::BinaryOutput decoded;
   std::unordered_map<std::int64_t, std::int64_t> written_us;  // TimeStartup -> write time
-  std::vector<double> latency_us;
+  std::vector<double> latency_us;  // write -> recv_utime
+  std::vector<double> handled_us;  // write -> this proxy's handler
   bool measuring = false;
   std::size_t imu_seen = 0;
 
@@ -96,12 +185,15 @@ struct Proxy {
         written_us[static_cast<std::int64_t>(decoded.time.startup_ns)] = t;
     }
   }
-  void onImu(const lcm::ReceiveBuffer*, const std::string&, const vn::imu_t* m) {
+  void onImu(const lcm::ReceiveBuffer* rbuf, const std::string&, const vn::imu_t* m) {
     const std::int64_t t = nowUs();
     ++imu_seen;
     auto it = written_us.find(m->time.time_startup_ns);
     if (it == written_us.end()) return;
-    if (measuring) latency_us.push_back(static_cast<double>(t - it->second));
+    if (measuring) {
+      latency_us.push_back(static_cast<double>(rbuf->recv_utime - it->second));
+      handled_us.push_back(static_cast<double>(t - it->second));
+    }
     written_us.erase(it);
   }
 };
@@ -151,8 +243,16 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
     ::tcsetattr(proxy.a, TCSANOW, &ta);
     lcm::LCM lcm(url);
     lcm.subscribe("VN200_IMU", &Proxy::onImu, &proxy);
-    Process driver(VN_BINARY_DIR "/driver/vn-driver",
-                   {"--port", drv_port, "--lcm-url", url, "--config", cfg}, std::getenv("VN_LATENCY_VERBOSE") == nullptr);
+    const bool callgrind = std::getenv("VN_LATENCY_CALLGRIND") != nullptr;
+    const std::string cg_prefix = "/tmp/vn_latency_cg." + tag;
+    std::vector<std::string> driver_args = {"--port", drv_port, "--lcm-url", url, "--config", cfg};
+    std::string driver_exe = std::getenv("VN_LATENCY_DRIVER") ? std::getenv("VN_LATENCY_DRIVER") : VN_BINARY_DIR "/driver/vn-driver";
+    if (callgrind) {
+      driver_args.insert(driver_args.begin(), {"--tool=callgrind", "--callgrind-out-file=" + cg_prefix + ".final",
+                                               driver_exe});
+      driver_exe = "/usr/bin/valgrind";
+    }
+    Process driver(driver_exe, driver_args, std::getenv("VN_LATENCY_VERBOSE") == nullptr);
 
     std::array<std::uint8_t, 65536> buf{};
     auto step = [&](int timeout_ms) {
@@ -174,26 +274,59 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
       proxy.mirrorBaud();
     };
     // Until the IMU flows, then a settling second.
-    auto until = vn::driver::testing::Clock::now() + 30s;
+    auto until = vn::driver::testing::Clock::now() + (callgrind ? 120s : 30s);
     while (proxy.imu_seen < 800 && vn::driver::testing::Clock::now() < until) step(5);
     if (proxy.imu_seen < 800) {
       state.SkipWithError("the driver never streamed IMU through the proxy");
       break;
     }
+    const std::string pid_text = std::to_string(driver.pid());
+    if (callgrind) runQuiet("callgrind_control -z " + pid_text);
+    const bool perf = std::getenv("VN_LATENCY_PERF") != nullptr;
+    const std::string perf_out = "/tmp/vn_latency_perf." + tag + ".csv";
+    std::optional<Process> perf_stat;
+    if (perf) {
+      std::string events;
+      for (const auto& [event, name] : kPerfEvents) events += (events.empty() ? "" : ",") + event;
+      perf_stat.emplace("/usr/bin/perf", std::vector<std::string>{"stat", "-x,", "-e", events, "-o", perf_out, "-p", pid_text});
+    }
     const long ticks0 = cpuTicks(driver.pid());
+    const long switches0 = contextSwitches(driver.pid());
+    const std::size_t seen0 = proxy.imu_seen;
     const auto t0 = vn::driver::testing::Clock::now();
     proxy.measuring = true;
     while (vn::driver::testing::Clock::now() - t0 < std::chrono::duration<double>(seconds)) step(5);
     proxy.measuring = false;
     const double span = std::chrono::duration<double>(vn::driver::testing::Clock::now() - t0).count();
     const long ticks1 = cpuTicks(driver.pid());
+    const long switches1 = contextSwitches(driver.pid());
+    const std::size_t seen = proxy.imu_seen - seen0;
     const double cpu = static_cast<double>(ticks1 - ticks0) / static_cast<double>(::sysconf(_SC_CLK_TCK)) / span;
+    if (perf_stat) {
+      perf_stat->signal(SIGINT);
+      perf_stat->waitExit(5s);
+      const auto counts = perfCounts(perf_out);
+      for (const auto& [event, name] : kPerfEvents) {
+        auto it = counts.find(event);
+        state.counters[name + "_per_imu"] = it != counts.end() && seen > 0 ? it->second / static_cast<double>(seen) : -1;
+      }
+      std::remove(perf_out.c_str());
+    }
+    if (callgrind) {
+      runQuiet("callgrind_control -d " + pid_text);
+      const double total = callgrindTotal(cg_prefix + ".final");
+      state.counters["instr_per_imu"] = seen > 0 && total > 0 ? total / static_cast<double>(seen) : -1;
+    }
     state.counters["imu_msgs"] = static_cast<double>(proxy.latency_us.size());
-    state.counters["imu_hz"] = static_cast<double>(proxy.latency_us.size()) / span;
+    state.counters["imu_hz"] = static_cast<double>(seen) / span;
     state.counters["median_us"] = percentile(proxy.latency_us, 0.5);
     state.counters["p99_us"] = percentile(proxy.latency_us, 0.99);
     state.counters["max_us"] = percentile(proxy.latency_us, 1.0);
+    state.counters["handled_median_us"] = percentile(proxy.handled_us, 0.5);
+    state.counters["handled_p99_us"] = percentile(proxy.handled_us, 0.99);
     state.counters["driver_cpu_pct"] = 100.0 * cpu;
+    state.counters["driver_wakeups_hz"] = static_cast<double>(switches1 - switches0) / span;
+    state.counters["load1"] = loadAverage();
     ::close(proxy.a);
     ::close(proxy.b_master);
     ::unlink(drv_port.c_str());

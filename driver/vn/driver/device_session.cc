@@ -292,8 +292,20 @@ Status DeviceSession::writeOutputs(std::span<const OutputRequest> outputs) {
 Status DeviceSession::pump(milliseconds timeout) {
   auto n = port_.read(buffer_, timeout);
   if (!n) return n.status();
-  if (*n == 0) return Status::Ok();
-  std::span<const std::uint8_t> rest(buffer_.data(), *n);
+  deliver(*n);
+  return Status::Ok();
+}
+
+Status DeviceSession::pumpReady(short revents) {
+  auto n = port_.readReady(buffer_, revents);
+  if (!n) return n.status();
+  deliver(*n);
+  return Status::Ok();
+}
+
+void DeviceSession::deliver(std::size_t n) {
+  if (n == 0) return;
+  std::span<const std::uint8_t> rest(buffer_.data(), n);
   if (on_raw_) on_raw_(rest);
   // One clock read per chunk: every message in it arrived by this instant.
   const std::int64_t now = hostMicros();
@@ -305,7 +317,6 @@ Status DeviceSession::pump(milliseconds timeout) {
     }
     if (on_message_) on_message_(*m);
   }
-  return Status::Ok();
 }
 
 }  // namespace vn::driver

@@ -107,6 +107,9 @@ class DeviceSession {
   // Reads whatever arrived (up to `timeout`) and hands every message to the
   // handler.  The streaming loop's step.  Error when the port was lost.
   Status pump(std::chrono::milliseconds timeout);
+  // The same after the caller's own poll() reported `revents` for
+  // port().fd() (SerialPort::readReady): one read, no second poll.
+  Status pumpReady(short revents);
 
   SerialPort& port() { return port_; }
   const protocol::StreamParser& parser() const { return parser_; }
@@ -121,6 +124,8 @@ class DeviceSession {
   // Reads until a response matching `expect` (or any $VNERR) arrives, or the deadline.
   bool awaitResponse(const protocol::ascii::Command* expect, std::string_view expect_header,
                      std::chrono::steady_clock::time_point deadline, Exchange& out);
+  // Hands the `n` bytes read into buffer_ to the raw and message handlers.
+  void deliver(std::size_t n);
 
   SerialPort port_;
   SessionOptions options_;

@@ -1,8 +1,12 @@
 #include "vn/driver/driver_runtime.h"
 
+#include <poll.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <string_view>
 #include <thread>
@@ -147,7 +151,8 @@ struct DriverRuntime::State {
     if (set.has(Message::kGnssSatInfo)) publishData(2, builder.gnssSatInfo(), now);
     if (set.has(Message::kGnssRaw)) publishData(3, builder.gnssRaw(), now);
     if (set.has(Message::kIns)) publishData(4, builder.ins(), now);
-    if (set.has(Message::kTiming)) publishData(5, builder.timing(), now);
+    if (set.has(Message::kTiming) && (options.time_for_every_packet || set == MessageSet{}.add(Message::kTiming)))
+      publishData(5, builder.timing(), now);
   }
   void onAscii(const protocol::Message& m) {
     ++status.packets_ascii;
@@ -215,10 +220,31 @@ struct DriverRuntime::State {
     setLink(vn::status_t::LINK_STREAMING);
     reset_seen = false;
     const std::int64_t stall_us = std::int64_t{options.config.stall_timeout_ms} * 1000;
+    int request_fd = transport->fileno();
     while (!stopping()) {
-      transport->poll(0ms);
       serve(&session);
-      const Status pumped = session.pump(10ms);
+      Status pumped = Status::Ok();
+      if (request_fd >= 0) {
+        pollfd fds[2] = {{session.port().fd(), POLLIN, 0}, {request_fd, POLLIN, 0}};
+        const int ready = ::poll(fds, 2, 10);
+        if (ready > 0) {
+          if ((fds[1].revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
+            // A broken request descriptor would make every poll return at
+            // once: fall back to asking the transport between reads.
+            error("register request descriptor failed; polling the transport between reads instead");
+            request_fd = -1;
+          } else if ((fds[1].revents & POLLIN) != 0) {
+            transport->poll(0ms);
+          }
+          pumped = session.pumpReady(fds[0].revents);
+        } else if (ready < 0 && errno != EINTR) {
+          error(std::string("poll: ") + std::strerror(errno) + "; polling the transport between reads instead");
+          request_fd = -1;
+        }
+      } else {
+        transport->poll(0ms);
+        pumped = session.pump(10ms);
+      }
       if (!pumped) {
         error(pumped.message());
         return true;

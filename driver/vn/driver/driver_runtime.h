@@ -13,7 +13,9 @@
 //   message per channel, docs/channels.md) with time.host_time_us mapped
 //   through the filtered clock offset (clock_offset.h); register requests are
 //   served one at a time between reads; STATUS goes out every status_period
-//   and on every link-state change.
+//   and on every link-state change.  The loop sleeps in one poll() on the
+//   port and the Transport's descriptor, and handles every complete packet
+//   of a read before sleeping again; nothing on the path allocates.
 // - Leaves STREAMING when the port is lost (-> reconnect), when no intact
 //   message came for stall_timeout_ms (-> STALLED, reconfigure) and when
 //   async ASCII output reappears (a device reset or factory restore: the
@@ -48,6 +50,12 @@ class Transport {
   // Waits at most `timeout` for incoming register requests and hands each to
   // DriverRuntime::submit (with LCM: lcm.handleTimeout).  0: only what is there.
   virtual void poll(std::chrono::milliseconds timeout) = 0;
+  // A descriptor that turns readable when requests are waiting (with LCM:
+  // lcm.getFileno()), or -1.  With one, the streaming loop sleeps in a
+  // single poll() on it and the serial port and calls poll(0) only when it
+  // is readable: one wake-up per serial chunk costs one poll and one read.
+  // Without one (the default) it calls poll(0) before every read.
+  virtual int fileno() const { return -1; }
 };
 
 // Reconnect waits: `initial`, doubling each time up to `max`.
@@ -79,6 +87,11 @@ struct DriverRuntimeOptions {
   std::chrono::milliseconds initial_backoff{250};
   // Host<->device clock-offset filter for time.host_time_us.
   ClockOffsetOptions clock;
+  // <prefix>_TIME for every packet with a time field (true), or only for a
+  // packet that makes no IMU/GNSS/INS message (false): the same time block
+  // is already in each data message, and at 800 Hz the extra message per
+  // packet doubled the publishing cost.  Default false.
+  bool time_for_every_packet = false;
   // What happened (errors, reconfigurations), for the caller's log; the
   // last error is also in status().last_error.  Empty: nothing.
   std::function<void(const std::string&)> on_event;

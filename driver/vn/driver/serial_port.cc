@@ -122,7 +122,13 @@ Result<std::size_t> SerialPort::read(std::span<std::uint8_t> out, std::chrono::m
     return fail("poll", errno);
   }
   if (ready == 0) return std::size_t{0};
-  if ((p.revents & (POLLERR | POLLNVAL)) != 0 || ((p.revents & POLLHUP) != 0 && (p.revents & POLLIN) == 0)) {
+  return readReady(out, p.revents);
+}
+
+Result<std::size_t> SerialPort::readReady(std::span<std::uint8_t> out, short revents) {
+  if (fd_ < 0) return Status::Error(path_ + ": port is closed");
+  if (revents == 0) return std::size_t{0};
+  if ((revents & (POLLERR | POLLNVAL)) != 0 || ((revents & POLLHUP) != 0 && (revents & POLLIN) == 0)) {
     lost_ = true;
     return Status::Error(path_ + ": the port hung up (device unplugged or its other end closed)");
   }

@@ -44,6 +44,11 @@ class SerialPort {
   // out.size()).  0 means nothing arrived.  An error when the read failed;
   // lost() is then true if the port vanished (EIO, ENODEV, ENXIO, hang-up).
   Result<std::size_t> read(std::span<std::uint8_t> out, std::chrono::milliseconds timeout);
+  // The second half of read(), for a caller that waits in its own poll()
+  // on fd() together with other descriptors: `revents` is what that poll
+  // reported for fd().  Reads at once (no second poll) when it says POLLIN;
+  // the same errors and lost() as read().
+  Result<std::size_t> readReady(std::span<std::uint8_t> out, short revents);
 
   // Writes every byte, waiting (bounded by `timeout` in total) while the
   // output buffer is full.
