@@ -9,8 +9,9 @@
 // chunk it writes to B, and parses it with the StreamParser to learn which
 // packet (its TimeStartup) ended in that chunk.  Both ends on the host's
 // realtime clock:
-//   start = just after write() of the chunk holding the packet's last byte
-//           returned (so the proxy's own read of vn-sim's pty is not counted);
+//   start = just before write() of the chunk holding the packet's last byte
+//           to the driver's pty (the proxy's own read of vn-sim's pty is not
+//           counted, the pty write is);
 //   end   = LCM's recv_utime of the IMU message: the kernel's SO_TIMESTAMP
 //           of the datagram reaching this process's socket, i.e. when the
 //           driver's publish was complete.  The proxy's own wake-up after
@@ -26,6 +27,7 @@
 //     span (repeatable on a loaded machine; latency figures are then meaningless).
 //     The dump is left in /tmp/vn_latency_cg.<pid>.* for callgrind_annotate.
 //   VN_LATENCY_DRIVER=PATH ...: measure that vn-driver binary (e.g. an older build) instead.
+//   VN_LATENCY_REALTIME=1 ...: run the driver with --realtime (SCHED_FIFO when allowed).
 //   VN_LATENCY_PERF=1 ...: `perf stat` counts the driver's system calls
 //     (tracepoints; needs root or perf_event_paranoid <= -1) and context
 //     switches over the span: <name>_per_imu = count / IMU messages received.
@@ -170,13 +172,16 @@ struct Proxy {
     ::tcsetattr(a, TCSANOW, &ta);
   }
   void forwardToDriver(const std::uint8_t* data, std::size_t n) {
+    // Stamped before write(): a proxy preempted between write() and the
+    // clock read (by the driver it just woke) would otherwise shorten the
+    // latency; this way the pty write itself is counted, as it should be.
+    const std::int64_t t = nowUs();
     std::size_t done = 0;
     while (done < n) {
       ssize_t w = ::write(b_master, data + done, n - done);
       if (w <= 0) break;
       done += static_cast<std::size_t>(w);
     }
-    const std::int64_t t = nowUs();
     std::span<const std::uint8_t> rest(data, n);
     while (auto m = parser.next(rest)) {
       if (m->kind != vn::protocol::MessageKind::kBinary) continue;
@@ -246,6 +251,7 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
     const bool callgrind = std::getenv("VN_LATENCY_CALLGRIND") != nullptr;
     const std::string cg_prefix = "/tmp/vn_latency_cg." + tag;
     std::vector<std::string> driver_args = {"--port", drv_port, "--lcm-url", url, "--config", cfg};
+    if (std::getenv("VN_LATENCY_REALTIME") != nullptr) driver_args.push_back("--realtime");
     std::string driver_exe = std::getenv("VN_LATENCY_DRIVER") ? std::getenv("VN_LATENCY_DRIVER") : VN_BINARY_DIR "/driver/vn-driver";
     if (callgrind) {
       driver_args.insert(driver_args.begin(), {"--tool=callgrind", "--callgrind-out-file=" + cg_prefix + ".final",

@@ -1,5 +1,5 @@
 // vn-driver's per-packet cost for a typical 800 Hz IMU packet: decode the
-// bytes, build imu_t (and timing_t), LCM-encode imu_t into a kept buffer.
+// bytes, build imu_t, LCM-encode it into a kept buffer.
 // At 800 Hz the budget is 1250 µs per packet; this is the share the driver's
 // own code takes.
 #include <benchmark/benchmark.h>
@@ -82,7 +82,9 @@ void BM_EncodeImuMessage(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeImuMessage);
 
-// The whole per-packet path: bytes -> BinaryOutput -> imu_t + timing_t -> LCM bytes of both.
+// The whole per-packet path as DriverRuntime runs it: bytes -> BinaryOutput ->
+// imu_t -> LCM bytes (timing_t is encoded only for a packet that makes no
+// other message, DriverRuntimeOptions::time_for_every_packet = false).
 void BM_DecodeBuildEncodeImuPacket(benchmark::State& state) {
   const auto packet = imuPacket();
   auto out = std::make_unique<bin::BinaryOutput>();
@@ -97,7 +99,7 @@ void BM_DecodeBuildEncodeImuPacket(benchmark::State& state) {
     MessageSet made = builder.build(*out, utime++);
     int n = 0;
     if (made.has(Message::kImu)) n += builder.imu().encode(imu_buf.data(), 0, static_cast<int>(imu_buf.size()));
-    if (made.has(Message::kTiming))
+    if (made == MessageSet{}.add(Message::kTiming))
       n += builder.timing().encode(time_buf.data(), 0, static_cast<int>(time_buf.size()));
     benchmark::DoNotOptimize(n);
     benchmark::DoNotOptimize(imu_buf.data());
