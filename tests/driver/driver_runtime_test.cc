@@ -9,7 +9,9 @@
 // corruption the parser counted.
 #include "vn/driver/driver_runtime.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <condition_variable>
@@ -69,6 +71,8 @@ class Recorder : public Transport {
         x.gyro[i] = m.angular_rate_radps[i];
       }
       imu_.push_back(x);
+    } else if (channel.ends_with("_TIME")) {
+      ++time_messages_;
     } else if (channel.ends_with("_REG_REPLY")) {
       reg_reply_t r;
       if (r.decode(bytes.data(), 0, n) != n) return false;
@@ -78,6 +82,11 @@ class Recorder : public Transport {
     return true;
   }
   void poll(std::chrono::milliseconds timeout) override {
+    if (pipe_[0] >= 0) {  // drain the wake-up bytes request() wrote
+      char sink[64];
+      while (::read(pipe_[0], sink, sizeof(sink)) > 0) {
+      }
+    }
     std::unique_lock lock(mutex_);
     if (requests_.empty() && timeout.count() > 0) wakeup_.wait_for(lock, timeout);
     while (!requests_.empty()) {
@@ -89,10 +98,25 @@ class Recorder : public Transport {
     }
   }
   void bind(DriverRuntime* runtime) { runtime_ = runtime; }
+  // From now on fileno() is a pipe that request() writes to, as LCM's
+  // descriptor turns readable: the runtime's single-poll path.
+  void useDescriptor() {
+    ASSERT_EQ(::pipe2(pipe_, O_NONBLOCK | O_CLOEXEC), 0);
+  }
+  int fileno() const override { return pipe_[0]; }
+  ~Recorder() override {
+    for (int fd : pipe_)
+      if (fd >= 0) ::close(fd);
+  }
   void request(const reg_request_t& r) {
     std::lock_guard lock(mutex_);
     requests_.push_back(r);
     wakeup_.notify_all();
+    if (pipe_[1] >= 0) [[maybe_unused]] auto n = ::write(pipe_[1], "r", 1);
+  }
+  std::size_t timeCount() {
+    std::lock_guard lock(mutex_);
+    return time_messages_;
   }
   // Waits until `pred` holds, at most `timeout`.  `pred` runs with the lock
   // held: it reads the members directly, never through the locking getters.
@@ -150,6 +174,8 @@ class Recorder : public Transport {
   std::vector<ImuSample> imu_;
   std::map<std::int64_t, reg_reply_t> replies_;
   std::deque<reg_request_t> requests_;
+  std::size_t time_messages_ = 0;
+  int pipe_[2] = {-1, -1};
   DriverRuntime* runtime_ = nullptr;
 };
 
@@ -269,6 +295,65 @@ TEST(DriverRuntime, CreateRefusesOutputsTheBaudCannotCarryNamingTheMinimum) {
   auto no_port = DriverRuntime::create(o, rec);
   ASSERT_FALSE(no_port.ok());
   EXPECT_NE(no_port.message().find("--port"), std::string::npos) << no_port.message();
+}
+
+// VN200_TIME: one per time-only packet by default (the time block of the
+// others is in their data messages), one per packet with a time field when
+// asked.  vn-sim sends 400 Hz IMU (with TimeStartup) and a 10 Hz time-only output.
+TEST(DriverRuntime, TimeChannelCarriesTimeOnlyPacketsUnlessAskedForEveryPacket) {
+  for (const bool every : {false, true}) {
+    SCOPED_TRACE(every ? "time_for_every_packet" : "default");
+    const std::string port = testing::uniquePath(every ? "rt_time_every" : "rt_time_only");
+    Process sim(kSim, simArgs(port, every ? 31 : 30));
+    ASSERT_TRUE(testing::waitForPath(port, 10s));
+    Recorder rec;
+    auto o = optionsFor(port);
+    o.config.outputs = {DriverConfig::defaultOutputs()[0], {"time", 10, {"Time.TimeStartup", "Time.SyncInCnt"}}};
+    o.time_for_every_packet = every;
+    RuntimeThread rt(o, rec);
+    ASSERT_TRUE(rt.ok()) << rt.error();
+    ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+    ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 400, 5s));
+    const std::size_t imu0 = rec.imuCount(), time0 = rec.timeCount();
+    std::this_thread::sleep_for(2s);
+    const double imu = static_cast<double>(rec.imuCount() - imu0), time = static_cast<double>(rec.timeCount() - time0);
+    EXPECT_NEAR(imu, 800, 160);
+    if (every) EXPECT_NEAR(time, imu + 20, 10) << "one per IMU packet plus the 10 Hz time-only packets";
+    else EXPECT_NEAR(time, 20, 6) << "only the 10 Hz time-only packets";
+  }
+}
+
+// Through Transport::fileno: the loop sleeps in one poll() on the port and
+// the descriptor, and a request is served while the stream goes on.
+TEST(DriverRuntime, RequestsWakeTheSinglePollThroughTheTransportDescriptor) {
+  const std::string port = testing::uniquePath("rt_fileno");
+  Process sim(kSim, simArgs(port, 32));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  rec.useDescriptor();
+  ASSERT_GE(rec.fileno(), 0);
+  RuntimeThread rt(optionsFor(port), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  for (std::int64_t id = 1; id <= 3; ++id) {
+    reg_request_t r{};
+    r.request_id = id;
+    r.client = "test";
+    r.op = reg_request_t::OP_READ;
+    r.register_id = 1;  // Model Number
+    const auto asked = std::chrono::steady_clock::now();
+    rec.request(r);
+    ASSERT_TRUE(rec.awaitReply(id, 3s)) << "request " << id;
+    // Bounded by the device's answer, not by the 10 ms poll timeout piling up.
+    EXPECT_LT(std::chrono::steady_clock::now() - asked, 1s);
+    auto reply = rec.reply(id);
+    ASSERT_TRUE(reply);
+    EXPECT_TRUE(reply->ok) << reply->message;
+    ASSERT_FALSE(reply->values.empty());
+    EXPECT_NE(reply->values[0].find("VN-200"), std::string::npos) << reply->values[0];
+  }
+  const std::size_t before = rec.imuCount();
+  EXPECT_TRUE(rec.awaitImu(before + 200, 3s)) << "the stream goes on";
 }
 
 TEST(DriverRuntime, ConnectsConfiguresAndStreamsInThatOrder) {
