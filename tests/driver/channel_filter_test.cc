@@ -26,7 +26,7 @@ std::string smallMessage(const std::string& channel, const std::string& payload,
   return d;
 }
 
-class Loopback : public ::testing::Test {
+class ChannelFilterLoopback : public ::testing::Test {
  protected:
   void SetUp() override {
     rx_ = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -63,7 +63,7 @@ class Loopback : public ::testing::Test {
   sockaddr_in addr_{};
 };
 
-TEST_F(Loopback, OnlyTheChannelsSmallMessagesPass) {
+TEST_F(ChannelFilterLoopback, OnlyTheChannelsSmallMessagesPass) {
   auto filtered = keepOnlyLcmChannel(port(), "VN200_REG_REQ");
   ASSERT_TRUE(filtered) << filtered.message();
   EXPECT_EQ(*filtered, 1);  // the receiving socket; the unbound sender has another port
@@ -84,7 +84,7 @@ TEST_F(Loopback, OnlyTheChannelsSmallMessagesPass) {
   EXPECT_EQ(receive(), wanted);
 }
 
-TEST_F(Loopback, EveryNameLengthIsComparedWhole) {
+TEST_F(ChannelFilterLoopback, EveryNameLengthIsComparedWhole) {
   // Names ending on each 4/2/1-byte load boundary, against one byte more or less.
   for (const std::string name : {"A", "AB", "ABC", "ABCD", "ABCDE", "ABCDEF", "ABCDEFG", "VN200_STATUS"}) {
     int rx = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -108,7 +108,7 @@ TEST_F(Loopback, EveryNameLengthIsComparedWhole) {
   }
 }
 
-TEST_F(Loopback, SocketsThatExistedBeforeAreLeftAlone) {
+TEST_F(ChannelFilterLoopback, SocketsThatExistedBeforeAreLeftAlone) {
   // As a parent's LCM socket inherited through fork: filtering it would filter the parent.
   const auto existing = udpSocketsBoundTo(port());
   ASSERT_EQ(existing.size(), 1u);
