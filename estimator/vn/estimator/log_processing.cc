@@ -1,7 +1,8 @@
 #include "vn/estimator/log_processing.h"
 
 #include <cmath>
-#include <lcm/lcm-cpp.hpp>
+
+#include "vn/estimator/lcm_log_io.h"
 
 #include "vn/reg_request_t.hpp"
 
@@ -10,18 +11,12 @@ namespace {
 
 // Encodes `msg` into `buffer` (kept between calls) and writes it as one event.
 template <typename Msg>
-bool writeMessage(lcm::LogFile& log, const std::string& channel, std::int64_t timestamp, const Msg& msg,
+bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp, const Msg& msg,
                   std::vector<std::uint8_t>& buffer) {
   const int size = msg.getEncodedSize();
   if (buffer.size() < static_cast<std::size_t>(size)) buffer.resize(static_cast<std::size_t>(size));
   if (msg.encode(buffer.data(), 0, size) != size) return false;
-  lcm::LogEvent event;
-  event.eventnum = 0;
-  event.timestamp = timestamp;
-  event.channel = channel;
-  event.datalen = size;
-  event.data = buffer.data();
-  return log.writeEvent(&event) == 0;
+  return log.write(channel, timestamp, buffer.data(), size);
 }
 
 }  // namespace
@@ -36,12 +31,13 @@ std::int64_t nanosFromSeconds(double seconds) { return static_cast<std::int64_t>
 
 Result<LogProcessingStats> processLog(const std::string& in_path, const std::string& out_path,
                                       const ChannelNames& channels, EstimatorPipeline& pipeline) {
-  lcm::LogFile in(in_path, "r");
-  if (!in.good()) return Status::Error(in_path + ": cannot open the LCM log for reading");
-  std::unique_ptr<lcm::LogFile> out;
+  auto in = LcmLogReader::open(in_path);
+  if (!in) return in.status();
+  std::unique_ptr<LcmLogWriter> out;
   if (!out_path.empty()) {
-    out = std::make_unique<lcm::LogFile>(out_path, "w");
-    if (!out->good()) return Status::Error(out_path + ": cannot open the output log for writing");
+    auto created = LcmLogWriter::create(out_path);
+    if (!created) return created.status();
+    out = std::move(*created);
   }
   LogProcessingStats stats;
   vn::imu_t imu;
@@ -50,14 +46,11 @@ Result<LogProcessingStats> processLog(const std::string& in_path, const std::str
   std::vector<std::uint8_t> buffer(4096);
   auto write_failed = [&] { return Status::Error(out_path + ": writing the output log failed (disk full?)"); };
 
-  while (const lcm::LogEvent* event = in.readNextEvent()) {
+  while (const LcmLogEvent* event = (*in)->next()) {
     ++stats.events;
-    const std::string& ch = event->channel;
+    const std::string_view ch = event->channel;
     if (ch == channels.ins_state || ch == channels.heave) continue;  // replaced by this run's outputs
-    if (out) {
-      lcm::LogEvent copy = *event;
-      if (out->writeEvent(&copy) != 0) return write_failed();
-    }
+    if (out && !out->write(ch, event->timestamp, event->data, event->datalen)) return write_failed();
     if (ch == channels.imu) {
       if (imu.decode(event->data, 0, event->datalen) < 0) {
         ++stats.decode_errors;
@@ -90,6 +83,8 @@ Result<LogProcessingStats> processLog(const std::string& in_path, const std::str
       pipeline.addRegRequest(request);
     }
   }
+  if ((*in)->failed()) return Status::Error(in_path + ": reading the LCM log failed");
+  if (out && !out->close()) return write_failed();
   return stats;
 }
 

@@ -21,6 +21,40 @@ constexpr Real kE2 = kF * (2.0L - kF);
 constexpr Real kB = kA * (1.0L - kF);
 constexpr Real kEp2 = kE2 / ((1.0L - kF) * (1.0L - kF));  // second eccentricity squared
 
+// sin and cos in long double.  glibc's sinl/cosl reduce every argument beyond
+// pi/4 with its multi-precision __kernel_rem_pio2 (about 0.3 us per call,
+// most of ecefFromLla's cost and a third of `vn-estimator --log`'s time at
+// the IMU rate); for the angles of a position (|x| <= 2 pi) a reduction by a
+// three-part pi/2 is exact to long double precision.  kHalfPi1 and kHalfPi2
+// carry 32 significant bits each, so n * kHalfPi1/2 are exact for |n| <= 8
+// and x - n * kHalfPi1 is exact (Sterbenz); the rounding left is that of
+// n * kHalfPi3, ~2^-64 of the reduced argument.
+constexpr Real kHalfPi1 = 1.570796326734125614166259765625L;     // 0x1.921fb544p0
+constexpr Real kHalfPi2 = 6.077100506303965976595549136618501506746e-11L;  // the next 32 bits
+constexpr Real kHalfPi3 = 2.022266248795950732399684620094757716476e-21L;  // the rest
+constexpr Real kTwoOverPi = 0.6366197723675813430755350534900574481378L;
+
+void sinCos(Real x, Real& s, Real& c) {
+  if (!(std::abs(x) <= 8.0L)) {  // not an angle of a position (or NaN): the library's own reduction
+    s = std::sin(x);
+    c = std::cos(x);
+    return;
+  }
+  // Rounded to the nearest quadrant by a conversion (nearbyintl saves and
+  // restores the floating-point environment: slower than the sine).
+  const Real q = x * kTwoOverPi;
+  const int k = static_cast<int>(q + (q >= 0.0L ? 0.5L : -0.5L));
+  const Real n = static_cast<Real>(k);
+  const Real r = ((x - n * kHalfPi1) - n * kHalfPi2) - n * kHalfPi3;
+  const Real sr = std::sin(r), cr = std::cos(r);  // |r| <= pi/4 (+ rounding): the direct kernels
+  switch (k & 3) {
+    case 0: s = sr; c = cr; break;
+    case 1: s = cr; c = -sr; break;
+    case 2: s = -sr; c = -cr; break;
+    default: s = -cr; c = sr; break;
+  }
+}
+
 }  // namespace
 
 double meridianRadius(double lat) {
@@ -35,13 +69,14 @@ double primeVerticalRadius(double lat) {
 }
 
 Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla) {
-  const Real sin_lat = std::sin(static_cast<Real>(lla.x()));
-  const Real cos_lat = std::cos(static_cast<Real>(lla.x()));
+  Real sin_lat, cos_lat, sin_lon, cos_lon;
+  sinCos(static_cast<Real>(lla.x()), sin_lat, cos_lat);
+  sinCos(static_cast<Real>(lla.y()), sin_lon, cos_lon);
   const Real h = lla.z();
   const Real rn = kA / std::sqrt(1.0L - kE2 * sin_lat * sin_lat);
   const Real rho = (rn + h) * cos_lat;  // distance from the polar axis
-  return {static_cast<double>(rho * std::cos(static_cast<Real>(lla.y()))),
-          static_cast<double>(rho * std::sin(static_cast<Real>(lla.y()))),
+  return {static_cast<double>(rho * cos_lon),
+          static_cast<double>(rho * sin_lon),
           static_cast<double>((rn * (1.0L - kE2) + h) * sin_lat)};
 }
 

@@ -1,0 +1,159 @@
+#include "vn/estimator/lcm_log_io.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace vn::estimator {
+namespace {
+
+constexpr std::uint32_t kSync = 0xEDA1DA01u;
+constexpr std::size_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
+constexpr std::int32_t kMaxChannelLength = 999;  // LCM's reader refuses >= 1000
+
+std::uint32_t readU32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
+}
+std::uint64_t readU64(const std::uint8_t* p) {
+  return (std::uint64_t{readU32(p)} << 32) | std::uint64_t{readU32(p + 4)};
+}
+std::uint8_t* putU32(std::uint8_t* p, std::uint32_t v) {
+  p[0] = static_cast<std::uint8_t>(v >> 24);
+  p[1] = static_cast<std::uint8_t>(v >> 16);
+  p[2] = static_cast<std::uint8_t>(v >> 8);
+  p[3] = static_cast<std::uint8_t>(v);
+  return p + 4;
+}
+std::uint8_t* putU64(std::uint8_t* p, std::uint64_t v) {
+  p = putU32(p, static_cast<std::uint32_t>(v >> 32));
+  return putU32(p, static_cast<std::uint32_t>(v));
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ reader
+Result<std::unique_ptr<LcmLogReader>> LcmLogReader::open(const std::string& path, std::size_t buffer_bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return Status::Error(path + ": cannot open the LCM log for reading (" + std::strerror(errno) + ")");
+#ifdef POSIX_FADV_SEQUENTIAL
+  (void)::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+#endif
+  return std::unique_ptr<LcmLogReader>(new LcmLogReader(fd, buffer_bytes));
+}
+
+LcmLogReader::LcmLogReader(int fd, std::size_t buffer_bytes)
+    : fd_(fd), buffer_(std::max<std::size_t>(buffer_bytes, 4096)) {}
+
+LcmLogReader::~LcmLogReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool LcmLogReader::fill(std::size_t n) {
+  if (end_ - begin_ >= n) return true;
+  if (begin_ > 0) {  // keep the unread tail at the front
+    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    end_ -= begin_;
+    begin_ = 0;
+  }
+  if (buffer_.size() < n) buffer_.resize(n);  // an event larger than the buffer
+  while (end_ < n && !eof_) {
+    const ssize_t got = ::read(fd_, buffer_.data() + end_, buffer_.size() - end_);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      failed_ = true;
+      eof_ = true;
+    } else if (got == 0) {
+      eof_ = true;
+    } else {
+      end_ += static_cast<std::size_t>(got);
+    }
+  }
+  return end_ - begin_ >= n;
+}
+
+const LcmLogEvent* LcmLogReader::next() {
+  // Resynchronise on the sync word as LCM does (byte by byte over garbage).
+  for (;;) {
+    if (!fill(4)) return nullptr;
+    if (readU32(buffer_.data() + begin_) == kSync) break;
+    ++begin_;
+  }
+  if (!fill(kHeaderBytes)) return nullptr;
+  const std::uint8_t* h = buffer_.data() + begin_ + 4;
+  const auto eventnum = static_cast<std::int64_t>(readU64(h));
+  const auto timestamp = static_cast<std::int64_t>(readU64(h + 8));
+  const auto channellen = static_cast<std::int32_t>(readU32(h + 16));
+  const auto datalen = static_cast<std::int32_t>(readU32(h + 20));
+  if (channellen <= 0 || channellen > kMaxChannelLength || datalen < 0) return nullptr;
+  const std::size_t total = kHeaderBytes + static_cast<std::size_t>(channellen) + static_cast<std::size_t>(datalen);
+  if (!fill(total)) return nullptr;
+  const std::uint8_t* body = buffer_.data() + begin_ + kHeaderBytes;
+  event_.eventnum = eventnum;
+  event_.timestamp = timestamp;
+  event_.channel = std::string_view(reinterpret_cast<const char*>(body), static_cast<std::size_t>(channellen));
+  event_.data = body + channellen;
+  event_.datalen = datalen;
+  begin_ += total;
+  return &event_;
+}
+
+// ------------------------------------------------------------------ writer
+Result<std::unique_ptr<LcmLogWriter>> LcmLogWriter::create(const std::string& path, std::size_t buffer_bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) return Status::Error(path + ": cannot open the output log for writing (" + std::strerror(errno) + ")");
+  return std::unique_ptr<LcmLogWriter>(new LcmLogWriter(fd, buffer_bytes));
+}
+
+LcmLogWriter::LcmLogWriter(int fd, std::size_t buffer_bytes)
+    : fd_(fd), buffer_(std::max<std::size_t>(buffer_bytes, 4096)) {}
+
+LcmLogWriter::~LcmLogWriter() { (void)close(); }
+
+bool LcmLogWriter::flush() {
+  std::size_t done = 0;
+  while (done < used_ && !failed_) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, used_ - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      failed_ = true;
+    } else {
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  used_ = 0;
+  return !failed_;
+}
+
+bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen) {
+  if (fd_ < 0 || failed_) return false;
+  if (channel.empty() || channel.size() > static_cast<std::size_t>(kMaxChannelLength) || datalen < 0) return false;
+  const std::size_t total = kHeaderBytes + channel.size() + static_cast<std::size_t>(datalen);
+  if (buffer_.size() - used_ < total) {
+    if (!flush()) return false;
+    if (buffer_.size() < total) buffer_.resize(total);
+  }
+  std::uint8_t* p = buffer_.data() + used_;
+  p = putU32(p, kSync);
+  p = putU64(p, static_cast<std::uint64_t>(count_));
+  p = putU64(p, static_cast<std::uint64_t>(timestamp));
+  p = putU32(p, static_cast<std::uint32_t>(channel.size()));
+  p = putU32(p, static_cast<std::uint32_t>(datalen));
+  std::memcpy(p, channel.data(), channel.size());
+  p += channel.size();
+  if (datalen > 0) std::memcpy(p, data, static_cast<std::size_t>(datalen));
+  used_ += total;
+  ++count_;
+  return true;
+}
+
+bool LcmLogWriter::close() {
+  if (fd_ < 0) return !failed_;
+  flush();
+  if (::close(fd_) != 0) failed_ = true;
+  fd_ = -1;
+  return !failed_;
+}
+
+}  // namespace vn::estimator

@@ -1,0 +1,89 @@
+// A buffered reader and writer of the LCM log format, for `vn-estimator --log`.
+//
+// lcm::LogFile reads every event with single-byte fgetc calls for the sync
+// word, three callocs and a copy of the channel into a std::string; at 800 Hz
+// IMU that alone cost more than the navigator (issue 5).  These read and
+// write the same bytes in large blocks and keep one buffer for the whole log.
+//
+// The format (lcm-logger's, LCM's eventlog.c): per event, big-endian
+//   uint32 sync 0xEDA1DA01, int64 event number, int64 timestamp [us],
+//   int32 channel length, int32 data length, the channel, the data.
+// The reader behaves as LCM's: bytes before a sync word are skipped, the log
+// ends at a truncated event or at an invalid length (channel length outside
+// 1..999, a negative data length).  The writer numbers events from 0, as
+// LCM's writer does, so both produce identical files.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vn/nav/status.h"
+
+namespace vn::estimator {
+
+using vn::nav::Result;
+using vn::nav::Status;
+
+struct LcmLogEvent {
+  std::int64_t eventnum = 0;
+  std::int64_t timestamp = 0;    // us (lcm-logger: receive time)
+  std::string_view channel;      // valid until the next call of next()
+  const std::uint8_t* data = nullptr;
+  std::int32_t datalen = 0;
+};
+
+class LcmLogReader {
+ public:
+  // Errors: the file cannot be opened.
+  static Result<std::unique_ptr<LcmLogReader>> open(const std::string& path, std::size_t buffer_bytes = 1 << 20);
+  ~LcmLogReader();
+  LcmLogReader(const LcmLogReader&) = delete;
+  LcmLogReader& operator=(const LcmLogReader&) = delete;
+
+  // The next event, or nullptr at the end of the log.  The pointer and what it
+  // refers to stay valid until the next call.
+  const LcmLogEvent* next();
+  // True when reading stopped on a read error (not the end of the file).
+  bool failed() const { return failed_; }
+
+ private:
+  LcmLogReader(int fd, std::size_t buffer_bytes);
+  // Makes at least `n` bytes available from begin_; false at the end of the file.
+  bool fill(std::size_t n);
+
+  int fd_ = -1;
+  std::vector<std::uint8_t> buffer_;
+  std::size_t begin_ = 0, end_ = 0;
+  bool eof_ = false, failed_ = false;
+  LcmLogEvent event_;
+};
+
+class LcmLogWriter {
+ public:
+  // Creates or truncates `path`.  Errors: it cannot be opened for writing.
+  static Result<std::unique_ptr<LcmLogWriter>> create(const std::string& path, std::size_t buffer_bytes = 1 << 20);
+  ~LcmLogWriter();  // flushes (a failure then is lost: call close() to see it)
+  LcmLogWriter(const LcmLogWriter&) = delete;
+  LcmLogWriter& operator=(const LcmLogWriter&) = delete;
+
+  // Appends one event (event number: the count written so far).  False when
+  // the channel length is outside 1..999 or a write failed.
+  bool write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen);
+  // Writes what is buffered and closes; false when any write failed.
+  bool close();
+
+ private:
+  LcmLogWriter(int fd, std::size_t buffer_bytes);
+  bool flush();
+
+  int fd_ = -1;
+  std::vector<std::uint8_t> buffer_;
+  std::size_t used_ = 0;
+  std::int64_t count_ = 0;
+  bool failed_ = false;
+};
+
+}  // namespace vn::estimator
