@@ -147,7 +147,9 @@ class InsNavigator final : public Navigator {
     w_ib_.setZero();
     f_b_.setZero();
     gravity_ = gravityNed(0.0, 0.0);
+    if (observer_ != nullptr) observer_->onRestart();
   }
+  void setFilterObserver(FilterObserver* observer) override { observer_ = observer; }
 
   void setKnownMagneticDisturbance(bool present) override { kmd_ = present; }
   void setKnownAccelerationDisturbance(bool present) override { kad_ = present; }
@@ -371,6 +373,7 @@ class InsNavigator final : public Navigator {
     baro_n_ = 0;
     baro_t_ = 0.0;
     mode_ = InsMode::kAligning;
+    if (observer_ != nullptr) observer_->onRestart();
   }
 
   void startFromInitialState(double time) {
@@ -451,6 +454,7 @@ class InsNavigator final : public Navigator {
     align_.reset();
     last_lla_ = Eigen::Vector3d(x_.latitude, x_.longitude, x_.height);
     mode_ = InsMode::kNotTracking;
+    if (observer_ != nullptr) observer_->onRestart();
   }
 
   void tryStartFromCourse(const GnssSample& g, const Eigen::Vector3d& sigma_p) {
@@ -529,6 +533,7 @@ class InsNavigator final : public Navigator {
     P.block<3, 3>(kVel, kVel) = Eigen::Matrix3d::Identity() * (g.has_velocity ? 0.25 : 4.0);
     hist_count_ = hist_head_ = 0;
     rejections_pos_ = rejections_vel_ = 0;
+    if (observer_ != nullptr) observer_->onRestart();
   }
 
   // ---------------------------------------------------------------- covariance
@@ -551,6 +556,7 @@ class InsNavigator final : public Navigator {
     // The gyro scale states are constants: their rows of Phi are the identity.
     kf_.predictConstantTail<ekf::kGyroScale>(Phi.topLeftCorner<ekf::kGyroScale, ekf::kGyroScale>(),
                                              Phi.topRightCorner<ekf::kGyroScale, ekf::kStates - ekf::kGyroScale>(), Qd);
+    if (observer_ != nullptr) observer_->onPredict(x_.time, Phi, kf_.covariance());
     resetAccumulators();
   }
 
@@ -558,8 +564,12 @@ class InsNavigator final : public Navigator {
   void applyUpdate(const Measurement<M>& m) {
     ErrorVector dx;
     if (!kf_.update(m.H, m.dz, m.R, dx)) return;
-    if (!dx.allFinite()) return;
+    if (!dx.allFinite()) {
+      if (observer_ != nullptr) observer_->onRestart();  // P changed without a correction
+      return;
+    }
     feedback(dx);
+    if (observer_ != nullptr) observer_->onUpdate(x_.time, dx, kf_.covariance());
   }
 
   // Closes the loop: the error estimate moves into the nominal state.
@@ -692,6 +702,7 @@ class InsNavigator final : public Navigator {
       P.col(kBaroBias) = -P.col(kPos + 2);
       P(kBaroBias, kBaroBias) = P(kPos + 2, kPos + 2) + sigma2;
       baro_initialized_ = true;
+      if (observer_ != nullptr) observer_->onRestart();
       return;
     }
     const Measurement<1> m = baroMeasurement(x_, h_baro, o_.baro_sigma);
@@ -852,6 +863,7 @@ class InsNavigator final : public Navigator {
   InsMode mode_ = InsMode::kNotTracking;
   mutable NavSolution sol_;
   mutable bool sol_dirty_ = true;
+  FilterObserver* observer_ = nullptr;  // offline smoothing only
 };
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <memory>
 #include <yaml-cpp/yaml.h>
 #include "vn/nav/ahrs_filter.h"
+#include "vn/nav/filter_observer.h"
 #include "vn/nav/nav_types.h"
 #include "vn/nav/status.h"
 #include "vn/nav/wmm.h"
@@ -113,6 +114,11 @@ class Navigator {
   // The full error covariance (25 x 25, order of ins_state.h), for
   // consistency checks and smoothers.  Empty before the filter runs.
   virtual Eigen::MatrixXd covariance() const = 0;
+
+  // Offline smoothing (rts_smoother.h): the observer sees every prediction,
+  // update and restart of the error filter from now on; null stops it.  It
+  // must outlive the navigator or be unset first.
+  virtual void setFilterObserver(FilterObserver* observer) { (void)observer; }
 };
 
 }  // namespace vn::nav
