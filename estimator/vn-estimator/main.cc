@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
   std::string prefix = "VN200", output_prefix, lcm_url, config_path, data_dir = VN_DATA_DIR;
   std::string log_path, out_path, imu_path, gnss_path, record_path;
   double stats_interval = 10.0;
+  bool smooth = false;
   app.add_option("--prefix", prefix, "Input channel prefix: <prefix>_IMU, <prefix>_GNSS, <prefix>_REG_REQ")
       ->capture_default_str();
   app.add_option("--output-prefix", output_prefix,
@@ -139,12 +140,17 @@ int main(int argc, char** argv) {
   auto* record_opt = app.add_option("--record", record_path,
                                     "Live: also write every input received and output published to this LCM log "
                                     "(replay it with --log for the same results)");
+  auto* smooth_opt = app.add_flag(
+      "--smooth", smooth,
+      "With --log/--out or --imu/--gnss/--out: forward-backward (RTS) smoothed solution in the output (two forward "
+      "runs and a backward pass; HEAVE stays the forward one)");
   app.add_option("--stats-interval", stats_interval, "Live: seconds between statistics log lines (0: never)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   log_opt->excludes(imu_opt)->excludes(gnss_opt)->excludes(record_opt);
   imu_opt->excludes(record_opt);
   imu_opt->needs(gnss_opt);
   gnss_opt->needs(imu_opt);
+  smooth_opt->excludes(record_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -153,6 +159,10 @@ int main(int argc, char** argv) {
   const bool i2nav = !imu_path.empty();
   if (i2nav && out_path.empty()) {
     spdlog::error("--imu/--gnss need --out FILE.nav for the result");
+    return kExitConfig;
+  }
+  if (smooth && out_path.empty()) {
+    spdlog::error("--smooth needs --log IN.lcm --out OUT.lcm or --imu/--gnss --out FILE.nav (offline only)");
     return kExitConfig;
   }
   if (!i2nav && log_path.empty() && !out_path.empty()) {
@@ -195,7 +205,9 @@ int main(int argc, char** argv) {
       return kExitRuntime;
     }
     const auto start = std::chrono::steady_clock::now();
-    auto stats = vn::estimator::processI2nav(*imu, *gnss, **pipeline, nav);
+    vn::estimator::SmoothingStats smoothing;
+    auto stats = smooth ? vn::estimator::processI2navSmoothed(*imu, *gnss, *config, &*wmm, nav, &smoothing)
+                        : vn::estimator::processI2nav(*imu, *gnss, **pipeline, nav);
     nav.close();
     if (!stats || !nav) {
       spdlog::error("{}: {}", out_path, stats ? "writing failed" : stats.message());
@@ -204,13 +216,20 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     spdlog::info("{} IMU records, {} fixes -> {} .nav lines in {:.2f} s", stats->imu, stats->gnss,
                  stats->records_written, seconds);
-    logStats((*pipeline)->stats());
+    if (smooth) {
+      spdlog::info("--smooth: {} epochs ({:.1f} MB), {} lines smoothed", smoothing.epochs,
+                   static_cast<double>(smoothing.recorded_bytes) / 1e6, smoothing.corrected);
+    } else {
+      logStats((*pipeline)->stats());
+    }
     return kExitOk;
   }
 
   if (!log_path.empty()) {
     const auto start = std::chrono::steady_clock::now();
-    auto stats = vn::estimator::processLog(log_path, out_path, channels, **pipeline);
+    vn::estimator::SmoothingStats smoothing;
+    auto stats = smooth ? vn::estimator::processLogSmoothed(log_path, out_path, channels, *config, &*wmm, &smoothing)
+                        : vn::estimator::processLog(log_path, out_path, channels, **pipeline);
     if (!stats) {
       spdlog::error("{}", stats.message());
       return stats.message().rfind(log_path, 0) == 0 ? kExitConfig : kExitRuntime;
@@ -219,7 +238,12 @@ int main(int argc, char** argv) {
     spdlog::info("{}: {} events ({} IMU, {} GNSS, {} requests, {} undecodable) -> {} INS_STATE, {} HEAVE in {:.2f} s",
                  log_path, stats->events, stats->imu, stats->gnss, stats->reg_requests, stats->decode_errors,
                  stats->ins_state_written, stats->heave_written, seconds);
-    logStats((*pipeline)->stats());
+    if (smooth) {
+      spdlog::info("--smooth: {} epochs ({:.1f} MB), {} INS_STATE smoothed", smoothing.epochs,
+                   static_cast<double>(smoothing.recorded_bytes) / 1e6, smoothing.corrected);
+    } else {
+      logStats((*pipeline)->stats());
+    }
     return kExitOk;
   }
 

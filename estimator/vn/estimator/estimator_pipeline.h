@@ -96,6 +96,8 @@ class EstimatorPipeline {
   const EstimatorConfig& config() const { return config_; }
   bool knownMagneticDisturbance() const { return kmd_; }
   bool knownAccelerationDisturbance() const { return kad_; }
+  // Offline smoothing: the navigator's error filter observed (null: not).
+  void setFilterObserver(nav::FilterObserver* observer) { navigator_->setFilterObserver(observer); }
 
  private:
   EstimatorPipeline(const EstimatorConfig& config, std::unique_ptr<nav::Navigator> navigator);

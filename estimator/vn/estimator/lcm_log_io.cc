@@ -89,6 +89,9 @@ const LcmLogEvent* LcmLogReader::next() {
   if (channellen <= 0 || channellen > kMaxChannelLength || datalen < 0) return nullptr;
   const std::size_t total = kHeaderBytes + static_cast<std::size_t>(channellen) + static_cast<std::size_t>(datalen);
   if (!fill(total)) return nullptr;
+  // LCM 1.3's reader accepts an event only when a sync word or the end of
+  // the file follows it; anything else ends the log there.
+  if (fill(total + 4) && readU32(buffer_.data() + begin_ + total) != kSync) return nullptr;
   const std::uint8_t* body = buffer_.data() + begin_ + kHeaderBytes;
   event_.eventnum = eventnum;
   event_.timestamp = timestamp;

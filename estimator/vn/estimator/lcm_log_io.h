@@ -8,9 +8,11 @@
 // The format (lcm-logger's, LCM's eventlog.c): per event, big-endian
 //   uint32 sync 0xEDA1DA01, int64 event number, int64 timestamp [us],
 //   int32 channel length, int32 data length, the channel, the data.
-// The reader behaves as LCM's: bytes before a sync word are skipped, the log
-// ends at a truncated event or at an invalid length (channel length outside
-// 1..999, a negative data length).  The writer numbers events from 0, as
+// The reader behaves as the installed LCM's (1.3): bytes before a sync word
+// are skipped, the log ends at a truncated event, at an invalid length
+// (channel length outside 1..999, a negative data length) and at an event
+// followed by neither a sync word nor the end of the file (that event is not
+// returned; LCM reads the 4 bytes and seeks back, an lseek per event).  The writer numbers events from 0, as
 // LCM's writer does, so both produce identical files.
 #pragma once
 

@@ -29,8 +29,35 @@ ChannelNames channelNames(const std::string& input_prefix, const std::string& ou
 
 std::int64_t nanosFromSeconds(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
 
-Result<LogProcessingStats> processLog(const std::string& in_path, const std::string& out_path,
-                                      const ChannelNames& channels, EstimatorPipeline& pipeline) {
+namespace {
+
+bool finiteSolution(const nav::NavSolution& s) {
+  return s.q_nb.coeffs().allFinite() && std::isfinite(s.latitude) && std::isfinite(s.longitude) &&
+         std::isfinite(s.height) && s.velocity_ned.allFinite() && s.position_sigma.allFinite() &&
+         s.velocity_sigma.allFinite() && s.attitude_sigma.allFinite() && s.accel_body.allFinite();
+}
+
+// The INS_STATE to write: the pipeline's, or with a smoother the smoothed
+// solution in the same message (same time stamps and status).
+const vn::ins_state_t& outputState(const EstimatorPipeline& pipeline, const nav::RtsSmoother* smoother,
+                                   vn::ins_state_t& smoothed, SmoothingStats* smoothing) {
+  const vn::ins_state_t& forward = pipeline.insState();
+  if (smoother == nullptr) return forward;
+  nav::NavSolution solution = pipeline.solution();
+  if (!smoother->correct(solution) || !finiteSolution(solution)) return forward;
+  smoothed = forward;
+  DeviceStamp stamp;
+  stamp.time_startup_ns = forward.time_startup_ns;
+  stamp.has_time_gps = forward.has_time_gps != 0;
+  stamp.time_gps_ns = forward.time_gps_ns;
+  toMessage(solution, forward.utime, stamp, smoothed);
+  if (smoothing != nullptr) ++smoothing->corrected;
+  return smoothed;
+}
+
+Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std::string& out_path,
+                                          const ChannelNames& channels, EstimatorPipeline& pipeline,
+                                          const nav::RtsSmoother* smoother, SmoothingStats* smoothing) {
   auto in = LcmLogReader::open(in_path);
   if (!in) return in.status();
   std::unique_ptr<LcmLogWriter> out;
@@ -43,6 +70,7 @@ Result<LogProcessingStats> processLog(const std::string& in_path, const std::str
   vn::imu_t imu;
   vn::gnss_t gnss;
   vn::reg_request_t request;
+  vn::ins_state_t smoothed{};
   std::vector<std::uint8_t> buffer(4096);
   auto write_failed = [&] { return Status::Error(out_path + ": writing the output log failed (disk full?)"); };
 
@@ -59,7 +87,8 @@ Result<LogProcessingStats> processLog(const std::string& in_path, const std::str
       ++stats.imu;
       const auto result = pipeline.addImu(imu, event->timestamp);
       if (out && result.ins_state) {
-        if (!writeMessage(*out, channels.ins_state, event->timestamp, pipeline.insState(), buffer))
+        if (!writeMessage(*out, channels.ins_state, event->timestamp,
+                          outputState(pipeline, smoother, smoothed, smoothing), buffer))
           return write_failed();
         ++stats.ins_state_written;
       }
@@ -88,12 +117,14 @@ Result<LogProcessingStats> processLog(const std::string& in_path, const std::str
   return stats;
 }
 
-Result<I2navProcessingStats> processI2nav(const std::vector<nav::ImuSample>& imu,
-                                          const std::vector<nav::GnssSample>& gnss, EstimatorPipeline& pipeline,
-                                          std::ostream& nav_out) {
+Result<I2navProcessingStats> processI2navImpl(const std::vector<nav::ImuSample>& imu,
+                                              const std::vector<nav::GnssSample>& gnss, EstimatorPipeline& pipeline,
+                                              std::ostream* nav_out, const nav::RtsSmoother* smoother,
+                                              SmoothingStats* smoothing) {
   I2navProcessingStats stats;
   std::size_t next_gnss = 0;
   const int week = pipeline.config().i2nav_gps_week;
+  nav::NavSolution solution;
   for (const nav::ImuSample& sample : imu) {
     while (next_gnss < gnss.size() && gnss[next_gnss].time < sample.time) {
       pipeline.addGnssSample(gnss[next_gnss], nanosFromSeconds(gnss[next_gnss].time));
@@ -104,13 +135,86 @@ Result<I2navProcessingStats> processI2nav(const std::vector<nav::ImuSample>& imu
     stamp.time_startup_ns = nanosFromSeconds(sample.time);
     ++stats.imu;
     const auto result = pipeline.addImuSample(sample, stamp, stamp.time_startup_ns / 1000);
-    if (result.ins_state && pipeline.solution().valid) {
-      writeI2navNav(nav_out, navRecordFromSolution(pipeline.solution(), week));
-      ++stats.records_written;
+    if (!result.ins_state || !pipeline.solution().valid || nav_out == nullptr) continue;
+    const nav::NavSolution* out = &pipeline.solution();
+    if (smoother != nullptr) {
+      solution = pipeline.solution();
+      if (smoother->correct(solution) && finiteSolution(solution)) {
+        out = &solution;
+        if (smoothing != nullptr) ++smoothing->corrected;
+      }
     }
+    writeI2navNav(*nav_out, navRecordFromSolution(*out, week));
+    ++stats.records_written;
   }
-  if (!nav_out) return Status::Error("writing the .nav output failed (disk full?)");
+  if (nav_out != nullptr && !*nav_out) return Status::Error("writing the .nav output failed (disk full?)");
   return stats;
+}
+
+// Runs `pass` twice: recording, then (after the backward pass) following.
+template <typename Pass>
+auto smoothedRuns(const EstimatorConfig& config, const nav::MagneticModel* wmm, SmoothingStats* smoothing,
+                  const nav::RtsSmootherOptions& options, Pass pass) -> decltype(pass(std::declval<EstimatorPipeline&>(), nullptr)) {
+  nav::RtsSmoother smoother(options);
+  {
+    auto pipeline = EstimatorPipeline::create(config, wmm);
+    if (!pipeline) return pipeline.status();
+    (*pipeline)->setFilterObserver(&smoother);
+    auto forward = pass(**pipeline, nullptr);
+    (*pipeline)->setFilterObserver(nullptr);
+    if (!forward) return forward;
+  }
+  if (Status s = smoother.smooth(); !s) return s;
+  auto pipeline = EstimatorPipeline::create(config, wmm);
+  if (!pipeline) return pipeline.status();
+  (*pipeline)->setFilterObserver(&smoother);
+  auto result = pass(**pipeline, &smoother);
+  (*pipeline)->setFilterObserver(nullptr);
+  if (!result) return result;
+  if (smoother.diverged()) {
+    return Status::Error("--smooth: the second forward run did not repeat the first (the smoother's epochs differ)");
+  }
+  if (smoothing != nullptr) {
+    smoothing->epochs = smoother.epochs();
+    smoothing->recorded_bytes = smoother.recordedBytes();
+  }
+  return result;
+}
+
+}  // namespace
+
+Result<LogProcessingStats> processLog(const std::string& in_path, const std::string& out_path,
+                                      const ChannelNames& channels, EstimatorPipeline& pipeline) {
+  return processLogImpl(in_path, out_path, channels, pipeline, nullptr, nullptr);
+}
+
+Result<LogProcessingStats> processLogSmoothed(const std::string& in_path, const std::string& out_path,
+                                              const ChannelNames& channels, const EstimatorConfig& config,
+                                              const nav::MagneticModel* wmm, SmoothingStats* smoothing,
+                                              const nav::RtsSmootherOptions& options) {
+  if (smoothing != nullptr) *smoothing = SmoothingStats{};
+  return smoothedRuns(config, wmm, smoothing, options, [&](EstimatorPipeline& p, const nav::RtsSmoother* s) {
+    // The recording run writes nothing.
+    return processLogImpl(in_path, s == nullptr ? std::string() : out_path, channels, p, s, smoothing);
+  });
+}
+
+Result<I2navProcessingStats> processI2navSmoothed(const std::vector<nav::ImuSample>& imu,
+                                                  const std::vector<nav::GnssSample>& gnss,
+                                                  const EstimatorConfig& config, const nav::MagneticModel* wmm,
+                                                  std::ostream& nav_out, SmoothingStats* smoothing,
+                                                  const nav::RtsSmootherOptions& options) {
+  if (smoothing != nullptr) *smoothing = SmoothingStats{};
+  return smoothedRuns(config, wmm, smoothing, options, [&](EstimatorPipeline& p, const nav::RtsSmoother* s) {
+    // The recording run writes nothing.
+    return processI2navImpl(imu, gnss, p, s == nullptr ? nullptr : &nav_out, s, smoothing);
+  });
+}
+
+Result<I2navProcessingStats> processI2nav(const std::vector<nav::ImuSample>& imu,
+                                          const std::vector<nav::GnssSample>& gnss, EstimatorPipeline& pipeline,
+                                          std::ostream& nav_out) {
+  return processI2navImpl(imu, gnss, pipeline, &nav_out, nullptr, nullptr);
 }
 
 }  // namespace vn::estimator

@@ -11,6 +11,7 @@
 
 #include "vn/estimator/estimator_pipeline.h"
 #include "vn/estimator/i2nav_format.h"
+#include "vn/nav/rts_smoother.h"
 
 namespace vn::estimator {
 
@@ -49,6 +50,28 @@ struct I2navProcessingStats {
 Result<I2navProcessingStats> processI2nav(const std::vector<nav::ImuSample>& imu,
                                           const std::vector<nav::GnssSample>& gnss, EstimatorPipeline& pipeline,
                                           std::ostream& nav_out);
+
+// --smooth (offline only): a forward run recording the error filter's epochs
+// (nothing written), the RTS backward pass (vn/nav/rts_smoother.h), then the
+// same run again, written as processLog / processI2nav write it but with every
+// INS_STATE / .nav line carrying the smoothed solution (HEAVE stays the
+// forward one).  Each run has its own pipeline made from `config`.  Errors:
+// those of the plain functions, a failed backward pass, a second run that did
+// not repeat the first.
+struct SmoothingStats {
+  std::size_t epochs = 0;          // epochs the smoother kept
+  std::size_t recorded_bytes = 0;  // their memory at the largest
+  std::uint64_t corrected = 0;     // outputs that carry a smoothed solution
+};
+Result<LogProcessingStats> processLogSmoothed(const std::string& in_path, const std::string& out_path,
+                                              const ChannelNames& channels, const EstimatorConfig& config,
+                                              const nav::MagneticModel* wmm, SmoothingStats* smoothing = nullptr,
+                                              const nav::RtsSmootherOptions& options = {});
+Result<I2navProcessingStats> processI2navSmoothed(const std::vector<nav::ImuSample>& imu,
+                                                  const std::vector<nav::GnssSample>& gnss,
+                                                  const EstimatorConfig& config, const nav::MagneticModel* wmm,
+                                                  std::ostream& nav_out, SmoothingStats* smoothing = nullptr,
+                                                  const nav::RtsSmootherOptions& options = {});
 
 // Device time [ns] of a time in seconds, rounded (the i2Nav formats' times).
 std::int64_t nanosFromSeconds(double seconds);

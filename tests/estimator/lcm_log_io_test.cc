@@ -1,0 +1,176 @@
+// The buffered LCM log reader/writer against LCM's own lcm::LogFile: the
+// same events read from what LCM writes (also across garbage and a truncated
+// tail), and byte-identical files written.
+#include <gtest/gtest.h>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "vn/estimator/lcm_log_io.h"
+
+namespace {
+
+struct Ev {
+  std::string channel;
+  std::int64_t timestamp = 0;
+  std::vector<std::uint8_t> data;
+};
+
+std::string tempPath(const std::string& name) {
+  return "/tmp/vn_lcm_log_io_" + std::to_string(::getpid()) + "_" + name + ".lcm";
+}
+
+std::vector<Ev> sampleEvents() {
+  std::vector<Ev> evs;
+  for (int i = 0; i < 3000; ++i) {
+    Ev e;
+    e.channel = i % 7 == 0 ? "VN200_GNSS" : (i % 13 == 0 ? std::string(999, 'C') : "VN200_IMU");
+    e.timestamp = 1'700'000'000'000'000 + i * 1250;
+    // Sizes from empty to beyond a small reader buffer; bytes that contain the sync word too.
+    e.data.resize(static_cast<std::size_t>(i % 5 == 0 ? 0 : (i * 37) % 9000));
+    for (std::size_t k = 0; k < e.data.size(); ++k) e.data[k] = static_cast<std::uint8_t>((k * 31 + i) & 0xFF);
+    if (e.data.size() > 8) {
+      const std::uint8_t sync[4] = {0xED, 0xA1, 0xDA, 0x01};
+      std::copy(sync, sync + 4, e.data.begin() + 4);
+    }
+    evs.push_back(std::move(e));
+  }
+  return evs;
+}
+
+void writeWithLcm(const std::string& path, const std::vector<Ev>& evs) {
+  lcm::LogFile log(path, "w");
+  ASSERT_TRUE(log.good());
+  for (const Ev& e : evs) {
+    lcm::LogEvent le;
+    le.eventnum = 12345;  // LCM renumbers
+    le.timestamp = e.timestamp;
+    le.channel = e.channel;
+    le.datalen = static_cast<std::int32_t>(e.data.size());
+    le.data = const_cast<std::uint8_t*>(e.data.data());
+    ASSERT_EQ(log.writeEvent(&le), 0);
+  }
+}
+
+std::vector<Ev> readWithLcm(const std::string& path) {
+  std::vector<Ev> evs;
+  lcm::LogFile log(path, "r");
+  while (const lcm::LogEvent* e = log.readNextEvent()) {
+    const auto* d = static_cast<const std::uint8_t*>(e->data);
+    evs.push_back(Ev{e->channel, e->timestamp, std::vector<std::uint8_t>(d, d + e->datalen)});
+  }
+  return evs;
+}
+
+std::vector<Ev> readWithReader(const std::string& path, std::size_t buffer) {
+  std::vector<Ev> evs;
+  auto reader = vn::estimator::LcmLogReader::open(path, buffer);
+  EXPECT_TRUE(reader.ok()) << reader.message();
+  if (!reader.ok()) return evs;
+  while (const vn::estimator::LcmLogEvent* e = (*reader)->next()) {
+    evs.push_back(Ev{std::string(e->channel), e->timestamp, std::vector<std::uint8_t>(e->data, e->data + e->datalen)});
+  }
+  EXPECT_FALSE((*reader)->failed());
+  return evs;
+}
+
+std::vector<char> bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(f), {});
+}
+
+void expectSame(const std::vector<Ev>& a, const std::vector<Ev>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].channel, b[i].channel) << i;
+    ASSERT_EQ(a[i].timestamp, b[i].timestamp) << i;
+    ASSERT_EQ(a[i].data, b[i].data) << i;
+  }
+}
+
+TEST(LcmLogIo, ReadsWhatLcmWritesAsLcmReadsIt) {
+  const auto evs = sampleEvents();
+  const std::string path = tempPath("read");
+  writeWithLcm(path, evs);
+  const auto by_lcm = readWithLcm(path);
+  expectSame(by_lcm, evs);
+  expectSame(readWithReader(path, 1 << 20), by_lcm);
+  expectSame(readWithReader(path, 4096), by_lcm);  // events larger than the buffer
+  std::remove(path.c_str());
+}
+
+TEST(LcmLogIo, WritesTheBytesLcmWrites) {
+  const auto evs = sampleEvents();
+  const std::string by_lcm = tempPath("lcm"), by_writer = tempPath("writer");
+  writeWithLcm(by_lcm, evs);
+  {
+    auto w = vn::estimator::LcmLogWriter::create(by_writer, 8192);
+    ASSERT_TRUE(w.ok()) << w.message();
+    for (const Ev& e : evs) {
+      ASSERT_TRUE((*w)->write(e.channel, e.timestamp, e.data.data(), static_cast<std::int32_t>(e.data.size())));
+    }
+    EXPECT_TRUE((*w)->close());
+  }
+  const auto a = bytes(by_lcm), b = bytes(by_writer);
+  EXPECT_GT(a.size(), 1000000u);
+  EXPECT_TRUE(a == b) << "sizes " << a.size() << " / " << b.size();
+  std::remove(by_lcm.c_str());
+  std::remove(by_writer.c_str());
+}
+
+void writeBytes(const std::string& path, const std::vector<char>& d) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(d.data(), static_cast<std::streamsize>(d.size()));
+}
+
+// LCM 1.3 (eventlog.c): bytes before a sync word are skipped; an event must be
+// followed by a sync word or the end of the file, else it and the rest are
+// dropped; a truncated event ends the log.
+TEST(LcmLogIo, GarbageAndTruncationEndTheLogWhereLcmEndsIt) {
+  auto evs = sampleEvents();
+  evs.resize(50);
+  const std::string clean = tempPath("clean"), front = tempPath("front"), middle = tempPath("middle");
+  writeWithLcm(clean, evs);
+  const auto b = bytes(clean);
+  const char junk[] = {'\x12', '\xED', '\xA1', '\x00', '\x55'};
+  // Garbage in front, the last event cut short.
+  std::vector<char> d(junk, junk + 5);
+  d.insert(d.end(), b.begin(), b.end() - 3);
+  writeBytes(front, d);
+  const auto lcm_front = readWithLcm(front);
+  EXPECT_EQ(lcm_front.size(), evs.size() - 1);
+  expectSame(readWithReader(front, 4096), lcm_front);
+  // Garbage right after the first event.
+  const auto first_len = static_cast<std::ptrdiff_t>(4 + 8 + 8 + 4 + 4 + evs[0].channel.size() + evs[0].data.size());
+  std::vector<char> m(b.begin(), b.begin() + first_len);
+  m.insert(m.end(), junk, junk + 5);
+  m.insert(m.end(), b.begin() + first_len, b.end());
+  writeBytes(middle, m);
+  const auto lcm_middle = readWithLcm(middle);
+  EXPECT_EQ(lcm_middle.size(), 0u);
+  expectSame(readWithReader(middle, 4096), lcm_middle);
+  for (const auto& p : {clean, front, middle}) std::remove(p.c_str());
+}
+
+TEST(LcmLogIo, MissingFileAndBadChannelAreErrors) {
+  auto r = vn::estimator::LcmLogReader::open("/nonexistent/dir/x.lcm");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message().find("/nonexistent/dir/x.lcm"), std::string::npos) << r.message();
+  auto w = vn::estimator::LcmLogWriter::create("/nonexistent/dir/y.lcm");
+  EXPECT_FALSE(w.ok());
+  const std::string path = tempPath("bad");
+  auto ok = vn::estimator::LcmLogWriter::create(path);
+  ASSERT_TRUE(ok.ok());
+  EXPECT_FALSE((*ok)->write("", 0, nullptr, 0)) << "LCM's reader refuses an empty channel";
+  EXPECT_FALSE((*ok)->write(std::string(1000, 'x'), 0, nullptr, 0)) << "and one of 1000 characters";
+  EXPECT_TRUE((*ok)->close());
+  std::remove(path.c_str());
+}
+
+}  // namespace
