@@ -1,7 +1,7 @@
 // Offline processing speed of vn-estimator: 800 Hz IMU + 5 Hz GNSS from
 // vn-sim's drive (60 s), through the EstimatorPipeline as decoded messages,
 // and through processLog from an LCM log file (decode included) as
-// `vn-estimator --log` does.  The counter x_real_time is simulated seconds
+// `vn-estimator --log` does, with and without the output log, and smoothed.  The counter x_real_time is simulated seconds
 // per CPU second; the target is >= 1000.
 #include <benchmark/benchmark.h>
 
@@ -124,6 +124,43 @@ void logFile(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate);
 }
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
+
+// `vn-estimator --log IN --out OUT` as a whole: reading, decoding, the
+// pipeline, encoding and writing every input event and every INS_STATE/HEAVE.
+void logFileWithOutput(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = in.log_path + ".out";
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
+  }
+  std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
+
+// `--log IN --out OUT --smooth`: two forward runs, the RTS backward pass, the output.
+void logFileSmoothed(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = in.log_path + ".smoothed";
+  vn::estimator::SmoothingStats smoothing;
+  for (auto _ : state) {
+    auto stats = vn::estimator::processLogSmoothed(in.log_path, out, channels, {}, &*wmm, &smoothing);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLogSmoothed failed");
+  }
+  std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+  state.counters["epochs"] = static_cast<double>(smoothing.epochs);
+  state.counters["recorded_MB"] = static_cast<double>(smoothing.recorded_bytes) / 1e6;
+}
+BENCHMARK(logFileSmoothed)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
