@@ -23,8 +23,8 @@ void RtsSmoother::newEpoch(double time, bool chain_start, const ErrorVector& dx,
     times_.push_back(time);
     prior_traces_.push_back(P_prior.trace());
     chain_start_.push_back(chain_start);
-    recorded_bytes_ = std::max(recorded_bytes_, records_.capacity() * sizeof(Record) +
-                                                    times_.capacity() * sizeof(double) + chain_start_.capacity() / 8);
+    recorded_bytes_ = std::max(recorded_bytes_, records_.size() * sizeof(Record) +
+                                                    times_.capacity() * 2 * sizeof(double) + chain_start_.capacity() / 8);
     phi_acc_.setIdentity();
   } else {
     // Following: the same event sequence must meet the same epochs.
@@ -112,8 +112,7 @@ Status RtsSmoother::smooth() {
     }
     Ps_next = Ps;
   }
-  records_.clear();
-  records_.shrink_to_fit();
+  std::deque<Record>().swap(records_);
   smoothed_ = true;
   chain_open_ = false;
   predicted_since_ = false;

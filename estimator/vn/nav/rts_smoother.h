@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <vector>
 
 #include "vn/nav/filter_observer.h"
@@ -99,7 +100,7 @@ class RtsSmoother final : public FilterObserver {
   // Recording.
   ErrorMatrix phi_acc_ = ErrorMatrix::Identity();
   ErrorMatrix P_current_ = ErrorMatrix::Identity();
-  std::vector<Record> records_;
+  std::deque<Record> records_;  // no reallocation copies, no doubling of the largest block
   std::size_t recorded_bytes_ = 0;
   // Both: per epoch.
   std::vector<double> times_;
