@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../support/estimator_inputs.h"
+#include "vn/estimator/lcm_log_io.h"
 #include "vn/estimator/log_processing.h"
 
 namespace {
@@ -124,6 +125,44 @@ void logFile(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate);
 }
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
+
+// Reading and decoding the IMU/GNSS events alone: LCM's lcm::LogFile (what
+// --log used before) against the buffered reader (lcm_log_io.h).
+void readDecodeLcmLogFile(benchmark::State& state) {
+  const Inputs& in = inputs();
+  vn::imu_t imu;
+  vn::gnss_t gnss;
+  for (auto _ : state) {
+    lcm::LogFile log(in.log_path, "r");
+    std::size_t n = 0;
+    while (const lcm::LogEvent* e = log.readNextEvent()) {
+      if (e->channel == "VN200_IMU") n += imu.decode(e->data, 0, e->datalen) > 0;
+      else if (e->channel == "VN200_GNSS") n += gnss.decode(e->data, 0, e->datalen) > 0;
+    }
+    if (n != in.imu.size() + in.gnss.size()) state.SkipWithError("lcm::LogFile read fewer events");
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(readDecodeLcmLogFile)->Unit(benchmark::kMillisecond);
+
+void readDecodeBuffered(benchmark::State& state) {
+  const Inputs& in = inputs();
+  vn::imu_t imu;
+  vn::gnss_t gnss;
+  for (auto _ : state) {
+    auto log = vn::estimator::LcmLogReader::open(in.log_path);
+    std::size_t n = 0;
+    while (const vn::estimator::LcmLogEvent* e = (*log)->next()) {
+      if (e->channel == "VN200_IMU") n += imu.decode(e->data, 0, e->datalen) > 0;
+      else if (e->channel == "VN200_GNSS") n += gnss.decode(e->data, 0, e->datalen) > 0;
+    }
+    if (n != in.imu.size() + in.gnss.size()) state.SkipWithError("LcmLogReader read fewer events");
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(readDecodeBuffered)->Unit(benchmark::kMillisecond);
 
 // `vn-estimator --log IN --out OUT` as a whole: reading, decoding, the
 // pipeline, encoding and writing every input event and every INS_STATE/HEAVE.
