@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <map>
+#include <sstream>
 #include <unistd.h>
 
 #include "../support/estimator_inputs.h"
@@ -136,6 +137,63 @@ TEST(LogSmoothing, SmoothedLogKeepsEveryOutputAndIsCloserToTheTruth) {
   EXPECT_LT(s.yaw_rms, f.yaw_rms);
   EXPECT_LT(s.worst_outage, f.worst_outage);
   for (const auto& p : {d.log_path, fwd_path, smooth_path}) std::remove(p.c_str());
+}
+
+// --imu/--gnss --out --smooth in-process: 200 Hz increments and 5 Hz positions
+// only (the i2Nav formats), with a 30 s outage.
+TEST(LogSmoothing, I2navSmoothedNavIsCloserToTheTruth) {
+  auto sim_config = vn::estimator::testing::issueConfig("drive", 150.0, 8);
+  sim_config.gnss.outages.push_back(*vn::sim::parseGnssOutage("80:30"));
+  auto data = vn::estimator::testing::exportI2nav(sim_config, VN_DATA_DIR, 4);
+  ASSERT_TRUE(data.ok()) << data.message();
+  auto config = estimatorConfigFromYamlText("{}");
+  ASSERT_TRUE(config.ok()) << config.message();
+  std::ostringstream fwd_out, smo_out;
+  {
+    auto pipeline = EstimatorPipeline::create(*config, nullptr);
+    ASSERT_TRUE(pipeline.ok());
+    ASSERT_TRUE(processI2nav(data->imu, data->gnss, **pipeline, fwd_out).ok());
+  }
+  SmoothingStats smoothing;
+  auto stats = processI2navSmoothed(data->imu, data->gnss, *config, nullptr, smo_out, &smoothing);
+  ASSERT_TRUE(stats.ok()) << stats.message();
+  std::istringstream fwd_in(fwd_out.str()), smo_in(smo_out.str());
+  auto fwd = readI2navNav(fwd_in, "forward"), smo = readI2navNav(smo_in, "smoothed");
+  ASSERT_TRUE(fwd.ok()) << fwd.message();
+  ASSERT_TRUE(smo.ok()) << smo.message();
+  ASSERT_EQ(fwd->size(), smo->size());
+  std::map<long long, const I2navNavRecord*> truth;
+  for (const auto& t : data->truth) truth[std::llround(t.time * 1e4)] = &t;
+  auto horizontal = [&](const std::vector<I2navNavRecord>& recs, double& worst_outage) {
+    double s2 = 0;
+    int n = 0;
+    worst_outage = 0;
+    const double kDeg = std::numbers::pi / 180.0;
+    for (const auto& r : recs) {
+      const double t_rel = r.time - vn::estimator::testing::kTowAtStart;
+      const auto it = truth.find(std::llround(r.time * 1e4));
+      if (t_rel < 60.0 || it == truth.end()) continue;
+      const I2navNavRecord& t = *it->second;
+      const Eigen::Vector3d e = vn::nav::nedDifference(
+          Eigen::Vector3d(t.latitude_deg * kDeg, t.longitude_deg * kDeg, t.height),
+          Eigen::Vector3d(r.latitude_deg * kDeg, r.longitude_deg * kDeg, r.height));
+      const double h = e.head<2>().norm();
+      s2 += h * h;
+      ++n;
+      if (t_rel >= 80.0 && t_rel < 110.0) worst_outage = std::max(worst_outage, h);
+    }
+    EXPECT_GT(n, 15000);
+    return std::sqrt(s2 / std::max(n, 1));
+  };
+  double fwd_worst = 0, smo_worst = 0;
+  const double f = horizontal(*fwd, fwd_worst), sm = horizontal(*smo, smo_worst);
+  std::printf("i2Nav: %zu lines, %llu smoothed, %zu epochs; horizontal RMS forward %.3f m, smoothed %.3f m; worst "
+              "in the outage %.2f m / %.2f m\n",
+              fwd->size(), static_cast<unsigned long long>(smoothing.corrected), smoothing.epochs, f, sm, fwd_worst,
+              smo_worst);
+  EXPECT_GT(smoothing.corrected, fwd->size() * 9 / 10);
+  EXPECT_LT(sm, f);
+  EXPECT_LT(smo_worst, fwd_worst);
 }
 
 }  // namespace
