@@ -89,6 +89,25 @@ void pipelineMessages(benchmark::State& state) {
 }
 BENCHMARK(pipelineMessages)->Unit(benchmark::kMillisecond);
 
+// The same without the heave filter (heave_enabled: false): its share of the pipeline's cost.
+void pipelineMessagesNoHeave(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  vn::estimator::EstimatorConfig config;
+  config.heave_enabled = false;
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < in.imu.size(); ++i) {
+      while (g < in.gnss.size() && in.gnss[g].first == i) (*pipeline)->addGnss(in.gnss[g++].second);
+      benchmark::DoNotOptimize((*pipeline)->addImu(in.imu[i], 0));
+    }
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(pipelineMessagesNoHeave)->Unit(benchmark::kMillisecond);
+
 // The navigator alone on the same samples (converted once, outside the
 // timing): what of pipelineMessages is the filter's own cost.
 void navigatorOnly(benchmark::State& state) {
