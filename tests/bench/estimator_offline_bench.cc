@@ -1,7 +1,7 @@
 // Offline processing speed of vn-estimator: 800 Hz IMU + 5 Hz GNSS from
 // vn-sim's drive (60 s), through the EstimatorPipeline as decoded messages,
 // and through processLog from an LCM log file (decode included) as
-// `vn-estimator --log` does.  The counter x_real_time is simulated seconds
+// `vn-estimator --log` does, with and without the output log, and smoothed.  The counter x_real_time is simulated seconds
 // per CPU second; the target is >= 1000.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../support/estimator_inputs.h"
+#include "vn/estimator/lcm_log_io.h"
 #include "vn/estimator/log_processing.h"
 
 namespace {
@@ -88,6 +89,25 @@ void pipelineMessages(benchmark::State& state) {
 }
 BENCHMARK(pipelineMessages)->Unit(benchmark::kMillisecond);
 
+// The same without the heave filter (heave_enabled: false): its share of the pipeline's cost.
+void pipelineMessagesNoHeave(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  vn::estimator::EstimatorConfig config;
+  config.heave_enabled = false;
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < in.imu.size(); ++i) {
+      while (g < in.gnss.size() && in.gnss[g].first == i) (*pipeline)->addGnss(in.gnss[g++].second);
+      benchmark::DoNotOptimize((*pipeline)->addImu(in.imu[i], 0));
+    }
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(pipelineMessagesNoHeave)->Unit(benchmark::kMillisecond);
+
 // The navigator alone on the same samples (converted once, outside the
 // timing): what of pipelineMessages is the filter's own cost.
 void navigatorOnly(benchmark::State& state) {
@@ -124,6 +144,81 @@ void logFile(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate);
 }
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
+
+// Reading and decoding the IMU/GNSS events alone: LCM's lcm::LogFile (what
+// --log used before) against the buffered reader (lcm_log_io.h).
+void readDecodeLcmLogFile(benchmark::State& state) {
+  const Inputs& in = inputs();
+  vn::imu_t imu;
+  vn::gnss_t gnss;
+  for (auto _ : state) {
+    lcm::LogFile log(in.log_path, "r");
+    std::size_t n = 0;
+    while (const lcm::LogEvent* e = log.readNextEvent()) {
+      if (e->channel == "VN200_IMU") n += imu.decode(e->data, 0, e->datalen) > 0;
+      else if (e->channel == "VN200_GNSS") n += gnss.decode(e->data, 0, e->datalen) > 0;
+    }
+    if (n != in.imu.size() + in.gnss.size()) state.SkipWithError("lcm::LogFile read fewer events");
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(readDecodeLcmLogFile)->Unit(benchmark::kMillisecond);
+
+void readDecodeBuffered(benchmark::State& state) {
+  const Inputs& in = inputs();
+  vn::imu_t imu;
+  vn::gnss_t gnss;
+  for (auto _ : state) {
+    auto log = vn::estimator::LcmLogReader::open(in.log_path);
+    std::size_t n = 0;
+    while (const vn::estimator::LcmLogEvent* e = (*log)->next()) {
+      if (e->channel == "VN200_IMU") n += imu.decode(e->data, 0, e->datalen) > 0;
+      else if (e->channel == "VN200_GNSS") n += gnss.decode(e->data, 0, e->datalen) > 0;
+    }
+    if (n != in.imu.size() + in.gnss.size()) state.SkipWithError("LcmLogReader read fewer events");
+  }
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(readDecodeBuffered)->Unit(benchmark::kMillisecond);
+
+// `vn-estimator --log IN --out OUT` as a whole: reading, decoding, the
+// pipeline, encoding and writing every input event and every INS_STATE/HEAVE.
+void logFileWithOutput(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = in.log_path + ".out";
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
+  }
+  std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
+
+// `--log IN --out OUT --smooth`: two forward runs, the RTS backward pass, the output.
+void logFileSmoothed(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = in.log_path + ".smoothed";
+  vn::estimator::SmoothingStats smoothing;
+  for (auto _ : state) {
+    auto stats = vn::estimator::processLogSmoothed(in.log_path, out, channels, {}, &*wmm, &smoothing);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLogSmoothed failed");
+  }
+  std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+  state.counters["epochs"] = static_cast<double>(smoothing.epochs);
+  state.counters["recorded_MB"] = static_cast<double>(smoothing.recorded_bytes) / 1e6;
+}
+BENCHMARK(logFileSmoothed)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
