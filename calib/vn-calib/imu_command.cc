@@ -21,6 +21,7 @@
 #include "vn/calib/calibration_message.h"
 #include "vn/calib/imu_calibration.h"
 #include "vn/calib/imu_log.h"
+#include "vn/calib/register_client.h"
 #include "vn/calib/scale_misalignment.h"
 #include "vn/calib/text_samples.h"
 #include "vn/calibration_t.hpp"
@@ -37,6 +38,8 @@ using vn::calib::Status;
 constexpr int kExitOk = 0;
 constexpr int kExitInput = 1;   // bad flags, unreadable input, or the fit could not be made
 constexpr int kExitReject = 2;  // a result was written, but a verdict is reject
+constexpr int kExitRefused = 3; // --apply refused: a verdict is not accept (no --force); nothing sent
+constexpr int kExitApply = 4;   // --apply failed: no driver, refused by it, device error, read-back mismatch
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
@@ -49,7 +52,8 @@ struct ImuArgs {
   double min_interval = 1.0;
   bool bias_all = false;
   bool publish = false;
-  std::string lcm_url, channel = "CALIBRATION";
+  std::string lcm_url, channel = "CALIBRATION", output_prefix;
+  bool apply = false, save = false, force = false, recorded_with_factory = false, recorded_with_current = false;
   // Text input only: the nominal conversion of the raw numbers, the "before" reference.
   double accel_scale = 1.0, accel_offset = 0.0, gyro_scale = 1.0, gyro_offset = 0.0;
 };
@@ -154,6 +158,51 @@ vn::calibration_t toMessage(const vn::calib::CompensationResult& r, const vn::ca
       std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 }
 
+// Registers 25 and 84 through vn-driver's register service: both verdicts
+// are checked before anything is sent, each register is composed
+// (register_value.h), written and read back, and Write Settings follows
+// once, only with --save.
+int apply(const ImuArgs& a, const vn::calib::CompensationResult& accel, const vn::calib::CompensationResult& gyro) {
+  for (const auto* r : {&accel, &gyro}) {
+    if (r->verdict != vn::calib::Verdict::kAccept && !a.force) {
+      std::fprintf(stderr, "vn-calib imu: --apply refused: the %s verdict is %s (%s); nothing sent (--force applies "
+                   "it anyway)\n", vn::calib::sensorKey(r->kind), vn::calib::verdictName(r->verdict), r->reason.c_str());
+      return kExitRefused;
+    }
+  }
+  lcm::LCM lcm(a.lcm_url);
+  if (!lcm.good()) {
+    std::fprintf(stderr, "vn-calib imu: --apply: cannot open LCM (%s)\n", a.lcm_url.empty() ? "default URL" : a.lcm_url.c_str());
+    return kExitApply;
+  }
+  vn::calib::RegisterClientOptions ro;
+  ro.prefix = a.prefix;
+  vn::calib::RegisterClient client(lcm, ro);
+  vn::calib::ApplyOptions ao;
+  ao.force = a.force;
+  ao.recorded_with_current = a.recorded_with_current;
+  for (const auto* r : {&accel, &gyro}) {
+    auto applied = vn::calib::applyCompensation(client, *r, ao);
+    if (!applied) {
+      std::fprintf(stderr, "vn-calib imu: --apply %s: %s\n", vn::calib::sensorKey(r->kind), applied.message().c_str());
+      return kExitApply;
+    }
+    std::printf("register %d written and read back:", vn::calib::compensationRegister(r->kind));
+    for (const auto& v : applied->values) std::printf(" %s", v.c_str());
+    std::printf("\n");
+  }
+  if (a.save) {
+    if (vn::calib::Status s = client.writeSettings(); !s) {
+      std::fprintf(stderr, "vn-calib imu: --apply --save: %s\n", s.message().c_str());
+      return kExitApply;
+    }
+    std::printf("saved to non-volatile memory (Write Settings)\n");
+  } else {
+    std::printf("not saved: lost at the next reset (use --save to keep it)\n");
+  }
+  return kExitOk;
+}
+
 int run(const ImuArgs& a) {
   vn::calib::Vector3Series accel, gyro;
   if (Status s = readInput(a, accel, gyro); !s) {
@@ -197,6 +246,12 @@ int run(const ImuArgs& a) {
     }
     file = *existing;
   }
+  // UncompAccel/UncompGyro carry register 26 but not 25/84: the fits are
+  // relative to register 26 only (register_value.h).
+  if (a.recorded_with_factory) {
+    c->accel.result.recorded_with = vn::calib::RecordingRegisters{};
+    c->gyro.result.recorded_with = vn::calib::RecordingRegisters{};
+  }
   file.accel = c->accel.result;
   file.gyro = c->gyro.result;
   if (Status s = vn::calib::writeCalibrationFile(a.out, file); !s) {
@@ -205,6 +260,7 @@ int run(const ImuArgs& a) {
   }
   std::printf("wrote %s\n", a.out.c_str());
 
+  const std::string channel = a.output_prefix.empty() ? a.channel : a.output_prefix + "_CALIBRATION";
   if (a.publish) {
     lcm::LCM lcm(a.lcm_url);
     if (!lcm.good()) {
@@ -215,11 +271,11 @@ int run(const ImuArgs& a) {
     const std::string source = a.log.empty() ? a.accel : a.log;
     const vn::calibration_t acc = toMessage(c->accel.result, accel, source);
     const vn::calibration_t gyr = toMessage(c->gyro.result, gyro, source);
-    if (lcm.publish(a.channel, &acc) != 0 || lcm.publish(a.channel, &gyr) != 0) {
-      std::fprintf(stderr, "vn-calib imu: publishing on %s failed\n", a.channel.c_str());
+    if (lcm.publish(channel, &acc) != 0 || lcm.publish(channel, &gyr) != 0) {
+      std::fprintf(stderr, "vn-calib imu: publishing on %s failed\n", channel.c_str());
       return kExitInput;
     }
-    std::printf("published accel and gyro on %s\n", a.channel.c_str());
+    std::printf("published accel and gyro on %s\n", channel.c_str());
   }
 
   if (!a.plots.empty()) {
@@ -240,6 +296,9 @@ int run(const ImuArgs& a) {
   }
   const bool rejected = c->accel.result.verdict == vn::calib::Verdict::kReject ||
                         c->gyro.result.verdict == vn::calib::Verdict::kReject;
+  if (a.apply) {
+    if (int code = apply(a, c->accel.result, c->gyro.result); code != kExitOk) return code;
+  }
   return rejected ? kExitReject : kExitOk;
 }
 
@@ -279,7 +338,21 @@ void addImuCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--publish", args->publish, "also publish both results as vn.calibration_t on --channel");
-  cmd->add_option("--channel", args->channel, "channel for --publish")->capture_default_str();
+  auto* channel = cmd->add_option("--channel", args->channel, "channel for --publish")->capture_default_str();
+  cmd->add_option("--output-prefix", args->output_prefix,
+                  "publish on <output-prefix>_CALIBRATION instead of CALIBRATION (a second device)")
+      ->excludes(channel);
+  auto* apply = cmd->add_flag("--apply", args->apply,
+                              "write registers 25 and 84 through vn-driver's register service (--prefix; vn-driver "
+                              "--allow-writes), read each back; refuses a verdict other than accept");
+  cmd->add_flag("--save", args->save, "with --apply: also Write Settings (non-volatile)")->needs(apply);
+  cmd->add_flag("--force", args->force, "with --apply: apply a verdict other than accept")->needs(apply);
+  cmd->add_flag("--recorded-with-factory", args->recorded_with_factory,
+                "declare that register 26 was identity while recording (stored as recorded_with; UncompAccel/"
+                "UncompGyro do not carry registers 25/84)");
+  cmd->add_flag("--recorded-with-current", args->recorded_with_current,
+                "with --apply, when the recording registers are unknown: compose with register 26 as the device "
+                "holds it now")->needs(apply);
   cmd->add_option("--lcm-url", args->lcm_url, "LCM URL for --publish (default: $LCM_DEFAULT_URL or LCM's default)");
   cmd->add_flag("--bias-all-intervals", args->bias_all,
                 "gyro bias from every static interval instead of the initial rest");
@@ -294,8 +367,9 @@ void addImuCommand(CLI::App& app, int& exit_code) {
   cmd->footer(
       "Input: --log FILE.lcm, or --accel and --gyro text files.  C and B are in the input's units (m/s^2 and rad/s "
       "for device logs).  The gyro is aligned to the calibrated accelerometer frame.\n"
-      "Exit codes: 0 result written (verdicts accept or marginal), 1 bad flags, input or failed fit, "
-      "2 result written but a verdict is reject.");
+      "Exit codes: 0 result written (verdicts accept or marginal) and applied if asked, 1 bad flags, input or "
+      "failed fit, 2 result written but a verdict is reject, 3 --apply refused (a verdict is not accept), "
+      "4 --apply failed.");
   cmd->callback([args, cmd, &exit_code]() {
     if (args->log.empty() && args->accel.empty()) {
       std::fprintf(stderr, "vn-calib imu: give --log FILE.lcm, or --accel FILE.txt and --gyro FILE.txt\n%s",

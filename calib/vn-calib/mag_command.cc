@@ -48,8 +48,10 @@ struct MagArgs {
   double field_strength = 0.0;
   double lat = 1000.0, lon = 1000.0, alt = 0.0;
   std::string date;
-  std::string out, plots, prefix = "VN200", lcm_url, data_dir = VN_DATA_DIR, loss = "huber";
+  std::string out, plots, prefix = "VN200", lcm_url, data_dir = VN_DATA_DIR, loss = "huber", output_prefix;
   bool apply = false, save = false, force = false, continuous = false, align = false;
+  bool recorded_with_factory = false, recorded_with_current = false;
+  int samples_per_block = 8;
   double duration = 120.0, loss_scale = 0.01, convergence = 0.5;
   int min_samples = 200;
 };
@@ -131,9 +133,23 @@ void printResult(const MagCalibration& cal, const std::string& reference) {
               r.C(0, 2), r.C(1, 0), r.C(1, 1), r.C(1, 2), r.C(2, 0), r.C(2, 1), r.C(2, 2));
   std::printf("  B = [%.6f, %.6f, %.6f]\n", r.B(0), r.B(1), r.B(2));
   std::printf("  field strength %.5f (%s)%s\n", F, reference.c_str(), cal.aligned ? ", aligned to gravity" : "");
-  std::printf("  norm residual RMS before %.5f (%.2f %%), after %.5f (%.2f %%); max before %.5f, after %.5f\n",
+  std::printf("  norm residual RMS before %.5f (%.2f %%), after %.5f (%.3f %%); max before %.5f, after %.5f%s\n",
               r.residual_rms_before, 100.0 * r.residual_rms_before / F, r.residual_rms_after,
-              100.0 * r.residual_rms_after / F, r.residual_max_before, r.residual_max_after);
+              100.0 * r.residual_rms_after / F, r.residual_max_before, r.residual_max_after,
+              r.samples_per_block > 1 ? " (means of blocks of up to --samples-per-block samples)" : "");
+  if (r.samples_per_block > 1) {
+    std::printf("  norm residual RMS after over the individual samples %.5f (%.3f %%)\n", r.residual_rms_after_raw,
+                100.0 * r.residual_rms_after_raw / F);
+  }
+  if (r.recorded_with) {
+    const RecordingRegisters& w = *r.recorded_with;
+    std::printf("  recorded with register 23 C = [[%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g]], "
+                "B = [%.6g, %.6g, %.6g]%s\n", w.C(0, 0), w.C(0, 1), w.C(0, 2), w.C(1, 0), w.C(1, 1), w.C(1, 2),
+                w.C(2, 0), w.C(2, 1), w.C(2, 2), w.B(0), w.B(1), w.B(2),
+                w.rotation.isIdentity(0.0) ? ", register 26 identity" : ", register 26 not identity");
+  } else {
+    std::printf("  recording registers 23/26 unknown (not read from the device, no --recorded-with-factory)\n");
+  }
   std::printf("  coverage %.1f %% of the sphere, condition number %.1f, outliers %d, iterations %d\n",
               100.0 * r.coverage, r.condition_number, cal.outliers, cal.iterations);
   if (cal.aligned) std::printf("  dip %.2f deg, dip scatter %.2f deg RMS\n", cal.dip_deg, cal.dip_residual_deg);
@@ -153,6 +169,10 @@ int runMag(const MagArgs& a) {
   co.min_samples = a.min_samples;
   co.loss_scale = a.loss_scale;
   co.loss = a.loss == "none" ? RobustLoss::kNone : a.loss == "cauchy" ? RobustLoss::kCauchy : RobustLoss::kHuber;
+  co.samples_per_block = a.samples_per_block;
+  const std::string calibration_channel = a.output_prefix.empty() ? "CALIBRATION" : a.output_prefix + "_CALIBRATION";
+  std::optional<RecordingRegisters> recorded_with;
+  if (a.recorded_with_factory) recorded_with = RecordingRegisters{};
 
   std::unique_ptr<lcm::LCM> lcm = std::make_unique<lcm::LCM>(a.lcm_url);
   if (!lcm->good()) {
@@ -213,6 +233,7 @@ int runMag(const MagArgs& a) {
       std::optional<MagOnlineCalibrator>* online;
       lcm::LCM* lcm;
       bool align;
+      const std::string* channel;
       void onImu(const lcm::ReceiveBuffer*, const std::string&, const vn::imu_t* m) {
         const RawImuRecord r = toRawImuRecord(*m);
         const std::size_t before = samples->mag.size();
@@ -221,12 +242,27 @@ int runMag(const MagArgs& a) {
         if ((*online)->add(r.mag)) {
           const auto& est = *(*online)->estimate();
           const vn::calibration_t msg = toMessage(est.result, *samples);
-          lcm->publish("CALIBRATION", &msg);
+          lcm->publish(*channel, &msg);
           std::fprintf(stderr, "\nupdate %d: %s, residual %.2f %%, coverage %.0f %%\n", (*online)->updates(),
                        verdictName(est.result.verdict), est.residual_percent_after, 100.0 * est.result.coverage);
         }
       }
-    } live{&samples, &online, lcm.get(), a.align};
+    } live{&samples, &online, lcm.get(), a.align, &calibration_channel};
+    // UncompMag carries registers 23 and 26 as they are now: read them, so
+    // the result says what it is relative to (register_value.h).
+    if (!recorded_with) {
+      RegisterClientOptions ro;
+      ro.prefix = a.prefix;
+      ro.reply_timeout = std::chrono::milliseconds(2000);
+      RegisterClient client(*lcm, ro);
+      auto now = readRecordingRegisters(client, SensorKind::kMag);
+      if (now) {
+        recorded_with = *now;
+      } else {
+        spdlog::warn("registers 23/26 in effect while recording are unknown ({}); the result cannot be applied "
+                     "later without --recorded-with-current", now.message());
+      }
+    }
     auto* sub = lcm->subscribe(imu_channel, &Live::onImu, &live);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
@@ -266,10 +302,11 @@ int runMag(const MagArgs& a) {
     spdlog::error("{}", cal.message());
     return kExitInput;
   }
+  cal->result.recorded_with = recorded_with;
   printResult(*cal, reference);
   if (lcm) {
     const vn::calibration_t msg = toMessage(cal->result, samples);
-    lcm->publish("CALIBRATION", &msg);
+    lcm->publish(calibration_channel, &msg);
   }
 
   CalibrationFile file;
@@ -298,6 +335,7 @@ int runMag(const MagArgs& a) {
     ApplyOptions ao;
     ao.save = a.save;
     ao.force = a.force;
+    ao.recorded_with_current = a.recorded_with_current;
     auto applied = applyCompensation(client, cal->result, ao);
     if (!applied) {
       spdlog::error("--apply: {}", applied.message());
@@ -319,7 +357,7 @@ void addMagCommand(CLI::App& app, int& exit_code) {
       "mag",
       "Magnetometer hard/soft-iron calibration, X = C (M - B) of register 23, with |X| = the local field.\n"
       "Input is the uncompensated magnetometer (UncompMag: includes register 23 as it was while recording;\n"
-      "--apply composes the fit with the register it reads from the device).  Prints the solution, publishes\n"
+      "registers 23 and 26 are read at the start of --live and stored as recorded_with; --apply composes with them).  Prints the solution, publishes\n"
       "it on CALIBRATION and writes --out (key `mag`; other keys in an existing file are kept).\n"
       "Exit codes: 0 accept (and applied); 1 bad flags; 2 input/LCM/result file; 3 verdict not accept;\n"
       "4 --apply failed.");
@@ -344,6 +382,17 @@ void addMagCommand(CLI::App& app, int& exit_code) {
   mag->add_flag("--force", args->force, "With --apply: apply a verdict other than accept")->needs(apply);
   mag->add_option("--prefix", args->prefix, "Channel prefix: <prefix>_IMU, <prefix>_REG_REQ/_REG_REPLY")
       ->capture_default_str();
+  mag->add_option("--output-prefix", args->output_prefix,
+                  "Publish on <output-prefix>_CALIBRATION instead of CALIBRATION (a second device)");
+  mag->add_flag("--recorded-with-factory", args->recorded_with_factory,
+                "Declare that registers 23 and 26 were at their factory values (identity, zero) while the samples "
+                "were recorded; stored in --out as recorded_with (--live reads them from the device instead)");
+  mag->add_flag("--recorded-with-current", args->recorded_with_current,
+                "With --apply, when the recording registers are unknown: compose with registers 23 and 26 as the "
+                "device holds them now")->needs(apply);
+  mag->add_option("--samples-per-block", args->samples_per_block,
+                  "Average up to N consecutive samples into each fitted block (1: off); the raw-sample residual "
+                  "is printed too")->capture_default_str()->check(CLI::Range(1, 1000));
   mag->add_option("--lcm-url", args->lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   mag->add_flag("--continuous", args->continuous,
                                    "With --live: refine continuously, publishing CALIBRATION at each update");

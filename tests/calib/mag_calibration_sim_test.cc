@@ -18,6 +18,7 @@ using namespace vn::calib::testing;
 
 struct SimRun {
   std::vector<Eigen::Vector3d> mag, accel, clean;  // clean: S m_b + B, without the noise
+  std::vector<Eigen::Vector3d> truth_body;         // m_b
   std::vector<Attitude> attitude;
   Eigen::Matrix3d C_true;
   Eigen::Vector3d B_true;
@@ -43,6 +44,7 @@ SimRun runCalibrationScenario(const std::string& mag_yaml, double duration) {
     const Eigen::Matrix3d S = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(truth.mag_soft_iron.data());
     run.clean.push_back(S * Eigen::Map<const Eigen::Vector3d>(truth.mag_body.data()) +
                         Eigen::Map<const Eigen::Vector3d>(truth.mag_hard_iron.data()));
+    run.truth_body.push_back(Eigen::Map<const Eigen::Vector3d>(truth.mag_body.data()));
     run.C_true = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(truth.mag_compensation.data());
     run.B_true = Eigen::Map<const Eigen::Vector3d>(truth.mag_hard_iron.data());
     const Eigen::Vector3d ned = Eigen::Map<const Eigen::Vector3d>(truth.mag_ned.data());
@@ -82,8 +84,26 @@ TEST(MagCalibrationSim, CalibrationScenarioStrongDistortion) {
   // The sim's S is symmetric, so is C = S^-1: compared directly.
   EXPECT_LE((cal->result.C - run.C_true).cwiseAbs().maxCoeff(), 0.01) << cal->result.C << "\nvs\n" << run.C_true;
   EXPECT_LE((cal->result.B - run.B_true).norm(), 0.002) << cal->result.B.transpose();
+  // The target, on the fitted samples as the calibration reports
+  // them: the means of blocks of consecutive samples (default-on
+  // pre-averaging, MagCalibrationOptions::samples_per_block).
+  ASSERT_GT(cal->result.samples_per_block, 1) << "the default pre-averaging";
+  EXPECT_LE(cal->result.residual_rms_after / run.field, 0.003);
+  // Over the individual samples the noise sets the figure: the true C, B
+  // leave the same (noise floor).
   const double floor = normResiduals(run.mag, run.C_true, run.B_true, run.field).rms;
-  EXPECT_LE(cal->result.residual_rms_after, 1.02 * floor);
+  EXPECT_LE(cal->result.residual_rms_after_raw, 1.02 * floor);
+  // The calibration's own error: the fitted C, B on the noise-free distorted
+  // field (S m_b + B from SIM_TRUTH) against the true field m_b.
+  double norm_sum = 0, vector_sum = 0;
+  for (std::size_t i = 0; i < run.clean.size(); ++i) {
+    const Eigen::Vector3d x = cal->result.C * (run.clean[i] - cal->result.B);
+    norm_sum += std::pow(x.norm() - run.truth_body[i].norm(), 2);
+    vector_sum += (x - run.truth_body[i]).squaredNorm();
+  }
+  const double clean_norm_rms = std::sqrt(norm_sum / static_cast<double>(run.clean.size()));
+  const double clean_vector_rms = std::sqrt(vector_sum / static_cast<double>(run.clean.size()));
+  EXPECT_LE(clean_norm_rms / run.field, 0.003);
   const double heading_before = headingRms(run, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
   const double heading_after = headingRms(run, cal->result.C, cal->result.B);
   EXPECT_GT(heading_before, 20.0);
@@ -92,10 +112,13 @@ TEST(MagCalibrationSim, CalibrationScenarioStrongDistortion) {
   // field, ~0.4 deg); on the noise-free field the calibration's own error:
   const double heading_clean = headingRms(run, cal->result.C, cal->result.B, true);
   EXPECT_LE(heading_clean, 0.05);
-  std::printf("figures: %zu samples, |C - C_true|max %.5f, |B - B_true| %.5f G, norm RMS %.3f %% (noise floor %.3f %%), "
-              "heading RMS %.1f -> %.3f deg (noise-free %.4f), coverage %.2f\n",
-              run.mag.size(), (cal->result.C - run.C_true).cwiseAbs().maxCoeff(), (cal->result.B - run.B_true).norm(),
-              100 * cal->result.residual_rms_after / run.field, 100 * floor / run.field, heading_before, heading_after,
+  std::printf("figures: %zu samples in blocks of up to %d, |C - C_true|max %.5f, |B - B_true| %.5f G, norm RMS "
+              "%.3f %% of block means, %.3f %% of samples (noise floor %.3f %%), noise-free field: norm RMS %.4f %%, "
+              "vector RMS %.4f %%; heading RMS %.1f -> %.3f deg (noise-free %.4f), coverage %.2f\n",
+              run.mag.size(), cal->result.samples_per_block, (cal->result.C - run.C_true).cwiseAbs().maxCoeff(),
+              (cal->result.B - run.B_true).norm(), 100 * cal->result.residual_rms_after / run.field,
+              100 * cal->result.residual_rms_after_raw / run.field, 100 * floor / run.field,
+              100 * clean_norm_rms / run.field, 100 * clean_vector_rms / run.field, heading_before, heading_after,
               heading_clean, cal->result.coverage);
 }
 

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> values;
   std::string path;
   std::string flag_value;
-  bool dry_run = false, yes = false, save_after = false, force = false, once = false;
+  bool dry_run = false, yes = false, save_after = false, force = false, once = false, recorded_with_current = false;
 
   auto* list = app.add_subcommand("list", "List every register: ID, name, rw/ro, fields");
   auto* info = app.add_subcommand("info", "Model, serial, firmware, hardware revision, baud and the configured outputs");
@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   apply->add_option("RESULT", path, "Result YAML written by vn-calib")->required();
   apply->add_flag("--save", save_after, "Write Settings afterwards, so the compensation survives a reset");
   apply->add_flag("--force", force, "Apply results whose verdict is not accept");
+  apply->add_flag("--recorded-with-current", recorded_with_current,
+                  "For a result without recorded_with: compose with registers 23/26 as the device holds them now");
   auto* monitor = app.add_subcommand("monitor", "Live view of the driver's channels (~2 Hz) and status; Ctrl-C exits");
   monitor->add_flag("--once", once, "Print one frame and exit");
 
@@ -192,6 +194,6 @@ int main(int argc, char** argv) {
   if (kad->parsed()) return finish(vn::ctl::knownAccelerationDisturbance(client, flag_value));
   if (sgb->parsed()) return finish(vn::ctl::setGyroBias(client));
   if (sfb->parsed()) return finish(vn::ctl::setFilterBias(client));
-  if (apply->parsed()) return finish(vn::ctl::applyCalibration(client, path, {save_after, force}));
+  if (apply->parsed()) return finish(vn::ctl::applyCalibration(client, path, {save_after, force, recorded_with_current}));
   return fail(Exit::kUsage, "no command given; see --help");
 }

@@ -39,6 +39,35 @@ Result<double> finiteNumber(const YAML::Node& node, const std::string& where) {
   return value;
 }
 
+Result<Eigen::Matrix3d> parseMatrix(const YAML::Node& c, const std::string& where) {
+  if (!c || !c.IsSequence() || c.size() != 3) {
+    return Status::Error(where + ": must be 3 rows of 3 numbers, [[c00, c01, c02], [c10, c11, c12], [c20, c21, c22]]");
+  }
+  Eigen::Matrix3d m;
+  for (std::size_t row = 0; row < 3; ++row) {
+    if (!c[row].IsSequence() || c[row].size() != 3) {
+      return Status::Error(where + ": must be 3 rows of 3 numbers; row " + std::to_string(row) + " is not");
+    }
+    for (std::size_t col = 0; col < 3; ++col) {
+      auto v = finiteNumber(c[row][col], where + "[" + std::to_string(row) + "][" + std::to_string(col) + "]");
+      if (!v) return v.status();
+      m(static_cast<int>(row), static_cast<int>(col)) = *v;
+    }
+  }
+  return m;
+}
+
+Result<Eigen::Vector3d> parseVector(const YAML::Node& b, const std::string& where) {
+  if (!b || !b.IsSequence() || b.size() != 3) return Status::Error(where + ": must be 3 numbers, [b0, b1, b2]");
+  Eigen::Vector3d v;
+  for (std::size_t i = 0; i < 3; ++i) {
+    auto x = finiteNumber(b[i], where + "[" + std::to_string(i) + "]");
+    if (!x) return x.status();
+    v(static_cast<int>(i)) = *x;
+  }
+  return v;
+}
+
 Result<CompensationResult> parseResult(const YAML::Node& node, SensorKind kind, const std::string& where) {
   if (!node.IsMap()) return Status::Error(where + ": expected a mapping with C and B");
   CompensationResult r;
@@ -46,7 +75,8 @@ Result<CompensationResult> parseResult(const YAML::Node& node, SensorKind kind, 
   static const char* const kKnown[] = {"register", "C", "B", "reference_norm", "n_samples",
                                        "residual_rms_before", "residual_rms_after", "residual_max_before",
                                        "residual_max_after", "coverage", "condition_number", "verdict",
-                                       "reason", "units", "source"};
+                                       "reason", "units", "source", "recorded_with", "samples_per_block",
+                                       "residual_rms_after_raw"};
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();
     bool known = false;
@@ -56,26 +86,27 @@ Result<CompensationResult> parseResult(const YAML::Node& node, SensorKind kind, 
                            "' (expected C, B, register, reference_norm, the residual figures, verdict, reason)");
     }
   }
-  const YAML::Node c = node["C"];
-  if (!c || !c.IsSequence() || c.size() != 3) {
-    return Status::Error(where + ".C: must be 3 rows of 3 numbers, [[c00, c01, c02], [c10, c11, c12], [c20, c21, c22]]");
-  }
-  for (std::size_t row = 0; row < 3; ++row) {
-    if (!c[row].IsSequence() || c[row].size() != 3) {
-      return Status::Error(where + ".C: must be 3 rows of 3 numbers; row " + std::to_string(row) + " is not");
+  if (auto c = parseMatrix(node["C"], where + ".C"); !c) return c.status();
+  else r.C = *c;
+  if (auto b = parseVector(node["B"], where + ".B"); !b) return b.status();
+  else r.B = *b;
+  if (const YAML::Node w = node["recorded_with"]) {
+    const std::string at = where + ".recorded_with";
+    if (!w.IsMap()) return Status::Error(at + ": expected a mapping with C, B and rotation");
+    for (const auto& entry : w) {
+      const std::string key = entry.first.as<std::string>();
+      if (key != "C" && key != "B" && key != "rotation") {
+        return Status::Error(at + ": unknown key '" + key + "' (expected C, B, rotation)");
+      }
     }
-    for (std::size_t col = 0; col < 3; ++col) {
-      auto v = finiteNumber(c[row][col], where + ".C[" + std::to_string(row) + "][" + std::to_string(col) + "]");
-      if (!v) return v.status();
-      r.C(static_cast<int>(row), static_cast<int>(col)) = *v;
-    }
-  }
-  const YAML::Node b = node["B"];
-  if (!b || !b.IsSequence() || b.size() != 3) return Status::Error(where + ".B: must be 3 numbers, [b0, b1, b2]");
-  for (std::size_t i = 0; i < 3; ++i) {
-    auto v = finiteNumber(b[i], where + ".B[" + std::to_string(i) + "]");
-    if (!v) return v.status();
-    r.B(static_cast<int>(i)) = *v;
+    RecordingRegisters rec;
+    if (auto c = parseMatrix(w["C"], at + ".C"); !c) return c.status();
+    else rec.C = *c;
+    if (auto b = parseVector(w["B"], at + ".B"); !b) return b.status();
+    else rec.B = *b;
+    if (auto m = parseMatrix(w["rotation"], at + ".rotation"); !m) return m.status();
+    else rec.rotation = *m;
+    r.recorded_with = rec;
   }
   if (node["register"]) {
     auto v = finiteNumber(node["register"], where + ".register");
@@ -89,7 +120,8 @@ Result<CompensationResult> parseResult(const YAML::Node& node, SensorKind kind, 
   const Field fields[] = {{"reference_norm", &r.reference_norm}, {"residual_rms_before", &r.residual_rms_before},
                           {"residual_rms_after", &r.residual_rms_after}, {"residual_max_before", &r.residual_max_before},
                           {"residual_max_after", &r.residual_max_after}, {"coverage", &r.coverage},
-                          {"condition_number", &r.condition_number}};
+                          {"condition_number", &r.condition_number},
+                          {"residual_rms_after_raw", &r.residual_rms_after_raw}};
   for (const Field& f : fields) {
     if (!node[f.key]) continue;
     auto v = finiteNumber(node[f.key], where + "." + f.key);
@@ -100,6 +132,13 @@ Result<CompensationResult> parseResult(const YAML::Node& node, SensorKind kind, 
     auto v = finiteNumber(node["n_samples"], where + ".n_samples");
     if (!v) return v.status();
     r.n_samples = static_cast<int>(*v);
+  }
+  if (!node["residual_rms_after_raw"]) r.residual_rms_after_raw = r.residual_rms_after;
+  if (node["samples_per_block"]) {
+    auto v = finiteNumber(node["samples_per_block"], where + ".samples_per_block");
+    if (!v) return v.status();
+    if (*v < 1 || *v != std::floor(*v)) return Status::Error(where + ".samples_per_block: expected a whole number >= 1");
+    r.samples_per_block = static_cast<int>(*v);
   }
   // A file without a verdict was not produced by a judged fit: treat it as
   // marginal so that applying it needs no force, but is visible.
@@ -170,6 +209,17 @@ Status writeCalibrationFile(const std::string& path, const CalibrationFile& file
     n["condition_number"] = r->condition_number;
     n["verdict"] = verdictName(r->verdict);
     n["reason"] = r->reason;
+    if (r->samples_per_block > 1) {
+      n["samples_per_block"] = r->samples_per_block;
+      n["residual_rms_after_raw"] = r->residual_rms_after_raw;
+    }
+    if (r->recorded_with) {
+      YAML::Node w;
+      w["C"] = matrixNode(r->recorded_with->C);
+      w["B"] = vectorNode(r->recorded_with->B);
+      w["rotation"] = matrixNode(r->recorded_with->rotation);
+      n["recorded_with"] = w;
+    }
     root[sensorKey(kind)] = n;
   }
   if (root.size() == 0) return Status::Error("calibration file " + path + ": nothing to write (no mag, accel or gyro result)");

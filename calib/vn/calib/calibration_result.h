@@ -11,6 +11,7 @@
 //     ...quality figures...
 //     verdict: accept | marginal | reject
 //     reason: "..."
+//     recorded_with: {C: [[...]], B: [...], rotation: [[...]]}   # optional
 //
 // C and B are in the register's field order (C row-major, then B) and in the
 // units of the input (Gauss, m/s^2, rad/s for device data).
@@ -26,6 +27,20 @@ using vn::nav::Result;
 using vn::nav::Status;
 
 enum class SensorKind { kMag, kAccel, kGyro };
+
+// The device's compensation in effect while the samples of a fit were
+// recorded.  The "uncompensated" outputs are not all raw (manual 4.6.2-4.6.4,
+// docs/manual-errata.md): UncompMag already carries register 23 and the
+// reference frame rotation of register 26; UncompAccel and UncompGyro carry
+// register 26 but not registers 25/84.  So a fit to them is relative to these
+// values, and the register value is composed from both (register_value.h).
+struct RecordingRegisters {
+  // The sensor's compensation register (23, 25 or 84) as it was.  Only the
+  // magnetometer's enters the composition.
+  Eigen::Matrix3d C = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d B = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // register 26, row-major as the register
+};
 enum class Verdict { kAccept, kMarginal, kReject };
 
 // "mag", "accel", "gyro"; and the register each goes to: 23, 25, 84.
@@ -47,6 +62,16 @@ struct CompensationResult {
   double condition_number = 0.0;     // of the fit's normal matrix
   Verdict verdict = Verdict::kReject;
   std::string reason;                // why, and what would fix it
+  // The registers in effect while recording, when known (a live recording
+  // reads them from the device; --recorded-with-factory declares them).
+  // Without it a result cannot be turned into a register value safely.
+  std::optional<RecordingRegisters> recorded_with;
+  // Consecutive samples averaged into each fitted block (1: none); the
+  // residual figures above are over those block means (mag).
+  int samples_per_block = 1;
+  // RMS norm residual after, over the individual samples (equal to
+  // residual_rms_after when samples_per_block is 1).
+  double residual_rms_after_raw = 0.0;
 };
 
 struct CalibrationFile {

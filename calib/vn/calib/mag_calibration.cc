@@ -122,31 +122,41 @@ Result<std::pair<Eigen::Matrix3d, Eigen::Vector3d>> composeWithRecordingCompensa
   return std::make_pair(C, B);
 }
 
-Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> samples,
-                                             const MagCalibrationOptions& options,
-                                             std::span<const Eigen::Vector3d> gravity) {
-  const double F = options.reference_norm;
-  if (!(F > 0.0) || !std::isfinite(F)) {
-    return Status::Error("magnetometer calibration: reference_norm " + std::to_string(F) +
-                         " must be the local field strength > 0 (WMM2025 total intensity, ~0.25-0.65 G)");
+std::vector<Eigen::Vector3d> blockMeans(std::span<const Eigen::Vector3d> samples, int samples_per_block,
+                                        double max_spread, std::span<const Eigen::Vector3d> gravity,
+                                        std::vector<Eigen::Vector3d>* gravity_means) {
+  std::vector<Eigen::Vector3d> means;
+  const std::size_t n = std::max(samples_per_block, 1);
+  means.reserve(samples.size() / n + 1);
+  const bool with_gravity = gravity_means != nullptr && gravity.size() == samples.size();
+  if (gravity_means) gravity_means->clear();
+  std::size_t i = 0;
+  while (i < samples.size()) {
+    const Eigen::Vector3d& first = samples[i];
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), gsum = Eigen::Vector3d::Zero();
+    std::size_t k = 0;
+    while (i < samples.size() && k < n && (k == 0 || (samples[i] - first).norm() <= max_spread)) {
+      sum += samples[i];
+      if (with_gravity) gsum += gravity[i];
+      ++i;
+      ++k;
+    }
+    means.push_back(sum / static_cast<double>(k));
+    if (with_gravity) gravity_means->push_back(gsum / static_cast<double>(k));
   }
-  if (samples.empty()) return Status::Error("magnetometer calibration: no samples");
-  if (!gravity.empty() && gravity.size() != samples.size()) {
-    return Status::Error("magnetometer calibration: " + std::to_string(gravity.size()) + " gravity samples for " +
-                         std::to_string(samples.size()) + " magnetometer samples; give one per sample or none");
-  }
-  for (const auto& m : samples) {
-    if (!m.allFinite()) return Status::Error("magnetometer calibration: a sample is not finite (NaN or infinity)");
-  }
-  if (!(options.loss_scale > 0.0) || options.max_iterations < 1) {
-    return Status::Error("magnetometer calibration: loss_scale must be > 0 and max_iterations >= 1");
-  }
+  return means;
+}
 
+namespace {
+
+Result<MagCalibration> calibrateBlocks(std::span<const Eigen::Vector3d> samples, const MagCalibrationOptions& options,
+                                       std::span<const Eigen::Vector3d> gravity, std::size_t raw_count) {
+  const double F = options.reference_norm;
   MagCalibration out;
   CompensationResult& r = out.result;
   r.kind = SensorKind::kMag;
   r.reference_norm = F;
-  r.n_samples = static_cast<int>(samples.size());
+  r.n_samples = static_cast<int>(raw_count);
   const NormResiduals before = normResiduals(samples, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), F);
   r.residual_rms_before = before.rms;
   r.residual_max_before = before.max;
@@ -284,8 +294,8 @@ Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> sa
   auto reject = [&](std::string why) { r.verdict = Verdict::kReject; r.reason = std::move(why); };
   auto marginal = [&](std::string why) { r.verdict = Verdict::kMarginal; r.reason = std::move(why); };
   const std::string cov = percent(r.coverage) + " of the sphere covered";
-  if (static_cast<int>(samples.size()) < options.min_samples) {
-    reject(std::to_string(samples.size()) + " samples; needs at least " + std::to_string(options.min_samples) +
+  if (static_cast<int>(raw_count) < options.min_samples) {
+    reject(std::to_string(raw_count) + " samples; needs at least " + std::to_string(options.min_samples) +
            ": record longer while turning the sensor through all orientations");
   } else if (degenerate) {
     reject("the fit is degenerate (" + (start_problem.empty() ? summary.message : start_problem) +
@@ -310,6 +320,47 @@ Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> sa
                percent(before.rms / F) + "), " + cov + (out.aligned ? ", aligned to gravity" : "");
   }
   return out;
+}
+
+}  // namespace
+
+Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> samples,
+                                             const MagCalibrationOptions& options,
+                                             std::span<const Eigen::Vector3d> gravity) {
+  const double F = options.reference_norm;
+  if (!(F > 0.0) || !std::isfinite(F)) {
+    return Status::Error("magnetometer calibration: reference_norm " + std::to_string(F) +
+                         " must be the local field strength > 0 (WMM2025 total intensity, ~0.25-0.65 G)");
+  }
+  if (samples.empty()) return Status::Error("magnetometer calibration: no samples");
+  if (!gravity.empty() && gravity.size() != samples.size()) {
+    return Status::Error("magnetometer calibration: " + std::to_string(gravity.size()) + " gravity samples for " +
+                         std::to_string(samples.size()) + " magnetometer samples; give one per sample or none");
+  }
+  for (const auto& m : samples) {
+    if (!m.allFinite()) return Status::Error("magnetometer calibration: a sample is not finite (NaN or infinity)");
+  }
+  if (!(options.loss_scale > 0.0) || options.max_iterations < 1) {
+    return Status::Error("magnetometer calibration: loss_scale must be > 0 and max_iterations >= 1");
+  }
+  if (options.samples_per_block < 1 || !(options.block_spread > 0.0)) {
+    return Status::Error("magnetometer calibration: samples_per_block must be >= 1 (1: no averaging) and "
+                         "block_spread > 0 (a fraction of the field, default 0.05)");
+  }
+  if (options.samples_per_block == 1) {
+    auto out = calibrateBlocks(samples, options, gravity, samples.size());
+    if (out) out->result.residual_rms_after_raw = out->result.residual_rms_after;
+    return out;
+  }
+  std::vector<Eigen::Vector3d> gravity_means;
+  const std::vector<Eigen::Vector3d> means = blockMeans(samples, options.samples_per_block, options.block_spread * F,
+                                                        gravity, gravity.empty() ? nullptr : &gravity_means);
+  auto out = calibrateBlocks(means, options, gravity_means, samples.size());
+  if (!out) return out;
+  out->result.samples_per_block = options.samples_per_block;
+  out->result.residual_rms_after_raw = normResiduals(samples, out->result.C, out->result.B, F).rms;
+  return out;
+
 }
 
 }  // namespace vn::calib

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "vn/calib/calibration_result.h"
 #include "vn/calib/ellipsoid_fit.h"
@@ -37,6 +38,21 @@ struct MagCalibrationOptions {
   double loss_scale = 0.01;
   // Ceres iterations.  Default 50 (from the ellipsoid start 5-10 are typical).
   int max_iterations = 50;
+  // Pre-averaging: up to samples_per_block consecutive samples are averaged
+  // into one block mean, and the fit, coverage, verdict and the residual
+  // figures use the block means (like the device's own moving window of
+  // register 85).  The person turns the unit slowly, so consecutive samples
+  // see nearly the same field, and averaging N of them divides the white
+  // noise by sqrt(N) - the noise would otherwise set the field-norm residual
+  // (1.5 mG is 0.3 % of a 0.47 G field).  A block also ends early when a
+  // sample is further than block_spread * reference_norm from the block's
+  // first one (fast rotation or a spike), which keeps the shortening of the
+  // mean of turning vectors near (spread/F)^2/12, ~2e-4 of the field at most.
+  // Samples are in time order.  Default 8 (20 ms at 400 Hz, 80 ms at
+  // 100 Hz) and 5 %; 1: off.
+  // result.residual_rms_after_raw is the figure over the individual samples.
+  int samples_per_block = 8;
+  double block_spread = 0.05;
   // Gravity-direction alignment: |g| samples further than this fraction from
   // the median |g| (the sensor was accelerating) are left out of it.  Default 5 %.
   double gravity_tolerance = 0.05;
@@ -49,7 +65,7 @@ struct MagCalibrationOptions {
   // max_outlier_fraction, condition <= max_condition.  Reject when samples <
   // min_samples, coverage < reject_coverage, inlier RMS > reject_residual,
   // outliers > 2 max_outlier_fraction, or the fit is degenerate; else marginal.
-  int min_samples = 200;             // Default 200.
+  int min_samples = 200;             // Default 200 (individual samples, before averaging).
   double accept_coverage = 0.5;      // Default 0.5 of the sphere.
   double reject_coverage = 0.2;      // Default 0.2 (about a belt of one plane of rotation and a bit).
   double accept_residual = 0.01;     // fraction of F.  Default 1 %.
@@ -74,6 +90,13 @@ struct MagCalibration {
   EllipsoidFit start;             // the algebraic fit it started from
   bool start_ok = false;
 };
+
+// Block means of consecutive samples (see samples_per_block), and of the
+// gravity samples over the same blocks when given (`gravity_means` then
+// gets one per block).
+std::vector<Eigen::Vector3d> blockMeans(std::span<const Eigen::Vector3d> samples, int samples_per_block,
+                                        double max_spread, std::span<const Eigen::Vector3d> gravity = {},
+                                        std::vector<Eigen::Vector3d>* gravity_means = nullptr);
 
 // Errors only for unusable input (no samples, a non-finite one, no reference
 // norm, gravity not matching the samples); data that cannot give a good

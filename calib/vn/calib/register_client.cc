@@ -1,5 +1,7 @@
 #include "vn/calib/register_client.h"
 
+#include "vn/calib/register_value.h"
+
 #include <lcm/lcm-cpp.hpp>
 #include <unistd.h>
 
@@ -147,6 +149,23 @@ Result<Eigen::Matrix3d> parseRotationValues(const std::vector<std::string>& valu
   return R;
 }
 
+Result<RecordingRegisters> readRecordingRegisters(RegisterClient& client, SensorKind kind) {
+  const int reg = compensationRegister(kind);
+  auto current = client.read(reg);
+  if (!current) return current.status();
+  auto value = parseCompensationValues(*current);
+  if (!value) return Status::Error("register " + std::to_string(reg) + " as read: " + value.message());
+  auto rotation_text = client.read(26);
+  if (!rotation_text) return rotation_text.status();
+  auto rotation = parseRotationValues(*rotation_text);
+  if (!rotation) return Status::Error("register 26 as read: " + rotation.message());
+  RecordingRegisters rec;
+  rec.C = value->first;
+  rec.B = value->second;
+  rec.rotation = *rotation;
+  return rec;
+}
+
 Result<ApplyReport> applyCompensation(RegisterClient& client, const CompensationResult& fit,
                                       const ApplyOptions& options) {
   const int reg = compensationRegister(fit.kind);
@@ -157,22 +176,20 @@ Result<ApplyReport> applyCompensation(RegisterClient& client, const Compensation
   if (!fit.C.allFinite() || !fit.B.allFinite()) {
     return Status::Error("refusing to write register " + std::to_string(reg) + ": C or B is not finite");
   }
-  auto current = client.read(reg);
-  if (!current) return current.status();
-  auto before = parseCompensationValues(*current);
-  if (!before) return Status::Error("register " + std::to_string(reg) + " as read: " + before.message());
-  auto rotation_text = client.read(26);
-  if (!rotation_text) return rotation_text.status();
-  auto rotation = parseRotationValues(*rotation_text);
-  if (!rotation) return Status::Error("register 26 as read: " + rotation.message());
-  auto composed = composeWithRecordingCompensation(fit.C, fit.B, before->first, before->second, *rotation);
+  if (!fit.recorded_with && !options.recorded_with_current) {
+    auto unknown = registerValueFor(fit);  // the error naming what is missing
+    return Status::Error("refusing to write register " + std::to_string(reg) + ": " + unknown.message());
+  }
+  auto now = readRecordingRegisters(client, fit.kind);
+  if (!now) return now.status();
+  auto composed = registerValueFor(fit, *now);
   if (!composed) return composed.status();
 
   ApplyReport report;
-  report.C_before = before->first;
-  report.B_before = before->second;
-  report.C_written = composed->first;
-  report.B_written = composed->second;
+  report.C_before = now->C;
+  report.B_before = now->B;
+  report.C_written = composed->C;
+  report.B_written = composed->B;
   report.values = compensationValues(report.C_written, report.B_written);
   auto echoed = client.write(reg, report.values);
   if (!echoed) return echoed.status();

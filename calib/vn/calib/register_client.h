@@ -69,6 +69,10 @@ Result<Eigen::Matrix3d> parseRotationValues(const std::vector<std::string>& valu
 struct ApplyOptions {
   bool save = false;   // also Write Settings (non-volatile).  Default false.
   bool force = false;  // apply a verdict other than accept.  Default false.
+  // For a result without recorded_with: compose with the registers the
+  // device holds now (the caller knows the recording was made with them).
+  // Default false: such a result is refused before anything is sent.
+  bool recorded_with_current = false;
 };
 
 struct ApplyReport {
@@ -78,12 +82,17 @@ struct ApplyReport {
   bool saved = false;
 };
 
-// Writes `fit` (a fit to samples recorded with the device's current register
-// `compensationRegister(fit.kind)` and register 26 in effect) to the device:
-// reads both, composes (composeWithRecordingCompensation), writes, reads back
+// Reads the registers a fit of `kind` is relative to (register_value.h):
+// the compensation register and register 26.
+Result<RecordingRegisters> readRecordingRegisters(RegisterClient& client, SensorKind kind);
+
+// Writes `fit` to the device: composes the register value with
+// fit.recorded_with (or, with options.recorded_with_current, with the
+// registers read now) through registerValueFor, writes it, reads it back
 // and compares every field as the float the device holds, then Write
 // Settings when options.save.  Refuses, before sending anything, a verdict
-// other than accept unless options.force.
+// other than accept unless options.force, and a result whose recording
+// registers are unknown unless options.recorded_with_current.
 Result<ApplyReport> applyCompensation(RegisterClient& client, const CompensationResult& fit,
                                       const ApplyOptions& options = {});
 

@@ -3,8 +3,11 @@
 #include <array>
 #include <cstdio>
 #include <ctime>
+#include <optional>
 
 #include "vn/calib/calibration_result.h"
+#include "vn/calib/register_client.h"
+#include "vn/calib/register_value.h"
 #include "vn/ctl/config_file.h"
 #include "vn/ctl/register_lookup.h"
 
@@ -196,41 +199,79 @@ Outcome setFilterBias(Client& client) {
                 "set-filter-bias: the filter bias estimates are copied to register 74 (save to keep them)");
 }
 
+namespace {
+// The register as the device holds it, as the calibration library reads it.
+Expected<calib::RecordingRegisters> readRecording(Client& client, calib::SensorKind kind) {
+  auto comp = client.read(*protocol::findRegister(calib::compensationRegister(kind)));
+  if (!comp) return comp.failure();
+  auto rotation = client.read(*protocol::findRegister(26));
+  if (!rotation) return rotation.failure();
+  auto cb = calib::parseCompensationValues(fieldTexts(*comp));
+  auto r = calib::parseRotationValues(fieldTexts(*rotation));
+  if (!cb || !r) {
+    return Failure{Exit::kDeviceError, "registers " + std::to_string(calib::compensationRegister(kind)) +
+                                           "/26 as read: " + (!cb ? cb.message() : r.message())};
+  }
+  calib::RecordingRegisters rec;
+  rec.C = cb->first;
+  rec.B = cb->second;
+  rec.rotation = *r;
+  return rec;
+}
+}  // namespace
+
 Outcome applyCalibration(Client& client, const std::string& path, const ApplyCalOptions& options) {
   auto file = calib::readCalibrationFile(path);
   if (!file) return Outcome::fail({Exit::kUsage, file.message()});
-  std::vector<RegisterValue> writes;
   std::string refused;
   for (auto kind : {calib::SensorKind::kMag, calib::SensorKind::kAccel, calib::SensorKind::kGyro}) {
     const auto& result = (*file)[kind];
     if (!result) continue;
+    std::string why;
     if (result->verdict != calib::Verdict::kAccept && !options.force) {
-      refused += (refused.empty() ? "" : "; ") + std::string(calib::sensorKey(kind)) + " verdict is " +
-                 calib::verdictName(result->verdict) + (result->reason.empty() ? "" : " (" + result->reason + ")");
-      continue;
+      why = std::string(calib::sensorKey(kind)) + " verdict is " + calib::verdictName(result->verdict) +
+            (result->reason.empty() ? "" : " (" + result->reason + ")") + " (--force applies it anyway)";
+    } else if (!result->recorded_with && !options.recorded_with_current) {
+      why = calib::registerValueFor(*result).message();
     }
+    if (!why.empty()) refused += (refused.empty() ? "" : "; ") + why;
+  }
+  if (!refused.empty()) return Outcome::fail({Exit::kUsage, path + ": " + refused + "; nothing sent"});
+
+  std::vector<RegisterValue> writes;
+  std::string s;
+  for (auto kind : {calib::SensorKind::kMag, calib::SensorKind::kAccel, calib::SensorKind::kGyro}) {
+    const auto& result = (*file)[kind];
+    if (!result) continue;
+    std::optional<calib::RecordingRegisters> now;
+    if (!result->recorded_with) {
+      auto read = readRecording(client, kind);
+      if (!read) return Outcome::fail(read.failure());
+      now = *read;
+      s += std::string(calib::sensorKey(kind)) + ": composed with " + calib::recordingRegistersText(kind) +
+           " as the device holds them now (--recorded-with-current)\n";
+    }
+    auto value = calib::registerValueFor(*result, now);
+    if (!value) return Outcome::fail({Exit::kUsage, path + " " + calib::sensorKey(kind) + ": " + value.message()});
     // C row-major, then B: the register's field order.
     std::vector<std::string> values;
     std::array<char, 32> buf{};
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
-        std::snprintf(buf.data(), buf.size(), "%.9g", result->C(r, c));
+        std::snprintf(buf.data(), buf.size(), "%.9g", value->C(r, c));
         values.emplace_back(buf.data());
       }
     for (int i = 0; i < 3; ++i) {
-      std::snprintf(buf.data(), buf.size(), "%.9g", result->B(i));
+      std::snprintf(buf.data(), buf.size(), "%.9g", value->B(i));
       values.emplace_back(buf.data());
     }
     const auto& spec = *protocol::findRegister(calib::compensationRegister(kind));
-    auto value = parseWriteValues(spec, values);
-    if (!value)
-      return Outcome::fail({Exit::kUsage, path + " " + calib::sensorKey(kind) + ": " + value.failure().message});
-    writes.push_back(*value);
+    auto parsed = parseWriteValues(spec, values);
+    if (!parsed)
+      return Outcome::fail({Exit::kUsage, path + " " + calib::sensorKey(kind) + ": " + parsed.failure().message});
+    writes.push_back(*parsed);
   }
-  if (!refused.empty())
-    return Outcome::fail({Exit::kUsage, path + ": " + refused + "; nothing sent (--force applies it anyway)"});
   if (writes.empty()) return Outcome::fail({Exit::kUsage, path + " holds no mag, accel or gyro result: nothing to apply"});
-  std::string s;
   for (const auto& w : writes) {
     auto before = client.read(w.spec());
     if (!before) return Outcome::fail(before.failure());

@@ -47,9 +47,18 @@ struct ApplyCalOptions {
   bool save = false;
   // Apply results whose verdict is marginal or reject.  Default false.
   bool force = false;
+  // For a result without recorded_with: compose with the registers the
+  // device holds now (registers 23/26 for mag, 26 for accel/gyro), as
+  // `vn-calib --apply` does right after a recording.  Default false: such a
+  // result is refused, since its register value depends on them.
+  bool recorded_with_current = false;
 };
 // Registers 23 (mag), 25 (accel) and 84 (gyro) from a calibration result
 // file (calib/vn/calib/calibration_result.h), each written and read back.
+// The values written are the file's fits composed with the registers they
+// were recorded with (calib/vn/calib/register_value.h: UncompMag carries
+// register 23, so a mag fit is relative to it); nothing is written when any
+// result is refused.
 Outcome applyCalibration(Client& client, const std::string& path, const ApplyCalOptions& options = {});
 
 }  // namespace vn::ctl
