@@ -152,3 +152,47 @@ TEST(CalibrationResult, IndexingBySensorKind) {
 
 }  // namespace
 }  // namespace vn::calib
+
+namespace vn::calib {
+namespace {
+
+TEST(CalibrationResult, RecordingRegistersAndBlockFiguresRoundTrip) {
+  const std::string path = tempPath("recorded");
+  CalibrationFile file;
+  file.mag = sampleMag();
+  RecordingRegisters rec;
+  rec.C << 1.1, 0.02, 0, 0.02, 0.9, 0, 0, 0, 1.0;
+  rec.B << 0.1, -0.2, 0.3;
+  rec.rotation << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  file.mag->recorded_with = rec;
+  file.mag->samples_per_block = 8;
+  file.mag->residual_rms_after_raw = 0.0018;
+  file.accel = sampleMag();
+  file.accel->kind = SensorKind::kAccel;  // no recorded_with: stays unknown
+  ASSERT_TRUE(writeCalibrationFile(path, file).ok());
+  auto back = readCalibrationFile(path);
+  ASSERT_TRUE(back.ok()) << back.message();
+  ASSERT_TRUE(back->mag->recorded_with.has_value());
+  EXPECT_EQ(back->mag->recorded_with->C, rec.C);
+  EXPECT_EQ(back->mag->recorded_with->B, rec.B);
+  EXPECT_EQ(back->mag->recorded_with->rotation, rec.rotation);
+  EXPECT_EQ(back->mag->samples_per_block, 8);
+  EXPECT_EQ(back->mag->residual_rms_after_raw, 0.0018);
+  EXPECT_FALSE(back->accel->recorded_with.has_value());
+  EXPECT_EQ(back->accel->samples_per_block, 1);
+  EXPECT_EQ(back->accel->residual_rms_after_raw, back->accel->residual_rms_after) << "no blocks: the same figure";
+  std::filesystem::remove(path);
+}
+
+TEST(CalibrationResult, BadRecordingRegistersNameTheKey) {
+  auto f = parseCalibrationYaml("mag:\n  C: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n  B: [0, 0, 0]\n"
+                                "  recorded_with: {C: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], B: [0, 0, 0], rotation: [1, 2]}\n");
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.message().find("mag.recorded_with.rotation"), std::string::npos) << f.message();
+  f = parseCalibrationYaml("mag:\n  C: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n  B: [0, 0, 0]\n  recorded_with: {R: 1}\n");
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.message().find("unknown key 'R'"), std::string::npos) << f.message();
+}
+
+}  // namespace
+}  // namespace vn::calib

@@ -112,8 +112,8 @@ TEST(VnCalibCli, OnePlaneOfDirectionsExitsThreeAndApplyIsRefused) {
 TEST(VnCalibCli, ApplyWithoutADriverExitsFour) {
   const std::string input = writeInput("cli_nodriver", false);
   const std::string out = vn::driver::testing::uniquePath("cli_nodriver") + ".yaml";
-  EXPECT_EQ(run({"mag", "--input", input, "--field-strength", "0.47", "--out", out, "--apply", "--lcm-url",
-                 vn::driver::testing::uniqueLcm(83)}),
+  EXPECT_EQ(run({"mag", "--input", input, "--field-strength", "0.47", "--out", out, "--recorded-with-factory",
+                 "--apply", "--lcm-url", vn::driver::testing::uniqueLcm(83)}),
             4);
   std::filesystem::remove(input);
   std::filesystem::remove(out);

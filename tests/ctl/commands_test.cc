@@ -168,6 +168,7 @@ calib::CompensationResult magResult(calib::Verdict verdict) {
   r.B << 0.05, -0.02, 0.1;
   r.verdict = verdict;
   r.reason = verdict == calib::Verdict::kAccept ? "" : "coverage 40 %: rotate through more orientations";
+  r.recorded_with = calib::RecordingRegisters{};  // recorded at the factory compensation
   return r;
 }
 

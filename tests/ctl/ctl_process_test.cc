@@ -178,6 +178,7 @@ TEST(VnctlProcess, WithAllowWritesWritesReadsBackShowsDeviceErrorsLoadsAndApplie
   mag.C << 1.25, 0, 0, 0, 1, 0, 0, 0, 0.75;
   mag.B << 0.03125, 0, -0.0625;
   mag.verdict = calib::Verdict::kAccept;
+  mag.recorded_with = calib::RecordingRegisters{};  // recorded at the factory compensation
   file.mag = mag;
   const std::string cal = driver::testing::uniquePath("ctl_cal") + ".yaml";
   ASSERT_TRUE(calib::writeCalibrationFile(cal, file).ok());
