@@ -134,12 +134,12 @@ TEST(ImuApplyProcess, WritesRegisters25And84ReadsThemBackAndSavesOnlyWhenAsked) 
   std::filesystem::remove_all(dir);
 }
 
-TEST(ImuApplyProcess, AVerdictThatIsNotAcceptIsRefusedUnlessForced) {
+TEST(ImuApplyProcess, AVerdictThatIsNotAcceptIsRefusedBeforeAnythingIsSent) {
   const std::string url = vn::driver::testing::uniqueLcm(88);
   const std::string dir = vn::driver::testing::uniquePath("calimu_refuse_dir");
   std::filesystem::create_directories(dir);
   testing::SimOptions so;
-  so.positions = 9;  // too few orientations for an accepted fit
+  so.gyro_noise = 0.15;  // rad/s per sample: the turns' integrated rotation misses by over 1 deg (accept limit)
   const testing::SimRecording rec = testing::simulateMultiPosition(testing::defaultTruth(), so);
   writeSeries(dir + "/acc.txt", rec.accel);
   writeSeries(dir + "/gyro.txt", rec.gyro);

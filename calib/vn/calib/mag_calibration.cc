@@ -150,7 +150,9 @@ std::vector<Eigen::Vector3d> blockMeans(std::span<const Eigen::Vector3d> samples
 namespace {
 
 Result<MagCalibration> calibrateBlocks(std::span<const Eigen::Vector3d> samples, const MagCalibrationOptions& options,
-                                       std::span<const Eigen::Vector3d> gravity, std::size_t raw_count) {
+                                       std::span<const Eigen::Vector3d> gravity,
+                                       std::span<const Eigen::Vector3d> raw) {
+  const std::size_t raw_count = raw.size();
   const double F = options.reference_norm;
   MagCalibration out;
   CompensationResult& r = out.result;
@@ -234,7 +236,9 @@ Result<MagCalibration> calibrateBlocks(std::span<const Eigen::Vector3d> samples,
   r.residual_max_after = max_after;
   out.residual_percent_after = 100.0 * r.residual_rms_after / F;
   out.inlier_rms_after = inliers > 0 ? std::sqrt(sum_in / inliers) : std::numeric_limits<double>::infinity();
-  r.coverage = sphereCoverage(samples, r.C, r.B, options.coverage);
+  // Coverage counts the directions visited, so every sample counts, not
+  // only the block means.
+  r.coverage = sphereCoverage(raw, r.C, r.B, options.coverage);
 
   // Alignment to the accelerometer frame from the dip.
   if (!gravity.empty()) {
@@ -348,14 +352,14 @@ Result<MagCalibration> calibrateMagnetometer(std::span<const Eigen::Vector3d> sa
                          "block_spread > 0 (a fraction of the field, default 0.05)");
   }
   if (options.samples_per_block == 1) {
-    auto out = calibrateBlocks(samples, options, gravity, samples.size());
+    auto out = calibrateBlocks(samples, options, gravity, samples);
     if (out) out->result.residual_rms_after_raw = out->result.residual_rms_after;
     return out;
   }
   std::vector<Eigen::Vector3d> gravity_means;
   const std::vector<Eigen::Vector3d> means = blockMeans(samples, options.samples_per_block, options.block_spread * F,
                                                         gravity, gravity.empty() ? nullptr : &gravity_means);
-  auto out = calibrateBlocks(means, options, gravity_means, samples.size());
+  auto out = calibrateBlocks(means, options, gravity_means, samples);
   if (!out) return out;
   out->result.samples_per_block = options.samples_per_block;
   out->result.residual_rms_after_raw = normResiduals(samples, out->result.C, out->result.B, F).rms;

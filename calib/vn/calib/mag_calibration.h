@@ -39,8 +39,8 @@ struct MagCalibrationOptions {
   // Ceres iterations.  Default 50 (from the ellipsoid start 5-10 are typical).
   int max_iterations = 50;
   // Pre-averaging: up to samples_per_block consecutive samples are averaged
-  // into one block mean, and the fit, coverage, verdict and the residual
-  // figures use the block means (like the device's own moving window of
+  // into one block mean, and the fit, verdict and the residual figures use
+  // the block means (coverage counts every sample's direction) (like the device's own moving window of
   // register 85).  The person turns the unit slowly, so consecutive samples
   // see nearly the same field, and averaging N of them divides the white
   // noise by sqrt(N) - the noise would otherwise set the field-norm residual
