@@ -53,7 +53,9 @@ TEST(ImuCommand, HelpNamesEveryFlagAndTheExitCodes) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   for (const char* flag : {"--log", "--prefix", "--accel", "--gyro", "--gravity", "--out", "--plots",
                            "--threshold-multiple", "--initial-static", "--window", "--min-interval",
-                           "--bias-all-intervals", "--publish", "--lcm-url", "--accel-nominal-scale", "--gyro-nominal-offset", "Exit codes"}) {
+                           "--bias-all-intervals", "--publish", "--lcm-url", "--accel-nominal-scale", "--gyro-nominal-offset", "Exit codes",
+                           "--apply", "--save", "--force", "--recorded-with-factory", "--recorded-with-current",
+                           "--output-prefix", "3 --apply refused", "4 --apply failed"}) {
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
   }
 }
@@ -214,6 +216,28 @@ TEST(ImuCommand, LcmLogOfASimulatedRecording) {
       EXPECT_NEAR(est_g.misalignment_deg(i, j), tru_g.misalignment_deg(i, j), 0.05);
     }
   }
+}
+
+// --output-prefix renames the channel for a second device: DEV2_CALIBRATION, nothing on CALIBRATION.
+TEST(ImuCommand, OutputPrefixPublishesOnPrefixedCalibration) {
+  const std::string url = vn::driver::testing::uniqueLcm(121);
+  lcm::LCM lcm(url);
+  ASSERT_TRUE(lcm.good());
+  struct Sink {
+    std::vector<std::string> channels;
+    void on(const lcm::ReceiveBuffer*, const std::string& channel, const vn::calibration_t*) { channels.push_back(channel); }
+  } sink;
+  lcm.subscribe(".*CALIBRATION", &Sink::on, &sink);
+  const std::string dir = tempDir("prefix");
+  const CalibRun r = runCalib("imu --accel " + kData + "xsens_acc.mat --gyro " + kData +
+                              "xsens_gyro.mat --gravity 9.81744 --publish --output-prefix DEV2 --lcm-url '" + url +
+                              "' --out " + dir + "/r.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (sink.channels.size() < 2 && std::chrono::steady_clock::now() < deadline) lcm.handleTimeout(100);
+  ASSERT_EQ(sink.channels.size(), 2u);
+  EXPECT_EQ(sink.channels[0], "DEV2_CALIBRATION");
+  EXPECT_EQ(sink.channels[1], "DEV2_CALIBRATION");
 }
 
 }  // namespace

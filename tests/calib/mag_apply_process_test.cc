@@ -129,6 +129,14 @@ TEST(MagApplyProcess, LiveCalibrationAppliedUndistortsTheDeviceMagnetometer) {
   ASSERT_TRUE(result.ok()) << result.message();
   ASSERT_TRUE(result->mag.has_value());
   EXPECT_EQ(result->mag->verdict, Verdict::kAccept) << result->mag->reason;
+  // --live read registers 23 and 26 before recording (factory: identity, zero) and stored them.
+  ASSERT_TRUE(result->mag->recorded_with.has_value());
+  EXPECT_TRUE(result->mag->recorded_with->C.isIdentity(0.0)) << result->mag->recorded_with->C;
+  EXPECT_TRUE(result->mag->recorded_with->B.isZero(0.0));
+  EXPECT_TRUE(result->mag->recorded_with->rotation.isIdentity(0.0));
+  // The default pre-averaging, with the raw-sample figure beside it.
+  EXPECT_EQ(result->mag->samples_per_block, 8);
+  EXPECT_GT(result->mag->residual_rms_after_raw, result->mag->residual_rms_after);
 
   // Register 23 against the sim's model: C = M^-1, B = the hard iron (M symmetric here).
   auto reg = client.read(23);
