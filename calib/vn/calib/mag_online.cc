@@ -64,7 +64,11 @@ void MagOnlineCalibrator::refit() {
   for (std::size_t c = 0; c < fill_.size(); ++c) {
     for (int k = 0; k < fill_[c]; ++k) scratch_.push_back(store_[c * per + static_cast<std::size_t>(k)]);
   }
-  auto fit = calibrateMagnetometer(scratch_, options_.calibration);
+  // The held samples are grouped by sphere cell, not in time order: block
+  // means of consecutive samples (the pre-averaging) would mix passes.
+  MagCalibrationOptions calibration = options_.calibration;
+  calibration.samples_per_block = 1;
+  auto fit = calibrateMagnetometer(scratch_, calibration);
   if (!fit) return;  // only for unusable input, which add() keeps out
   ++updates_;
   if (estimate_ && fit->result.verdict != Verdict::kReject) {
