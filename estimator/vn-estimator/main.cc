@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -35,10 +36,25 @@ std::int64_t nowMicros() {
 void logStats(const vn::estimator::PipelineStats& s) {
   spdlog::info(
       "imu {} accepted, {} duplicate, {} out of order, {} rejected; gnss {} accepted, {} duplicate, {} out of order, "
-      "{} rejected, {} other time base; {} device restarts, {} navigator resets; {} INS_STATE, {} HEAVE{}{}",
+      "{} rejected, {} other time base; {} device restarts, {} navigator resets; {} IMU gaps bridged ({:.3f} s of "
+      "device time lost upstream); {} INS_STATE, {} HEAVE{}{}",
       s.imu_accepted, s.imu_duplicates, s.imu_out_of_order, s.imu_rejected, s.gnss_accepted, s.gnss_duplicates,
       s.gnss_out_of_order, s.gnss_rejected, s.gnss_other_time_base, s.device_restarts, s.navigator_resets,
-      s.ins_state_outputs, s.heave_outputs, s.last_error.empty() ? "" : "; last error: ", s.last_error);
+      s.imu_gaps_bridged, s.imu_bridged_s, s.ins_state_outputs, s.heave_outputs,
+      s.last_error.empty() ? "" : "; last error: ", s.last_error);
+}
+
+// The LCM URL to open: --lcm-url, else $LCM_DEFAULT_URL, else LCM's default,
+// with a kernel receive buffer of `bytes` for udpm (the default 208 KiB holds
+// ~50 ms of the bus at 10x: every message on the group lands in it, not only
+// the subscribed channels).  A URL that sets recv_buf_size keeps its own.
+std::string liveLcmUrl(std::string url, long bytes) {
+  if (url.empty()) {
+    const char* env = std::getenv("LCM_DEFAULT_URL");
+    url = env != nullptr && *env != '\0' ? env : "udpm://239.255.76.67:7667?ttl=0";
+  }
+  if (bytes <= 0 || url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size=") != std::string::npos) return url;
+  return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" + std::to_string(bytes);
 }
 
 // Live: decodes into kept messages and publishes from a kept buffer, so a
@@ -50,10 +66,18 @@ class LiveNode {
       : lcm_(lcm), pipeline_(pipeline), channels_(std::move(channels)), record_(record), buffer_(4096) {}
 
   void subscribe() {
-    lcm_.subscribe(channels_.imu, &LiveNode::onImu, this);
-    lcm_.subscribe(channels_.gnss, &LiveNode::onGnss, this);
-    lcm_.subscribe(channels_.reg_request, &LiveNode::onRegRequest, this);
+    // LCM queues at most 30 messages per subscription between its receive
+    // thread and handle() and drops the rest: 7.5 ms of IMU at 10x (4000/s),
+    // less than one scheduling delay on a loaded machine - in the 10x demo
+    // that dropped about one IMU message in seven.  A lost increment is lost
+    // motion, so the queue holds a second of IMU (LCM's ring buffer, not
+    // this process, bounds the memory).
+    lcm_.subscribe(channels_.imu, &LiveNode::onImu, this)->setQueueCapacity(kImuQueueCapacity);
+    lcm_.subscribe(channels_.gnss, &LiveNode::onGnss, this)->setQueueCapacity(kOtherQueueCapacity);
+    lcm_.subscribe(channels_.reg_request, &LiveNode::onRegRequest, this)->setQueueCapacity(kOtherQueueCapacity);
   }
+  static constexpr int kImuQueueCapacity = 4000;
+  static constexpr int kOtherQueueCapacity = 200;
 
  private:
   void onImu(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -120,6 +144,7 @@ int main(int argc, char** argv) {
   std::string prefix = "VN200", output_prefix, lcm_url, config_path, data_dir = VN_DATA_DIR;
   std::string log_path, out_path, imu_path, gnss_path, record_path;
   double stats_interval = 10.0;
+  long recv_buffer = 4L << 20;
   app.add_option("--prefix", prefix, "Input channel prefix: <prefix>_IMU, <prefix>_GNSS, <prefix>_REG_REQ")
       ->capture_default_str();
   app.add_option("--output-prefix", output_prefix,
@@ -140,6 +165,10 @@ int main(int argc, char** argv) {
                                     "Live: also write every input received and output published to this LCM log "
                                     "(replay it with --log for the same results)");
   app.add_option("--stats-interval", stats_interval, "Live: seconds between statistics log lines (0: never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--recv-buffer", recv_buffer,
+                 "Live, udpm: kernel receive buffer in bytes (recv_buf_size; the kernel caps it at "
+                 "net.core.rmem_max); 0 keeps the system default; a URL with recv_buf_size keeps its own")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   log_opt->excludes(imu_opt)->excludes(gnss_opt)->excludes(record_opt);
   imu_opt->excludes(record_opt);
@@ -223,9 +252,10 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
 
-  lcm::LCM lcm(lcm_url);
+  const std::string url = liveLcmUrl(lcm_url, recv_buffer);
+  lcm::LCM lcm(url);
   if (!lcm.good()) {
-    spdlog::error("cannot open LCM{}", lcm_url.empty() ? "" : " at " + lcm_url);
+    spdlog::error("cannot open LCM at {}", url);
     return kExitRuntime;
   }
   std::unique_ptr<lcm::LogFile> record;

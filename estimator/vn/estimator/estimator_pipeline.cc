@@ -1,5 +1,6 @@
 #include "vn/estimator/estimator_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
@@ -65,6 +66,7 @@ void EstimatorPipeline::resetHeave() {
 
 void EstimatorPipeline::resetNavigator() {
   navigator_->reset();
+  have_mean_rate_ = false;
   // The known disturbances are the host's own knowledge, not the filter's state.
   navigator_->setKnownMagneticDisturbance(kmd_);
   navigator_->setKnownAccelerationDisturbance(kad_);
@@ -160,12 +162,41 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
   have_imu_ = true;
   last_imu_ns_ = stamp.time_startup_ns;
   ++stats_.imu_accepted;
-  if (!navigator_->addImu(imu)) ++stats_.imu_refused;
+  // Messages lost upstream (a full receive queue, a dropped datagram, bytes
+  // lost on the line) took their increments with them: integrating this
+  // sample's alone over its own dt would lose the gap's rotation, velocity
+  // change and distance (2 m per 100 ms lost at 20 m/s).  The missing part of the gap gets the mean rate
+  // and specific force of the last kBridgeAverageS (vibration averages out
+  // there, a single sample's rate carries all of it); the sample's own
+  // increment stays as measured.
+  const nav::ImuSample* sample = &imu;
+  if (gap > 1.5 * imu.dt && gap <= kMaxBridgedGapS) {
+    bridged_ = imu;
+    const double missing = gap - imu.dt;
+    if (have_mean_rate_) {
+      bridged_.delta_theta += mean_rate_ * missing;
+      bridged_.delta_v += mean_specific_force_ * missing;
+    } else {
+      bridged_.delta_theta *= gap / imu.dt;
+      bridged_.delta_v *= gap / imu.dt;
+    }
+    bridged_.dt = gap;
+    sample = &bridged_;
+    ++stats_.imu_gaps_bridged;
+    stats_.imu_bridged_s += missing;
+  }
+  {
+    const double w = have_mean_rate_ ? std::min(1.0, imu.dt / kBridgeAverageS) : 1.0;
+    mean_rate_ += w * (imu.delta_theta / imu.dt - mean_rate_);
+    mean_specific_force_ += w * (imu.delta_v / imu.dt - mean_specific_force_);
+    have_mean_rate_ = true;
+  }
+  if (!navigator_->addImu(*sample)) ++stats_.imu_refused;
 
   const nav::NavSolution& solution = navigator_->solution();
   if (config_.heave_enabled) {
     if (solution.valid && std::isfinite(solution.linear_accel_ned.z())) {
-      heave_.update(imu.time, imu.dt, solution.linear_accel_ned.z());
+      heave_.update(sample->time, sample->dt, solution.linear_accel_ned.z());
       heave_fed_ = true;
     } else if (heave_fed_) {
       resetHeave();  // the attitude it was resolved with is gone

@@ -6,7 +6,10 @@
 //  - ordering on device time (TimeStartup): a duplicated sample is dropped,
 //    an older one (out of order) too, one far older (restart_backward_s) is a
 //    restarted device: everything starts over;
-//  - gaps: a long one restarts the navigator / the heave filter;
+//  - gaps: a lost message takes its increments with it (the device's delta
+//    theta/velocity cover only the interval since its previous output), so
+//    a gap up to kMaxBridgedGapS is bridged with the recent mean rate and
+//    specific force; a long one restarts the navigator / the heave filter;
 //  - the GNSS measurement epoch (latency removed, using the TimeStartup -> GPS
 //    offset learnt from IMU packets when the GNSS packet has no GPS time);
 //  - KMD / KAD requests a tool sends the driver (<prefix>_REG_REQ): the same
@@ -60,11 +63,21 @@ struct PipelineStats {
   std::uint64_t ins_state_outputs = 0;
   std::uint64_t heave_outputs = 0;
   std::uint64_t disturbance_requests = 0; // KMD / KAD requests applied
+  std::uint64_t imu_gaps_bridged = 0;     // samples whose increments were stretched over a gap (lost messages)
+  double imu_bridged_s = 0.0;             // device time those gaps added beyond the samples' own intervals
   std::string last_error;                 // the newest rejection's reason
 };
 
 class EstimatorPipeline {
  public:
+  // The longest IMU gap bridged with the next sample's increments (the
+  // navigator takes intervals up to 1 s); longer ones are left unbridged.
+  static constexpr double kMaxBridgedGapS = 1.0;
+  // The time constant of the mean rate / specific force that fills a gap:
+  // several periods of a vehicle's vibration (10-20 Hz), short against its
+  // manoeuvres.
+  static constexpr double kBridgeAverageS = 0.1;
+
   // Fails when the configuration is invalid.  `wmm` may be null (no
   // magnetometer aiding); it must outlive the pipeline.
   static Result<std::unique_ptr<EstimatorPipeline>> create(const EstimatorConfig& config,
@@ -120,6 +133,10 @@ class EstimatorPipeline {
   double last_gnss_time_ = 0.0;
   std::uint64_t output_counter_ = 0;
 
+  nav::ImuSample bridged_;  // kept: bridging a gap allocates nothing
+  bool have_mean_rate_ = false;
+  Eigen::Vector3d mean_rate_ = Eigen::Vector3d::Zero();            // rad/s, body, low-passed
+  Eigen::Vector3d mean_specific_force_ = Eigen::Vector3d::Zero();  // m/s^2, body, low-passed
   vn::ins_state_t ins_state_{};
   vn::heave_t heave_msg_{};
   PipelineStats stats_;
