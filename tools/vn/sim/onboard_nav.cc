@@ -35,6 +35,15 @@ OnboardNav::OnboardNav(const OnboardNavOptions& options) : o_(options), rng_(opt
 }
 
 void OnboardNav::reset(const Eigen::Vector3d& startup_gyro_bias, const Eigen::Vector3d& startup_accel_bias) {
+  // A fresh filter at every power-up / reset (the device forgets its state).
+  // Options the navigator refuses leave the model in charge.
+  navigator_.reset();
+  if (o_.use_navigator) {
+    if (auto n = nav::Navigator::create(o_.navigator, nullptr)) navigator_ = std::move(*n);
+  }
+  nav_time_ = 0.0;
+  nav_position_sigma_.setZero();
+  nav_velocity_sigma_ = 0.0;
   for (auto& g : att_gm_) {
     g = GaussMarkov(1.0, o_.attitude_correlation_time, dt_gm_);
     g.start(rng_);
@@ -69,11 +78,13 @@ void OnboardNav::reset(const Eigen::Vector3d& startup_gyro_bias, const Eigen::Ve
 }
 
 Eigen::Vector3d OnboardNav::positionSigma() const {
+  if (navigator_) return nav_position_sigma_;
   const Eigen::Vector3d base(o_.horizontal_position_sigma, o_.horizontal_position_sigma, o_.vertical_position_sigma);
   return (base.array().square() + drift_pos_sigma_ * drift_pos_sigma_).sqrt();
 }
 
 double OnboardNav::velocitySigma() const {
+  if (navigator_) return nav_velocity_sigma_;
   return std::sqrt(o_.velocity_sigma * o_.velocity_sigma + drift_vel_sigma_ * drift_vel_sigma_);
 }
 
@@ -81,6 +92,34 @@ void OnboardNav::step(const NavInput& in, double dt, protocol::binary::BinaryOut
   const TruthState& t = *in.truth;
   const ImuPipelineOutput& imu = *in.imu;
   const bool truth = t.valid;
+
+  // The real filter on what the device measures: this tick's compensated,
+  // user-frame increments and the fix the receiver delivers now.
+  const nav::NavSolution* sol = nullptr;
+  if (navigator_) {
+    nav_time_ = truth ? t.time : nav_time_ + dt;
+    nav::ImuSample s;
+    s.time = nav_time_;
+    s.dt = imu.dt > 0.0 ? imu.dt : dt;
+    s.delta_theta = imu.dt > 0.0 ? imu.delta_theta : Eigen::Vector3d(imu.nav_gyro * dt);
+    s.delta_v = imu.dt > 0.0 ? imu.delta_v : Eigen::Vector3d(imu.nav_accel * dt);
+    if (in.gnss != nullptr && in.gnss->fix >= GnssFixType::k2D) {
+      nav::GnssSample g;
+      g.time = in.gnss->time;
+      g.fix = static_cast<int>(in.gnss->fix);
+      g.num_sats = in.gnss->num_sats;
+      g.latitude = in.gnss->latitude;
+      g.longitude = in.gnss->longitude;
+      g.height = in.gnss->height;
+      g.position_sigma = in.gnss->position_sigma_ned;
+      g.has_velocity = true;
+      g.velocity_ned = in.gnss->velocity_ned;
+      g.velocity_sigma = std::max(in.gnss->speed_sigma, 0.01);
+      navigator_->addGnss(g);
+    }
+    navigator_->addImu(s);
+    sol = &navigator_->solution();
+  }
 
   // --- GNSS availability and the mode ---
   const bool good_fix = in.gnss != nullptr && in.gnss->fix >= GnssFixType::k2D;
@@ -169,10 +208,30 @@ void OnboardNav::step(const NavInput& in, double dt, protocol::binary::BinaryOut
     hsi_.B += a * (in.hsi_target.B - hsi_.B);
   }
 
+  if (sol != nullptr) {
+    // The filter's own mode, uncertainties and biases replace the model's.
+    initialised_ = sol->valid;
+    mode_ = static_cast<InsMode>(static_cast<int>(sol->mode));
+    ypr_sigma_ = sol->attitude_sigma / kDeg;
+    gyro_bias_ = sol->gyro_bias;
+    accel_bias_ = sol->accel_bias;
+    nav_position_sigma_ = sol->position_sigma;
+    nav_velocity_sigma_ = sol->velocity_sigma.maxCoeff();
+  }
+
   // --- the outputs ---
   auto& att = out.attitude;
   auto& ins = out.ins;
-  if (truth) {
+  if (sol != nullptr) {
+    q_nu_ = sol->valid ? sol->q_nb : Eigen::Quaterniond::Identity();
+    const Eigen::Vector3d ypr = nav::yprToDegrees(nav::yprFromQuaternion(q_nu_));
+    att.ypr = f3(ypr);
+    if (truth) {
+      const Eigen::Quaterniond q_true = t.q_nb * Eigen::Quaterniond(R.transpose());
+      const Eigen::Vector3d ypr_true = nav::yprToDegrees(nav::yprFromQuaternion(q_true));
+      for (int i = 0; i < 3; ++i) ypr_error_(i) = std::remainder(ypr(i) - ypr_true(i), 360.0);
+    }
+  } else if (truth) {
     // Attitude of the user frame: C_nu = C_nb R^T.
     const Eigen::Quaterniond q_true = t.q_nb * Eigen::Quaterniond(R.transpose());
     Eigen::Vector3d ypr = nav::yprToDegrees(nav::yprFromQuaternion(q_true)) + ypr_error_;
@@ -193,7 +252,18 @@ void OnboardNav::step(const NavInput& in, double dt, protocol::binary::BinaryOut
 
   // Position and velocity: held in Loss of GNSS, zero before initialisation.
   const bool update_pv = initialised_ && mode_ != InsMode::kLossOfGnss;
-  if (update_pv) {
+  if (sol != nullptr) {
+    // The filter integrates through an outage itself.
+    lla_ = sol->valid ? Eigen::Vector3d(sol->latitude, sol->longitude, sol->height) : Eigen::Vector3d::Zero();
+    vel_ned_ = sol->valid ? sol->velocity_ned : Eigen::Vector3d::Zero();
+    if (truth && sol->valid) {
+      const double R_M = nav::meridianRadius(t.latitude), R_N = nav::primeVerticalRadius(t.latitude);
+      pos_error_ = Eigen::Vector3d((lla_(0) - t.latitude) * (R_M + t.height),
+                                   (lla_(1) - t.longitude) * (R_N + t.height) * std::cos(t.latitude),
+                                   t.height - lla_(2));
+      vel_error_ = vel_ned_ - t.velocity_ned;
+    }
+  } else if (update_pv) {
     const double R_M = nav::meridianRadius(t.latitude), R_N = nav::primeVerticalRadius(t.latitude);
     lla_ = Eigen::Vector3d(t.latitude + pos_error_(0) / (R_M + t.height),
                            t.longitude + pos_error_(1) / ((R_N + t.height) * std::cos(t.latitude)),

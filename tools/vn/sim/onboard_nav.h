@@ -39,9 +39,11 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <random>
 
+#include "vn/nav/navigator.h"
 #include "vn/protocol/binary_output.h"
 #include "vn/sim/gauss_markov.h"
 #include "vn/sim/gnss_model.h"
@@ -74,6 +76,14 @@ struct OnboardNavOptions {
   double delayed_heave_delay = 50.0;      // s (register 115)
   double bias_time_constant = 30.0;       // s
   std::uint64_t seed = 1;
+  // Attitude, position, velocity, their uncertainties, the filter biases and
+  // the INS mode from vn::nav::Navigator (the host's INS EKF) run on the
+  // device's own compensated increments and GNSS fixes, instead of truth plus
+  // the modelled errors above (which then only drive heave and the hard/soft
+  // iron).  Default false (the model) until every sim/driver test has been run
+  // with it; no magnetometer heading aiding (the navigator gets no WMM here).
+  bool use_navigator = false;
+  nav::NavigatorOptions navigator;        // used with use_navigator
 };
 
 // VPE status bits (see above).
@@ -163,6 +173,11 @@ class OnboardNav {
   std::array<double, 512> heave_history_{};
   int heave_count_ = 0;
   double heave_clock_ = 0.0;
+  // use_navigator: the filter, and its uncertainties for positionSigma()/velocitySigma().
+  std::shared_ptr<nav::Navigator> navigator_;
+  Eigen::Vector3d nav_position_sigma_ = Eigen::Vector3d::Zero();
+  double nav_velocity_sigma_ = 0.0;
+  double nav_time_ = 0.0;
 };
 
 // The GNSS group (4) of the last delivered fix: `fix` null gives No fix and zeros.
