@@ -118,3 +118,21 @@ TEST(OnboardNavigator, DriveOutputsComeFromTheNavigatorAndTrackTheTruth) {
 
 }  // namespace
 }  // namespace vn::sim
+
+namespace vn::sim {
+namespace {
+
+TEST(OnboardNavigator, ChosenInTheSimulatorYaml) {
+  auto c = simConfigFromYamlText("onboard_filter: navigator\n");
+  ASSERT_TRUE(c.ok()) << c.message();
+  EXPECT_TRUE(DeviceModelOptions::fromConfig(*c).nav.use_navigator);
+  auto d = simConfigFromYamlText("{}");
+  ASSERT_TRUE(d.ok());
+  EXPECT_FALSE(DeviceModelOptions::fromConfig(*d).nav.use_navigator) << "the model stays the default";
+  auto bad = simConfigFromYamlText("onboard_filter: kalman\n");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("expected model or navigator"), std::string::npos) << bad.message();
+}
+
+}  // namespace
+}  // namespace vn::sim

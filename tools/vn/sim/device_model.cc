@@ -27,6 +27,8 @@ DeviceModelOptions DeviceModelOptions::fromConfig(const SimConfig& config) {
   o.soft_iron = config.mag.soft_iron;
   o.hard_iron = config.mag.hard_iron;
   o.nav.seed = config.scenario_options.seed;
+  o.nav.use_navigator = config.onboard_navigator;
+  o.nav.navigator.antenna_offset = config.gnss.antenna_offset;  // the device knows it from register 57
   return o;
 }
 

@@ -149,7 +149,8 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
 
 Result<SimConfig> simConfigFromYaml(const YAML::Node& doc) {
   SimConfig c;
-  if (Status s = yaml::checkKeys(doc, "", {"seed", "scenario", "imu", "mag", "baro", "gnss"}); !s.ok())
+  if (Status s = yaml::checkKeys(doc, "", {"seed", "scenario", "imu", "mag", "baro", "gnss", "onboard_filter"});
+      !s.ok())
     return s;
   if (const YAML::Node seed = yaml::child(doc, "seed"); !seed.IsNull()) {
     try {
@@ -173,6 +174,12 @@ Result<SimConfig> simConfigFromYaml(const YAML::Node& doc) {
   auto gnss = gnssOptionsFromYaml(child("gnss"));
   if (!gnss) return gnss.status();
   c.gnss = *gnss;
+  if (const YAML::Node f = yaml::child(doc, "onboard_filter"); !f.IsNull()) {
+    const std::string v = f.IsScalar() ? f.Scalar() : std::string("a non-scalar");
+    if (v != "model" && v != "navigator")
+      return Status::Error("onboard_filter: expected model or navigator, got '" + v + "'");
+    c.onboard_navigator = v == "navigator";
+  }
   return c;
 }
 

@@ -53,6 +53,9 @@ struct SimConfig {
   MagOptions mag;
   BaroOptions baro;
   GnssOptions gnss;
+  // onboard_filter: the device INS outputs from vn::nav::Navigator ("navigator") or from the truth plus
+  // modelled errors ("model", the default; onboard_nav.h).
+  bool onboard_navigator = false;
 };
 
 Result<SimConfig> simConfigFromYaml(const YAML::Node& document);
