@@ -569,6 +569,106 @@ TEST(StreamParser, FeedingAllocatesNothing) {
   EXPECT_EQ(seen, 3 * totalBytes(s.messages));
 }
 
+// ---------------------------------------------------------------------------
+// The framing rule: after an intact packet comes a start byte.
+
+// A random intact packet of `selection` whose last byte (the CRC's low byte)
+// satisfies `pred`: found by drawing payloads until one does.
+Bytes packetEndingIn(const std::function<bool(std::uint8_t)>& pred, std::uint64_t seed, int selection = 0) {
+  samples::Rng rng(seed);
+  for (int i = 0; i < 100000; ++i) {
+    Bytes p = samples::encodePacket(samples::imuSelections()[static_cast<std::size_t>(selection)], rng);
+    if (pred(p.back())) return p;
+  }
+  ADD_FAILURE() << "no packet found";
+  return {};
+}
+
+// A packet that lost one payload byte runs one byte into the next packet and
+// ends on its sync byte.  Where the CRC-16 over those bytes matches by chance
+// (one in 65536), the packet looks intact: here, an intact packet of the same
+// length ending in 0xFA stands for it, followed by what the next packet left
+// after its swallowed sync byte.
+TEST(StreamParser, APacketThatSwallowedTheNextSyncByteIsRejectedAndTheNextPacketFound) {
+  const Bytes swallowed = packetEndingIn([](std::uint8_t b) { return b == binary::kSyncByte; }, 41);
+  samples::Rng rng(42);
+  const Bytes next = samples::encodePacket(samples::imuSelections()[1], rng);
+  const Bytes third = samples::asciiLine("VNRRG,02,3", true);
+  ASSERT_FALSE(swallowed.empty());
+  // The stream: the suspect packet, the next packet without its sync byte
+  // (which the suspect's last byte is), a line.
+  const Bytes stream = concat({swallowed, Bytes(next.begin() + 1, next.end()), third, kPadding});
+  for (std::size_t size : kChunkSizes) {
+    SCOPED_TRACE("chunk size " + std::to_string(size));
+    // A chunk that ends with the packet brings no follower: see the next test.
+    if (swallowed.size() % size == 0) continue;
+    Parsed p = parseChunked(stream, size);
+    ASSERT_EQ(p.messages.size(), 2u);
+    EXPECT_EQ(p.messages[0].bytes, next) << "the next packet parses from the suspect's last byte";
+    EXPECT_EQ(p.messages[1].bytes, third);
+    EXPECT_EQ(p.stats.binary_unframed, 1u);
+    EXPECT_EQ(p.stats.bytes_discarded, swallowed.size() - 1 + kPadding.size());
+  }
+}
+
+TEST(StreamParser, ThePacketIsReportedAtOnceWhenItsFollowerHasNotArrived) {
+  // The rule never waits: the bytes received so far end with the packet.
+  const Bytes swallowed = packetEndingIn([](std::uint8_t b) { return b == binary::kSyncByte; }, 41);
+  StreamParser parser;
+  std::span<const std::uint8_t> chunk(swallowed);
+  std::optional<Message> m = parser.next(chunk);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(Bytes(m->bytes.begin(), m->bytes.end()), swallowed);
+  EXPECT_EQ(parser.stats().binary_unframed, 0u);
+}
+
+TEST(StreamParser, AnIntactPacketWhoseFollowerWasCorruptedIsKept) {
+  // Its last byte is its own CRC, not a start byte: the follower lost its sync
+  // byte (dropped, or flipped), and only the follower is lost.
+  const Bytes intact = packetEndingIn([](std::uint8_t b) { return !samples::isStartByte(b); }, 43);
+  samples::Rng rng(44);
+  Bytes flipped = samples::encodePacket(samples::imuSelections()[1], rng);
+  flipped[0] = static_cast<std::uint8_t>(flipped[0] ^ 0x10);
+  Bytes dropped = samples::encodePacket(samples::imuSelections()[1], rng);
+  dropped.erase(dropped.begin());
+  const Bytes last = samples::encodePacket(samples::imuSelections()[0], rng);
+  for (const Bytes* follower : {&flipped, &dropped}) {
+    const Bytes stream = concat({intact, *follower, last, kPadding});
+    for (std::size_t size : kChunkSizes) {
+      SCOPED_TRACE("chunk size " + std::to_string(size));
+      Parsed p = parseChunked(stream, size);
+      ASSERT_EQ(p.messages.size(), 2u);
+      EXPECT_EQ(p.messages[0].bytes, intact);
+      EXPECT_EQ(p.messages[1].bytes, last);
+      EXPECT_EQ(p.stats.binary_unframed, 0u);
+    }
+  }
+}
+
+TEST(StreamParser, PacketsBackToBackAreKeptWhateverTheirLastByte) {
+  // Ending in 0xFA or '$' is harmless when a start byte follows, as it does
+  // from the device: back to back, or idle then the next message.
+  for (std::uint8_t end : {binary::kSyncByte, static_cast<std::uint8_t>('$')}) {
+    const Bytes a = packetEndingIn([end](std::uint8_t b) { return b == end; }, 45);
+    samples::Rng rng(46);
+    const Bytes b = samples::encodePacket(samples::imuSelections()[1], rng);
+    const Bytes line = samples::asciiLine("VNYPR,+010.071,+000.278,-002.026", false);
+    const Bytes stream = concat({a, b, a, line, a});  // the last one ends the capture
+    for (std::size_t size : kChunkSizes) {
+      SCOPED_TRACE("chunk size " + std::to_string(size));
+      Parsed p = parseChunked(stream, size);
+      ASSERT_EQ(p.messages.size(), 5u);
+      EXPECT_EQ(p.messages[0].bytes, a);
+      EXPECT_EQ(p.messages[1].bytes, b);
+      EXPECT_EQ(p.messages[2].bytes, a);
+      EXPECT_EQ(p.messages[3].bytes, line);
+      EXPECT_EQ(p.messages[4].bytes, a);
+      EXPECT_EQ(p.stats.binary_unframed, 0u);
+      EXPECT_EQ(p.stats.bytes_discarded, 0u);
+    }
+  }
+}
+
 TEST(StreamParser, KindNames) {
   EXPECT_EQ(messageKindName(MessageKind::kBinary), "binary");
   EXPECT_EQ(messageKindName(MessageKind::kAsciiVn), "ascii");

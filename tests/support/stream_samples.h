@@ -303,6 +303,13 @@ inline MixedStream mixedStream(std::uint64_t seed, int count, Garbage kind, std:
       m.bytes.resize(1 + rng.below(static_cast<std::uint32_t>(m.bytes.size() - 1)));
       s.addDiscarded(m.bytes);
     } else {
+      // The device sends messages back to back, so an intact packet is
+      // followed by a start byte unless corruption hit.  A packet ending in a
+      // start byte with garbage after it is what a packet that lost a byte
+      // and swallowed the next sync byte looks like; the parser rejects it
+      // when the garbage is already received (its framing rule, tested on
+      // its own), so it has no place in a stream of known content.
+      if (m.kind == MessageKind::kBinary && isStartByte(m.bytes.back())) continue;
       s.addMessage(std::move(m));
     }
   }

@@ -241,8 +241,12 @@ Message StreamParser::take(const Judgement& j, const std::uint8_t* start) {
   return Message{j.kind, j.integrity, std::span<const std::uint8_t>(start, j.length)};
 }
 
+bool StreamParser::isStart(std::uint8_t b) const {
+  return b == binary::kSyncByte || b == kDollar || (b == kColon && options_.detect_tss1);
+}
+
 bool StreamParser::scan(std::span<const std::uint8_t> bytes, std::size_t& pos, Judgement& found,
-                        std::size_t& wait) {
+                        std::size_t& wait, const std::uint8_t* beyond) {
   const std::size_t begin = pos;
   const std::size_t end = bytes.size();
   const std::uint8_t* data = bytes.data();
@@ -259,6 +263,15 @@ bool StreamParser::scan(std::span<const std::uint8_t> bytes, std::size_t& pos, J
       if (j.reason == Reject::kAsciiChecksum) ++stats_.ascii_checksum_failures;
       ++pos;  // the false start was this one byte; look again right after it
       continue;
+    }
+    if (j.verdict == Verdict::kMessage && j.kind == MessageKind::kBinary && isStart(data[pos + j.length - 1])) {
+      const std::size_t after = pos + j.length;
+      const std::uint8_t* follower = after < end ? data + after : beyond;
+      if (follower != nullptr && !isStart(*follower)) {
+        ++stats_.binary_unframed;
+        ++pos;
+        continue;
+      }
     }
     discard(pos - begin);
     if (j.verdict == Verdict::kMessage) {
@@ -279,7 +292,8 @@ std::optional<Message> StreamParser::next(std::span<const std::uint8_t>& input) 
     std::size_t pos = head_;
     Judgement j;
     std::size_t wait = 0;
-    if (scan(std::span<const std::uint8_t>(buffer_.get(), tail_), pos, j, wait)) {
+    if (scan(std::span<const std::uint8_t>(buffer_.get(), tail_), pos, j, wait,
+             input.empty() ? nullptr : input.data())) {
       head_ = pos + j.length;
       return take(j, buffer_.get() + pos);
     }
@@ -305,7 +319,7 @@ std::optional<Message> StreamParser::next(std::span<const std::uint8_t>& input) 
   std::size_t pos = 0;
   Judgement j;
   std::size_t wait = 0;
-  if (scan(input, pos, j, wait)) {
+  if (scan(input, pos, j, wait, nullptr)) {
     const Message m = take(j, input.data() + pos);
     stats_.bytes_received += pos + j.length;
     input = input.subspan(pos + j.length);

@@ -23,6 +23,22 @@
 // intact message behind it, and a message inside an intact message is not
 // reported on its own.
 //
+// One rule looks past a message: a CRC-valid binary packet whose last byte is
+// a start byte (0xFA, '$', ':' with TSS1 on) while the byte after it, where
+// that byte has already been received, is not a start byte, is rejected
+// (StreamStats::binary_unframed).  The device sends its messages back to back
+// (or idles between them), so after an intact packet comes a start byte.  A
+// packet that lost a byte inside its payload runs one byte into the next
+// message and ends on that message's start byte; the CRC-16 over the
+// shifted bytes still matches once in 65536 such packets, and this rule
+// catches it (the next message then parses from that byte).  An intact packet
+// whose follower was corrupted ends on its own CRC, a start byte only two
+// times in 256, so it is kept in all other cases: one corrupted byte costs at
+// most the message it hit.  The rule never waits: when the follower has not
+// arrived yet the packet is reported at once (the driver's plausibility check
+// is the next defence).  So this one decision can depend on where a chunk
+// ended; every other decision depends only on the bytes.
+//
 // No allocation after construction: one buffer of 2 * binary::kMaxPacketSize
 // bytes.  Decoding never reads outside the bytes it was given.  Cost: each
 // byte is looked at once, except after a false start, whose bytes are looked
@@ -107,6 +123,9 @@ struct StreamStats {
   // is judged once, so a corrupted packet counts once.
   std::uint64_t binary_crc_failures = 0;
   std::uint64_t ascii_checksum_failures = 0;  // 8-bit checksum or CRC16 of a '$' line
+  // CRC-valid binary packets rejected because they swallowed the next
+  // message's start byte (see the framing rule above).
+  std::uint64_t binary_unframed = 0;
   // Runs of discarded bytes: how often the parser had to search for the start
   // of the next message (garbage at the very start counts as one).
   std::uint64_t resyncs = 0;
@@ -176,7 +195,10 @@ class StreamParser {
   // starts at `pos` after discarding bytes; false when the scan stopped at
   // `pos` == end or at a kNeedMore candidate (`wait` then says how many bytes
   // are worth waiting for from `pos`).
-  bool scan(std::span<const std::uint8_t> bytes, std::size_t& pos, Judgement& found, std::size_t& wait);
+  // `beyond`: the byte right after `bytes` when it has been received, else null.
+  bool scan(std::span<const std::uint8_t> bytes, std::size_t& pos, Judgement& found, std::size_t& wait,
+            const std::uint8_t* beyond);
+  bool isStart(std::uint8_t b) const;
   void discard(std::size_t count);
   Message take(const Judgement& j, const std::uint8_t* start);
 
