@@ -8,7 +8,10 @@
 //   - each message is well formed for its kind (binary CRC residue 0 and the
 //     length scanPacket gives; ASCII '$'..."\r\n" within max_ascii_length;
 //     TSS1 27 bytes ':'..."\r\n");
-//   - chunked and whole parsing report the same messages and counters.
+//   - chunked and whole parsing report the same messages and counters,
+//     unless the whole parse used the framing rule (a CRC-valid packet
+//     ending in a start byte with a non-start byte after it, rejected only
+//     when that byte is already received: chunks can then differ).
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -143,9 +146,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::size_t chunked_pending = 0, whole_pending = 0;
   const std::vector<Seen> chunked = run(stream, options, data[1] == 0 ? 1 : data[1], chunked_stats, chunked_pending);
   const std::vector<Seen> whole = run(stream, options, 0, whole_stats, whole_pending);
-  require(chunked == whole);
-  require(sameStats(chunked_stats, whole_stats));
-  require(chunked_pending == whole_pending);
+  if (whole_stats.binary_unframed == 0) {
+    // Every packet the whole parse accepted is accepted in chunks too (a
+    // missing follower only ever accepts), so nothing can differ.
+    require(chunked == whole);
+    require(sameStats(chunked_stats, whole_stats));
+    require(chunked_stats.binary_unframed == 0);
+    require(chunked_pending == whole_pending);
+  }
   return 0;
 }
 
