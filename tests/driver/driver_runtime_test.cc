@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -20,6 +21,8 @@
 #include <thread>
 
 #include "sim_process.h"
+#include "vn/driver/driver_config.h"
+#include "vn/protocol/binary_output.h"
 #include "vn/imu_t.hpp"
 #include "vn/reg_reply_t.hpp"
 
@@ -421,12 +424,26 @@ TEST(DriverRuntime, FactoryRestoreMidStreamIsDetectedAndReconfigured) {
 // static device reads, and every missing slot explained by a corruption the
 // parser counted (a corrupted packet fails its CRC or is discarded as
 // garbage: at least one CRC failure or one resync per lost packet).
+// vn-sim's --stats-file: "key: value" lines.
+std::map<std::string, double> readSimStats(const std::string& path) {
+  std::map<std::string, double> out;
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return out;
+  char key[64];
+  double value = 0;
+  while (std::fscanf(f, " %63[^:]: %lf", key, &value) == 2) out[key] = value;
+  std::fclose(f);
+  return out;
+}
+
 void soak(const std::string& tag, int offset, double speed, double corrupt, double device_s,
           std::chrono::seconds wall) {
   const std::string port = testing::uniquePath(tag);
+  const std::string stats_path = port + ".stats";
+  std::remove(stats_path.c_str());
   std::vector<std::string> args = {"--port", port, "--scenario", "static", "--speed", std::to_string(speed),
                                    "--lcm-url", testing::uniqueLcm(offset), "--duration",
-                                   std::to_string(device_s + 60), "--seed", "7"};
+                                   std::to_string(device_s + 60), "--seed", "7", "--stats-file", stats_path};
   if (corrupt > 0) args.insert(args.end(), {"--corrupt", std::to_string(corrupt)});
   Process sim(kSim, args);
   ASSERT_TRUE(testing::waitForPath(port, 10s));
@@ -443,6 +460,23 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
   const auto deadline = Clock::now() + wall;
   while (Clock::now() < deadline && covered(rec.imu()) < device_s) std::this_thread::sleep_for(500ms);
   rt.stop();  // publishes the final counters
+  sim.stop();  // writes its line counters
+  auto sim_stats = readSimStats(stats_path);
+  std::remove(stats_path.c_str());
+  ASSERT_TRUE(sim_stats.count("bytes_undelivered")) << "vn-sim wrote no " << stats_path;
+  const auto undelivered = static_cast<std::int64_t>(sim_stats.at("bytes_undelivered"));
+  const auto overruns = static_cast<std::int64_t>(sim_stats.at("overruns"));
+  // Packets the sim could not deliver (the host's buffers overflowed while
+  // the reader was starved) are no driver's loss: at most one IMU packet per
+  // IMU packet's worth of undelivered bytes, plus the two each run cuts.
+  auto outputs = outputRequests(o.config);
+  ASSERT_TRUE(outputs.ok()) << outputs.message();
+  std::size_t imu_packet = 0;
+  for (const auto& out : *outputs)
+    if (out.config.selection.fields[static_cast<int>(protocol::binary::Group::kImu)] != 0)
+      imu_packet = protocol::binary::packetSize(out.config.selection);
+  ASSERT_GT(imu_packet, 0u);
+  const std::int64_t undeliverable = undelivered / static_cast<std::int64_t>(imu_packet) + 2 * overruns;
   const auto all = rec.imu();
   const status_t last = rec.lastStatus();
   std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
@@ -453,26 +487,30 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
               static_cast<long long>(grid.gaps), static_cast<long long>(grid.longest_gap),
               static_cast<long long>(last.crc_failures), static_cast<long long>(last.resyncs),
               static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
+  std::printf("%s: vn-sim sent %.0f bytes, %lld never reached the driver (%lld overruns of its %.0f-byte host buffer, "
+              "peak use %.0f); driver: %lld implausible packets dropped\n",
+              tag.c_str(), sim_stats["bytes_sent"], static_cast<long long>(undelivered),
+              static_cast<long long>(overruns), sim_stats["host_buffer"], sim_stats["host_buffer_peak"],
+              static_cast<long long>(last.packets_implausible));
   EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
   EXPECT_EQ(grid.off_grid, 0) << "a sample off the 2.5 ms grid: a bad packet was published";
   EXPECT_EQ(grid.device_resets, 0);
   expectPlausibleStatic(window);
   if (corrupt > 0) {
     EXPECT_GT(last.crc_failures, 0) << "no corruption reached the parser";
-    EXPECT_LE(grid.missing, last.crc_failures + last.resyncs) << "intact packets were lost";
+    EXPECT_LE(grid.missing, last.crc_failures + last.resyncs + undeliverable) << "intact packets were lost";
   } else {
-    EXPECT_EQ(grid.missing, 0) << "intact packets were lost";
+    EXPECT_LE(grid.missing, undeliverable) << "intact packets were lost";
     EXPECT_EQ(last.crc_failures, 0);
   }
 }
 
-// DISABLED in the suite: with vn-sim's seeded corruption one packet at
-// TimeStartup 7.49 s loses a byte inside its payload, and the CRC-16 over the
-// shifted bytes matches by chance, so the driver publishes it (|a| 4e-9,
-// |w| 4.5e8).  CRC and header checks cannot catch it; the fix left for issue 4
-// is to require the next frame start right after a packet when those bytes
-// are already received.  Run it: --gtest_also_run_disabled_tests.
-TEST(DriverRuntime, DISABLED_CorruptedBytesAreSkippedAndNeverPublished) {
+// With vn-sim's seeded corruption one packet at TimeStartup 7.49 s loses a
+// byte inside its payload and the CRC-16 over the shifted bytes matches by
+// chance (it was published once: |a| 4e-9, |w| 4.5e8).  The stream parser's
+// framing rule (a packet that swallowed the next sync byte) and the driver's
+// PlausibilityCheck (sensor ranges, TimeStartup grid) now keep it out.
+TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
   soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
 }
 

@@ -87,6 +87,26 @@ TEST(PtyPort, ReportsTheHostBaudSetting) {
   ::close(client);
 }
 
+// The VN-200's 128000 baud has no termios constant: a host sets it through
+// termios2 with BOTHER, and cfgetospeed then reports BOTHER, not a rate.
+TEST(PtyPort, ReportsA128000BaudTermios2HostSetting) {
+  std::string link = uniqueLink("baud128k");
+  auto port = PtyPort::open(link);
+  ASSERT_TRUE(port.ok()) << port.message();
+  int client = openClient(link, B115200);
+  ASSERT_GE(client, 0);
+  ASSERT_EQ(termios2SetBaud(client, 128000), 0);
+  EXPECT_EQ(termios2OutputBaud(client), 128000) << "the kernel keeps the BOTHER rate";
+  EXPECT_EQ(port->hostBaud(), 128000);
+  // Back to a rate with a constant: reported as its number, as before.
+  termios tio{};
+  ::tcgetattr(client, &tio);
+  ::cfsetspeed(&tio, B921600);
+  ::tcsetattr(client, TCSANOW, &tio);
+  EXPECT_EQ(port->hostBaud(), 921600);
+  ::close(client);
+}
+
 TEST(PtyPort, CloseRemovesLinkAndReopenReplacesIt) {
   std::string link = uniqueLink("relink");
   {

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 scenario finished or stopped by SIGINT/SIGTERM; 1 bad flags or configuration;\n"
       "2 cannot create the pty or reach LCM."};
   vn::sim::SimDeviceOptions options;
-  std::string config_path, scenario, lcm_url, truth_channel = "SIM_TRUTH", replay_imu, replay_gnss, truth_path;
+  std::string config_path, scenario, lcm_url, truth_channel = "SIM_TRUTH", replay_imu, replay_gnss, truth_path,
+      stats_path;
   double duration = 0, latitude = 1000, longitude = 1000, height = -1e9, year = 0;
   double wave_height = 0, wave_period = 0;
   long long seed = -1;
@@ -76,6 +77,10 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--truth-channel", truth_channel, "Channel for the truth")->capture_default_str();
   app.add_option("--truth-file", truth_path, "Also write the truth as CSV to this file (same rate as SIM_TRUTH)");
+  app.add_option("--stats-file", stats_path,
+                 "At exit, write serial port 1's line counters to this file (key: value lines): bytes sent, "
+                 "bytes the host never read because its buffers overflowed (bytes_undelivered, overruns), "
+                 "corrupted bytes, dropped messages");
   app.add_option("--truth-divisor", truth_divisor, "Publish SIM_TRUTH every N IMU ticks (800/N Hz)")
       ->capture_default_str()->check(CLI::Range(1, 800));
   try {
@@ -171,5 +176,28 @@ int main(int argc, char** argv) {
     }
   }
   spdlog::info("vn-sim: stopped at {:.1f} s simulated", (*device)->simTime());
+  const vn::sim::LinkStats line = (*device)->linkStats(vn::sim::SerialPort::kOne);
+  if (line.bytes_undelivered > 0)
+    spdlog::warn("vn-sim: port 1: {} of {} bytes sent never reached the host ({} overruns: it did not read for "
+                 "longer than its {} byte buffer lasts)",
+                 line.bytes_undelivered, line.bytes_sent, line.overruns, line.host_buffer);
+  if (!stats_path.empty()) {
+    std::FILE* f = std::fopen(stats_path.c_str(), "w");
+    if (f == nullptr) {
+      spdlog::error("--stats-file {}: cannot write it", stats_path);
+      return 1;
+    }
+    std::fprintf(f,
+                 "sim_time_s: %.3f\nbytes_sent: %llu\nbytes_undelivered: %llu\noverruns: %llu\n"
+                 "bytes_corrupted: %llu\nmessages_dropped: %llu\nhost_buffer: %zu\nhost_buffer_peak: %zu\n",
+                 (*device)->simTime(), static_cast<unsigned long long>(line.bytes_sent),
+                 static_cast<unsigned long long>(line.bytes_undelivered),
+                 static_cast<unsigned long long>(line.overruns), static_cast<unsigned long long>(line.bytes_corrupted),
+                 static_cast<unsigned long long>(line.messages_dropped), line.host_buffer, line.host_buffer_peak);
+    if (std::fclose(f) != 0) {
+      spdlog::error("--stats-file {}: cannot write it", stats_path);
+      return 1;
+    }
+  }
   return 0;
 }

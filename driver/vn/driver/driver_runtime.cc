@@ -57,6 +57,7 @@ struct DriverRuntime::State {
   int packets_rate = -1;
   RegisterService service;
   MessageBuilder builder;
+  PlausibilityCheck plausibility;
   ChannelRates rates;
   ClockOffset clock;
   vn::status_t status{};
@@ -126,11 +127,19 @@ struct DriverRuntime::State {
     // (or a tool changed them through it) are published: a sync byte inside
     // corrupted bytes passes the CRC-16 by chance once in 65536 candidates,
     // and such a packet would also have to carry one of these headers.
-    const bool expected = std::any_of(outputs.begin(), outputs.end(), [this](const OutputRequest& o) {
+    const auto match = std::find_if(outputs.begin(), outputs.end(), [this](const OutputRequest& o) {
       return o.config.selection == decoded.present;
     });
-    if (!expected) {
+    if (match == outputs.end()) {
       ++status.packets_unexpected;
+      return;
+    }
+    // Values out of the sensors' ranges or a time stamp off the output's grid:
+    // a corrupted packet whose CRC matched by chance (message_builder.h).
+    const std::int64_t period_ns =
+        match->config.rate_divisor == 0 ? 0 : std::int64_t{match->config.rate_divisor} * 1'000'000'000 / protocol::binary::kImuRateHz;
+    if (!plausibility.check(decoded, match->register_id - 75, period_ns)) {
+      ++status.packets_implausible;
       return;
     }
     std::optional<std::int64_t> device_host;
@@ -286,6 +295,7 @@ struct DriverRuntime::State {
           continue;
         }
         backoff.reset();
+        plausibility.reset();  // a new configuration starts new time lines
         status.model = identity->model;
         status.hardware_revision = identity->hardware_revision;
         status.serial_number = identity->serial_number;

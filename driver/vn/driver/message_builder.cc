@@ -1,5 +1,9 @@
 #include "vn/driver/message_builder.h"
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 namespace vn::driver {
 namespace {
 
@@ -298,6 +302,145 @@ MessageSet MessageBuilder::build(const protocol::binary::BinaryOutput& out, std:
     made.add(Message::kIns);
   }
   return made;
+}
+
+}  // namespace vn::driver
+
+namespace vn::driver {
+namespace {
+
+namespace bin = vn::protocol::binary;
+using protocol::Status;
+
+std::string fmt(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+template <class Vec>
+bool finiteAll(const Vec& v) {
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(static_cast<double>(v[i]))) return false;
+  return true;
+}
+
+// Every component finite and within +-limit.
+template <class Vec>
+Status inRange(const char* what, const Vec& v, double limit, const char* unit) {
+  if (!finiteAll(v)) return Status::Error(std::string(what) + " is not finite; a sensor always reads a number");
+  for (int i = 0; i < v.size(); ++i) {
+    const double x = static_cast<double>(v[i]);
+    if (std::abs(x) > limit)
+      return Status::Error(std::string(what) + " reads " + fmt(x) + " " + unit + "; the sensor's range is +-" +
+                           fmt(limit) + " " + unit);
+  }
+  return Status::Ok();
+}
+
+Status between(const char* what, double x, double lo, double hi, const char* unit) {
+  if (!std::isfinite(x) || x < lo || x > hi)
+    return Status::Error(std::string(what) + " reads " + fmt(x) + " " + unit + "; plausible is [" + fmt(lo) + ", " +
+                         fmt(hi) + "] " + unit);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status PlausibilityCheck::checkValues(const bin::BinaryOutput& out) const {
+  const bin::OutputSelection q = out.quantities();
+  const PlausibilityLimits& l = limits_;
+  auto imu = [&](int bit) { return q.has(bin::Group::kImu, bit); };
+  using namespace bin::imu;
+  const bin::ImuOutputs& d = out.imu;
+  const double rate_deg = l.max_angular_rate_radps * 180.0 / 3.14159265358979323846;
+  Status s = Status::Ok();
+  if (imu(kUncompGyro) && !(s = inRange("UncompGyro", d.uncomp_gyro, l.max_angular_rate_radps, "rad/s"))) return s;
+  if (imu(kAngularRate) && !(s = inRange("AngularRate", d.angular_rate, l.max_angular_rate_radps, "rad/s")))
+    return s;
+  if (imu(kUncompAccel) && !(s = inRange("UncompAccel", d.uncomp_accel, l.max_accel_mps2, "m/s^2"))) return s;
+  if (imu(kAccel) && !(s = inRange("Accel", d.accel, l.max_accel_mps2, "m/s^2"))) return s;
+  if (imu(kUncompMag) && !(s = inRange("UncompMag", d.uncomp_mag, l.max_mag_gauss, "Gauss"))) return s;
+  if (imu(kMag) && !(s = inRange("Mag", d.mag, l.max_mag_gauss, "Gauss"))) return s;
+  if (imu(kTemp) && !(s = between("Temp", d.temperature, l.min_temperature_c, l.max_temperature_c, "deg C")))
+    return s;
+  if (imu(kPres) && !(s = between("Pres", d.pressure, l.min_pressure_kpa, l.max_pressure_kpa, "kPa"))) return s;
+  if (imu(kDeltaTheta)) {
+    if (!(s = between("DeltaTheta dtime", d.delta_time, 0.0, l.max_delta_time_s, "s"))) return s;
+    // What the gyro can turn through in dtime (plus one float's rounding).
+    if (!(s = inRange("DeltaTheta", d.delta_theta, rate_deg * d.delta_time + 1e-3, "deg"))) return s;
+  }
+  if (imu(kDeltaVel) && !(s = inRange("DeltaVel", d.delta_vel,
+                                      l.max_accel_mps2 * (imu(kDeltaTheta) ? d.delta_time : l.max_delta_time_s) + 1e-3,
+                                      "m/s")))
+    return s;
+
+  auto att = [&](int bit) { return q.has(bin::Group::kAttitude, bit); };
+  const bin::AttitudeOutputs& a = out.attitude;
+  if (att(bin::attitude::kYawPitchRoll)) {
+    if (!(s = between("Yaw", a.ypr[0], -180.0, 180.0, "deg"))) return s;
+    if (!(s = between("Pitch", a.ypr[1], -90.0, 90.0, "deg"))) return s;
+    if (!(s = between("Roll", a.ypr[2], -180.0, 180.0, "deg"))) return s;
+  }
+  if (att(bin::attitude::kQuaternion) &&
+      !(s = between("Quaternion norm", static_cast<double>(a.quaternion.coeffs().norm()), 0.99, 1.01, "")))
+    return s;
+
+  auto ins = [&](int bit) { return q.has(bin::Group::kIns, bit); };
+  auto lla = [&](const char* what, const Eigen::Vector3d& p) {
+    Status r = between(what, p[0], -90.0, 90.0, "deg latitude");
+    if (r) r = between(what, p[1], -180.0, 180.0, "deg longitude");
+    if (r && !std::isfinite(p[2])) r = Status::Error(std::string(what) + " altitude is not finite");
+    return r;
+  };
+  if (ins(bin::ins::kPosLla) && !(s = lla("INS PosLla", out.ins.pos_lla))) return s;
+  if (q.has(bin::Group::kGnss, bin::gnss::kPosLla) && !(s = lla("GNSS PosLla", out.gnss.pos_lla))) return s;
+  return Status::Ok();
+}
+
+Status PlausibilityCheck::checkTime(std::int64_t t, int output, std::int64_t period_ns) {
+  if (output < 0 || output >= kMaxOutputs) return Status::Ok();
+  TimeLine& line = lines_[output];
+  auto fits = [&](std::int64_t from) {
+    const std::int64_t step = t - from;
+    if (step <= 0 || step > limits_.max_time_step_ns) return false;
+    if (period_ns <= 0) return true;
+    const std::int64_t k = (step + period_ns / 2) / period_ns;
+    const double off = std::abs(static_cast<double>(step - k * period_ns));
+    return k >= 1 && off <= limits_.period_tolerance * static_cast<double>(period_ns);
+  };
+  if (!line.anchored || fits(line.last_ns)) {
+    line = TimeLine{true, t, false, 0};
+    return Status::Ok();
+  }
+  // A step the time line cannot make: a corrupted time stamp, or a reset of
+  // the device.  A second packet that follows this one consistently starts
+  // the new time line.
+  if (line.has_candidate && fits(line.candidate_ns)) {
+    line = TimeLine{true, t, false, 0};
+    return Status::Ok();
+  }
+  const std::int64_t last = line.last_ns;
+  line.has_candidate = true;
+  line.candidate_ns = t;
+  return Status::Error("TimeStartup " + std::to_string(t) + " ns after " + std::to_string(last) +
+                       " ns of the same output; the next one must come later by a whole number of periods (" +
+                       std::to_string(period_ns) + " ns) and less than " +
+                       std::to_string(limits_.max_time_step_ns / 1'000'000'000) + " s");
+}
+
+Status PlausibilityCheck::check(const bin::BinaryOutput& out, int output, std::int64_t period_ns) {
+  if (Status s = checkValues(out); !s) return s;
+  if (out.quantities().has(bin::Group::kTime, bin::time::kTimeStartup)) {
+    const std::int64_t t = static_cast<std::int64_t>(out.time.startup_ns);
+    if (t < 0) return Status::Error("TimeStartup " + std::to_string(out.time.startup_ns) + " ns is beyond 2^63 ns");
+    return checkTime(t, output, period_ns);
+  }
+  return Status::Ok();
+}
+
+void PlausibilityCheck::reset() {
+  for (TimeLine& line : lines_) line = TimeLine{};
 }
 
 }  // namespace vn::driver

@@ -116,8 +116,10 @@ std::size_t PtyPort::write(std::span<const std::uint8_t> bytes) {
 }
 
 int PtyPort::hostBaud() const {
+  if (slave_fd_ < 0) return 0;
+  if (const int baud = termios2OutputBaud(slave_fd_); baud >= 0) return baud;
   termios tio{};
-  if (slave_fd_ < 0 || ::tcgetattr(slave_fd_, &tio) != 0) return 0;
+  if (::tcgetattr(slave_fd_, &tio) != 0) return 0;
   return baudFromSpeed(::cfgetospeed(&tio));
 }
 

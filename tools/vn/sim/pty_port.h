@@ -36,8 +36,10 @@ class PtyPort {
   // for are the caller's to drop, as on a real UART nobody is reading.
   std::size_t write(std::span<const std::uint8_t> bytes);
 
-  // The baud rate the host configured on its end with termios (cfsetspeed),
-  // 0 if it is not one of the rates termios can express.  A pty carries
+  // The baud rate the host configured on its end, in bits per second: the
+  // output speed termios2 reports (so a BOTHER rate such as the VN-200's
+  // 128000 reads as itself, where cfgetospeed says only BOTHER), or without
+  // termios2 the cfgetospeed constant's rate (0 if it has none).  A pty carries
   // bytes at any speed; the simulator uses this to behave like a real line
   // whose two ends disagree about the baud rate.
   int hostBaud() const;
@@ -52,6 +54,12 @@ class PtyPort {
   std::string link_path_;
   std::string slave_path_;
 };
+
+// Linux termios2 on `fd`: the output speed in bits per second (-1 when
+// TCGETS2 fails or the host has no termios2), and setting both directions to
+// any rate with BOTHER (0 or the errno), as a host does for 128000 baud.
+int termios2OutputBaud(int fd);
+int termios2SetBaud(int fd, int baud);
 
 // termios speed constant <-> bits per second; 0 / B0 when not expressible.
 int baudFromSpeed(unsigned speed);

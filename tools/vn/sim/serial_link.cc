@@ -6,6 +6,7 @@ namespace vn::sim {
 
 SerialLink::SerialLink(PtyPort port, int baud) : port_(std::move(port)), baud_(baud), pacer_(baud) {
   chunk_.reserve(4096);
+  drain_.resize(16384);
 }
 
 bool SerialLink::send(std::span<const std::uint8_t> bytes) {
@@ -55,7 +56,43 @@ std::uint64_t nextRandom(std::uint64_t& state) {
 }
 }  // namespace
 
+std::size_t SerialLink::hostBufferFor(double speed) {
+  if (speed <= 0) return 64 * kHostTtyBuffer;
+  return static_cast<std::size_t>(static_cast<double>(kHostTtyBuffer) * std::max(1.0, speed));
+}
+
+void SerialLink::drainHost() {
+  while (!host_.empty()) {
+    const std::size_t n = std::min(host_.size(), drain_.size());
+    std::copy_n(host_.begin(), n, drain_.begin());
+    const std::size_t taken = port_.write(std::span(drain_.data(), n));
+    host_.erase(host_.begin(), host_.begin() + static_cast<std::ptrdiff_t>(taken));
+    if (taken < n) return;  // the pty is full: the host program has not read
+  }
+}
+
+void SerialLink::deliver(std::span<const std::uint8_t> bytes) {
+  drainHost();
+  // In order: nothing may overtake the bytes still waiting.
+  if (host_.empty()) bytes = bytes.subspan(port_.write(bytes));
+  if (bytes.empty()) {
+    if (host_.empty()) overrunning_ = false;
+    return;
+  }
+  const std::size_t room = host_capacity_ > host_.size() ? host_capacity_ - host_.size() : 0;
+  const std::size_t kept = std::min(room, bytes.size());
+  host_.insert(host_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(kept));
+  host_peak_ = std::max(host_peak_, host_.size());
+  if (kept < bytes.size()) {  // an overrun: as when nobody reads a real port
+    undelivered_ += bytes.size() - kept;
+    if (!overrunning_) ++overruns_;
+    overrunning_ = true;
+  }
+}
+
 void SerialLink::flush(double now) {
+  drainHost();
+  if (host_.empty()) overrunning_ = false;
   bool matches = hostBaudMatches();
   while (!queue_.empty()) {
     std::size_t n = std::min(pacer_.allowance(now), queue_.size());
@@ -84,9 +121,7 @@ void SerialLink::flush(double now) {
       }
       chunk_.swap(faulty_);
     }
-    // Bytes the host side has no room for are lost, as when nobody reads a
-    // real port.
-    port_.write(chunk_);
+    deliver(chunk_);
     queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
     bytes_sent_ += n;
     pacer_.consume(now, n, !queue_.empty());

@@ -52,13 +52,40 @@ class SerialLink {
   // `rate` each, flipped in one bit, dropped, or sent twice.
   void setCorruption(double rate, std::uint64_t seed);
 
+  // The host end: a real host's UART and tty buffers keep what the line
+  // delivered until the program reads it, and lose bytes only when they
+  // overflow (an overrun).  The pty's own kernel buffer is smaller (about
+  // 18 KB) than a serial tty's (64 KiB flip buffer), and at --speed N the
+  // line delivers N times as many bytes per wall second, so the link holds
+  // what the pty refuses in a host buffer of this many bytes, sized by
+  // hostBufferFor(speed), and counts what overflows it as undelivered.
+  static constexpr std::size_t kHostTtyBuffer = 65536;
+  // kHostTtyBuffer scaled by the speed-up, so the host survives the same
+  // wall-clock stall it would at real time (0.7 s at 921600 baud); as fast
+  // as possible (speed 0) holds 64 times that.
+  static std::size_t hostBufferFor(double speed);
+  void setHostBuffer(std::size_t bytes) { host_capacity_ = bytes; }
+  std::size_t hostBuffer() const { return host_capacity_; }
+
   std::uint64_t bytesSent() const { return bytes_sent_; }
+  // Bytes the line carried that never reached the host program: its buffers
+  // were full (the reader did not read in time).  A driver cannot be blamed
+  // for packets these bytes belonged to.
+  std::uint64_t bytesUndelivered() const { return undelivered_; }
+  // Runs of undelivered bytes (each one stall of the reader).
+  std::uint64_t overruns() const { return overruns_; }
+  // Most bytes ever waiting in the host buffer beyond the pty's own.
+  std::size_t hostBufferPeak() const { return host_peak_; }
   std::uint64_t bytesCorrupted() const { return corrupted_; }
   std::uint64_t messagesDropped() const { return dropped_; }
   bool hostBaudMatches() const;
 
  private:
   std::uint8_t garble(std::uint8_t byte);
+  // Hands line bytes to the host end: the pty, or the host buffer behind it.
+  void deliver(std::span<const std::uint8_t> bytes);
+  // Moves what waits in the host buffer into the pty, as far as it takes it.
+  void drainHost();
   // Switches the baud once the bytes queued before the request have left.
   bool applyPendingBaud();
 
@@ -76,6 +103,13 @@ class SerialLink {
   std::uint64_t corrupted_ = 0;
   std::vector<std::uint8_t> faulty_;
   std::vector<std::uint8_t> chunk_;
+  std::deque<std::uint8_t> host_;
+  std::size_t host_capacity_ = kHostTtyBuffer;
+  std::size_t host_peak_ = 0;
+  std::uint64_t undelivered_ = 0;
+  std::uint64_t overruns_ = 0;
+  bool overrunning_ = false;
+  std::vector<std::uint8_t> drain_;
 };
 
 }  // namespace vn::sim

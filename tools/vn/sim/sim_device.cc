@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -47,6 +48,7 @@ SimDevice::SimDevice(const SimConfig& config, const SimDeviceOptions& options, P
 
 void SimDevice::unplug(SerialPort p) {
   Port& port = this->port(p);
+  if (port.link) port.earlier = linkStats(p);
   port.link.reset();
   port.commands.reset();
 }
@@ -57,6 +59,7 @@ Status SimDevice::replug(SerialPort p) {
   auto pty = PtyPort::open(port.path);
   if (!pty) return pty.status();
   port.link.emplace(std::move(*pty), registerBaud(registers_, p));
+  port.link->setHostBuffer(SerialLink::hostBufferFor(options_.speed));
   if (options_.corrupt_rate > 0) port.link->setCorruption(options_.corrupt_rate, options_.corrupt_seed);
   port.commands = std::make_unique<CommandProcessor>(registers_, p, outputs_.get());
   port.commands->setSnapshot(&snapshot_);
@@ -177,6 +180,21 @@ void SimDevice::waitForNextTick() {
   auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(due - now);
   timespec ts{static_cast<time_t>(wait.count() / 1'000'000'000), static_cast<long>(wait.count() % 1'000'000'000)};
   ::ppoll(fds.data(), count, &ts, nullptr);
+}
+
+LinkStats SimDevice::linkStats(SerialPort p) const {
+  const Port& port = ports_[p == SerialPort::kOne ? 0 : 1];
+  LinkStats total = port.earlier;
+  if (port.link) {
+    total.bytes_sent += port.link->bytesSent();
+    total.bytes_undelivered += port.link->bytesUndelivered();
+    total.overruns += port.link->overruns();
+    total.bytes_corrupted += port.link->bytesCorrupted();
+    total.messages_dropped += port.link->messagesDropped();
+    total.host_buffer = port.link->hostBuffer();
+    total.host_buffer_peak = std::max(total.host_buffer_peak, port.link->hostBufferPeak());
+  }
+  return total;
 }
 
 }  // namespace vn::sim

@@ -42,6 +42,17 @@ struct SimDeviceOptions {
   std::uint64_t corrupt_seed = 1;
 };
 
+// What one serial port's line did since start, over every plug-in.
+struct LinkStats {
+  std::uint64_t bytes_sent = 0;         // left the device at the line rate
+  std::uint64_t bytes_undelivered = 0;  // overflowed the host's buffers: never read by the host
+  std::uint64_t overruns = 0;           // runs of undelivered bytes
+  std::uint64_t bytes_corrupted = 0;    // --corrupt faults (flips, drops, duplicates)
+  std::uint64_t messages_dropped = 0;   // device output buffer overflow (outputs above the baud)
+  std::size_t host_buffer = 0;          // host buffer behind the pty [bytes]
+  std::size_t host_buffer_peak = 0;     // most of it ever used [bytes]
+};
+
 class SimDevice {
  public:
   static protocol::Result<std::unique_ptr<SimDevice>> create(const SimConfig& config, const SimDeviceOptions& options);
@@ -58,6 +69,7 @@ class SimDevice {
   const RegisterFile& registers() const { return registers_; }
   const PhysicsSimulation& physics() const { return *physics_; }
   std::uint64_t resets() const { return resets_; }
+  LinkStats linkStats(SerialPort port) const;
 
   // The cable: unplug() removes the pty and its link (as /dev/ttyUSB0
   // vanishes), replug() creates a new one at the same path.
@@ -70,6 +82,7 @@ class SimDevice {
     std::optional<SerialLink> link;
     std::unique_ptr<CommandProcessor> commands;
     std::string path;
+    LinkStats earlier;  // of links unplugged before the current one
   };
   Port& port(SerialPort p) { return ports_[p == SerialPort::kOne ? 0 : 1]; }
   void serviceHost(SerialPort p, double now);
