@@ -14,7 +14,9 @@
 #include <cmath>
 #include <cstdio>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -424,14 +426,23 @@ TEST(DriverRuntime, FactoryRestoreMidStreamIsDetectedAndReconfigured) {
 // static device reads, and every missing slot explained by a corruption the
 // parser counted (a corrupted packet fails its CRC or is discarded as
 // garbage: at least one CRC failure or one resync per lost packet).
-// vn-sim's --stats-file: "key: value" lines.
-std::map<std::string, double> readSimStats(const std::string& path) {
-  std::map<std::string, double> out;
+// vn-sim's --stats-file: "key: value" lines, and "overrun: START_S BYTES" ones.
+struct SimStats {
+  std::map<std::string, double> values;
+  std::vector<std::pair<double, double>> overruns;  // (simulated start [s], bytes lost)
+};
+SimStats readSimStats(const std::string& path) {
+  SimStats out;
   std::FILE* f = std::fopen(path.c_str(), "r");
   if (f == nullptr) return out;
-  char key[64];
-  double value = 0;
-  while (std::fscanf(f, " %63[^:]: %lf", key, &value) == 2) out[key] = value;
+  char line[256];
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    char key[64];
+    double a = 0, b = 0;
+    const int n = std::sscanf(line, " %63[^:]: %lf %lf", key, &a, &b);
+    if (n == 3 && std::string(key) == "overrun") out.overruns.emplace_back(a, b);
+    else if (n == 2) out.values[key] = a;
+  }
   std::fclose(f);
   return out;
 }
@@ -450,6 +461,12 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
   Recorder rec;
   auto o = optionsFor(port);
   o.status_period = 1000ms;
+  // VN_SOAK_RAW_LOG=FILE keeps the bytes the driver read, for `vn-driver --decode`.
+  std::ofstream raw_log;
+  if (const char* raw_path = std::getenv("VN_SOAK_RAW_LOG")) {
+    raw_log.open(raw_path, std::ios::binary);
+    o.raw_log = &raw_log;
+  }
   RuntimeThread rt(o, rec);
   ASSERT_TRUE(rt.ok()) << rt.error();
   ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
@@ -461,11 +478,21 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
   while (Clock::now() < deadline && covered(rec.imu()) < device_s) std::this_thread::sleep_for(500ms);
   rt.stop();  // publishes the final counters
   sim.stop();  // writes its line counters
-  auto sim_stats = readSimStats(stats_path);
+  SimStats line = readSimStats(stats_path);
   std::remove(stats_path.c_str());
+  auto& sim_stats = line.values;
   ASSERT_TRUE(sim_stats.count("bytes_undelivered")) << "vn-sim wrote no " << stats_path;
-  const auto undelivered = static_cast<std::int64_t>(sim_stats.at("bytes_undelivered"));
-  const auto overruns = static_cast<std::int64_t>(sim_stats.at("overruns"));
+  ASSERT_EQ(line.overruns.size(), static_cast<std::size_t>(sim_stats["overruns"]));
+  // Only overruns that began inside the window count: before the driver
+  // streams, nobody reads the port (or reads it at another baud).  TimeStartup
+  // is vn-sim's simulated time (no reset in this run); one tick of margin.
+  const double window_start_s = rec.imuCount() > from ? static_cast<double>(rec.imu()[from].startup_ns) * 1e-9 : 0.0;
+  std::int64_t undelivered = 0, overruns = 0;
+  for (const auto& [start_s, bytes] : line.overruns) {
+    if (start_s < window_start_s - 0.00125) continue;
+    undelivered += static_cast<std::int64_t>(bytes);
+    ++overruns;
+  }
   // Packets the sim could not deliver (the host's buffers overflowed while
   // the reader was starved) are no driver's loss: at most one IMU packet per
   // IMU packet's worth of undelivered bytes, plus the two each run cuts.
@@ -487,10 +514,12 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
               static_cast<long long>(grid.gaps), static_cast<long long>(grid.longest_gap),
               static_cast<long long>(last.crc_failures), static_cast<long long>(last.resyncs),
               static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
-  std::printf("%s: vn-sim sent %.0f bytes, %lld never reached the driver (%lld overruns of its %.0f-byte host buffer, "
-              "peak use %.0f); driver: %lld implausible packets dropped\n",
-              tag.c_str(), sim_stats["bytes_sent"], static_cast<long long>(undelivered),
-              static_cast<long long>(overruns), sim_stats["host_buffer"], sim_stats["host_buffer_peak"],
+  std::printf("%s: vn-sim sent %.0f bytes, %.0f never reached the driver in %.0f overruns of its %.0f-byte host "
+              "buffer (peak use %.0f), of them %lld bytes in %lld overruns while streaming (<= %lld IMU packets); "
+              "driver: %lld implausible packets dropped\n",
+              tag.c_str(), sim_stats["bytes_sent"], sim_stats["bytes_undelivered"], sim_stats["overruns"],
+              sim_stats["host_buffer"], sim_stats["host_buffer_peak"], static_cast<long long>(undelivered),
+              static_cast<long long>(overruns), static_cast<long long>(undeliverable),
               static_cast<long long>(last.packets_implausible));
   EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
   EXPECT_EQ(grid.off_grid, 0) << "a sample off the 2.5 ms grid: a bad packet was published";
@@ -525,7 +554,7 @@ TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
 // it by hand: driver_runtime_test --gtest_also_run_disabled_tests
 // --gtest_filter='*Soak*'.  Issue 4 stays open on it.
 TEST(DriverRuntime, DISABLED_TenMinuteAcceleratedSoak) {
-  soak("rt_soak", 26, 4, 0.00002, 600, 200s);
+  soak("rt_soak", 26, 5, 0.00002, 600, 145s);
 }
 
 }  // namespace

@@ -110,7 +110,14 @@ TEST(SerialLink, WhatOverflowsTheHostBufferIsCountedAsUndelivered) {
   link.setHostBuffer(1000);
   const std::uint64_t sent = pushWithoutReading(link, 60'000);
   EXPECT_GT(link.bytesUndelivered(), 30'000u);
-  EXPECT_EQ(link.overruns(), 1u) << "one stall of the reader, one run";
+  // One stall of the reader; the kernel moves pty bytes to the line
+  // discipline asynchronously, so the run may break where it made room.
+  EXPECT_GE(link.overruns(), 1u);
+  ASSERT_EQ(link.overrunLog().size(), link.overruns());
+  std::uint64_t logged = 0;
+  for (const auto& o : link.overrunLog()) logged += o.bytes;
+  EXPECT_EQ(logged, link.bytesUndelivered());
+  EXPECT_GT(link.overrunLog().front().start_s, 0.5) << "the pty and the buffer held the first ~19 kB (1.6 s)";
   EXPECT_EQ(link.hostBufferPeak(), 1000u);
   // Every byte sent is either read by the host or counted undelivered.
   const std::vector<std::uint8_t> got = drainAsHost(link, path, 1000.0);

@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--truth-file", truth_path, "Also write the truth as CSV to this file (same rate as SIM_TRUTH)");
   app.add_option("--stats-file", stats_path,
                  "At exit, write serial port 1's line counters to this file (key: value lines): bytes sent, "
-                 "bytes the host never read because its buffers overflowed (bytes_undelivered, overruns), "
-                 "corrupted bytes, dropped messages");
+                 "bytes the host never read because its buffers overflowed (bytes_undelivered, overruns, and an "
+                 "'overrun: START_S BYTES' line each), corrupted bytes, dropped messages");
   app.add_option("--truth-divisor", truth_divisor, "Publish SIM_TRUTH every N IMU ticks (800/N Hz)")
       ->capture_default_str()->check(CLI::Range(1, 800));
   try {
@@ -194,6 +194,9 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(line.bytes_undelivered),
                  static_cast<unsigned long long>(line.overruns), static_cast<unsigned long long>(line.bytes_corrupted),
                  static_cast<unsigned long long>(line.messages_dropped), line.host_buffer, line.host_buffer_peak);
+    // One line per overrun: when it began [s simulated] and the bytes it lost.
+    for (const auto& o : line.overrun_log)
+      std::fprintf(f, "overrun: %.4f %llu\n", o.start_s, static_cast<unsigned long long>(o.bytes));
     if (std::fclose(f) != 0) {
       spdlog::error("--stats-file {}: cannot write it", stats_path);
       return 1;

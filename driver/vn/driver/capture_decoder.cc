@@ -150,6 +150,7 @@ std::string CaptureDecoder::statsText() const {
   line("bytes discarded", p.bytes_discarded);
   line("resyncs", p.resyncs);
   line("binary CRC failures", p.binary_crc_failures);
+  line("binary packets unframed (swallowed the next sync byte)", p.binary_unframed);
   line("ASCII checksum failures", p.ascii_checksum_failures);
   for (int k = 0; k < protocol::kMessageKindCount; ++k)
     line(std::string(protocol::messageKindName(static_cast<protocol::MessageKind>(k))) + " messages",

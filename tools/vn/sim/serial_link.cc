@@ -71,7 +71,7 @@ void SerialLink::drainHost() {
   }
 }
 
-void SerialLink::deliver(std::span<const std::uint8_t> bytes) {
+void SerialLink::deliver(std::span<const std::uint8_t> bytes, double now) {
   drainHost();
   // In order: nothing may overtake the bytes still waiting.
   if (host_.empty()) bytes = bytes.subspan(port_.write(bytes));
@@ -84,8 +84,13 @@ void SerialLink::deliver(std::span<const std::uint8_t> bytes) {
   host_.insert(host_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(kept));
   host_peak_ = std::max(host_peak_, host_.size());
   if (kept < bytes.size()) {  // an overrun: as when nobody reads a real port
-    undelivered_ += bytes.size() - kept;
-    if (!overrunning_) ++overruns_;
+    const std::uint64_t lost = bytes.size() - kept;
+    undelivered_ += lost;
+    if (!overrunning_) {
+      ++overruns_;
+      if (overrun_log_.size() < kMaxOverrunLog) overrun_log_.push_back({now, 0});
+    }
+    if (overruns_ <= kMaxOverrunLog) overrun_log_.back().bytes += lost;
     overrunning_ = true;
   }
 }
@@ -121,7 +126,7 @@ void SerialLink::flush(double now) {
       }
       chunk_.swap(faulty_);
     }
-    deliver(chunk_);
+    deliver(chunk_, now);
     queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(n));
     bytes_sent_ += n;
     pacer_.consume(now, n, !queue_.empty());

@@ -76,6 +76,16 @@ class SerialLink {
   std::uint64_t overruns() const { return overruns_; }
   // Most bytes ever waiting in the host buffer beyond the pty's own.
   std::size_t hostBufferPeak() const { return host_peak_; }
+  // The overruns so far (the first kMaxOverrunLog): when each began, in
+  // simulated seconds, and the bytes it lost, so a test can tell the losses
+  // inside its window from those before (nobody reading before a host opens
+  // the port is an overrun too).
+  struct Overrun {
+    double start_s = 0;
+    std::uint64_t bytes = 0;
+  };
+  static constexpr std::size_t kMaxOverrunLog = 4096;
+  const std::vector<Overrun>& overrunLog() const { return overrun_log_; }
   std::uint64_t bytesCorrupted() const { return corrupted_; }
   std::uint64_t messagesDropped() const { return dropped_; }
   bool hostBaudMatches() const;
@@ -83,7 +93,7 @@ class SerialLink {
  private:
   std::uint8_t garble(std::uint8_t byte);
   // Hands line bytes to the host end: the pty, or the host buffer behind it.
-  void deliver(std::span<const std::uint8_t> bytes);
+  void deliver(std::span<const std::uint8_t> bytes, double now);
   // Moves what waits in the host buffer into the pty, as far as it takes it.
   void drainHost();
   // Switches the baud once the bytes queued before the request have left.
@@ -109,6 +119,7 @@ class SerialLink {
   std::uint64_t undelivered_ = 0;
   std::uint64_t overruns_ = 0;
   bool overrunning_ = false;
+  std::vector<Overrun> overrun_log_;
   std::vector<std::uint8_t> drain_;
 };
 

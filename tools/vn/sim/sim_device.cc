@@ -193,6 +193,8 @@ LinkStats SimDevice::linkStats(SerialPort p) const {
     total.messages_dropped += port.link->messagesDropped();
     total.host_buffer = port.link->hostBuffer();
     total.host_buffer_peak = std::max(total.host_buffer_peak, port.link->hostBufferPeak());
+    const auto& log = port.link->overrunLog();
+    total.overrun_log.insert(total.overrun_log.end(), log.begin(), log.end());
   }
   return total;
 }

@@ -51,6 +51,7 @@ struct LinkStats {
   std::uint64_t messages_dropped = 0;   // device output buffer overflow (outputs above the baud)
   std::size_t host_buffer = 0;          // host buffer behind the pty [bytes]
   std::size_t host_buffer_peak = 0;     // most of it ever used [bytes]
+  std::vector<SerialLink::Overrun> overrun_log;  // when each overrun began [s simulated], bytes lost
 };
 
 class SimDevice {
