@@ -543,15 +543,20 @@ TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
   soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
 }
 
-// Ten minutes of device time at four times real time, with rare corruption.
-// Not faster: at 10x vn-sim's pty drops bytes even for `cat` (its writes
-// find the pty full), which would be losses no driver can avoid.
+// Ten minutes of device time at five times real time (about 125 s wall,
+// within the 150 s budget), with rare corruption.  vn-sim keeps what the pty
+// refuses in a host buffer of 64 KiB x speed and reports what overflows it,
+// so bytes it could not deliver (a starved reader) are told from packets the
+// driver lost.
 //
-// DISABLED in the suite: it fails on the shared 2-core machine (39 819 IMU
-// samples missing in 1 852 gaps over the 600 s; ~4.4 MB never reached the
-// driver's read(), so the loss is upstream of the parser - vn-sim's output
-// buffer or pty while the reader was starved - but not yet confirmed).  Run
-// it by hand: driver_runtime_test --gtest_also_run_disabled_tests
+// DISABLED in the suite: not reliable under load on the shared 2-core
+// machine.  Four runs while other helpers built (load 12-16): three passed
+// (missing samples all explained by counted corruption or by vn-sim's
+// overruns while streaming: 0, 1.33 MB and 1.59 MB undelivered; nothing bad
+// published), one failed its wall budget: 590.4 s of device time covered in
+// the 145 s (vn-sim and the driver below 5x), 2780 missing in 1868 gaps,
+// 140 184 bytes undelivered in one overrun, nothing bad published.  Run it
+// by hand: driver_runtime_test --gtest_also_run_disabled_tests
 // --gtest_filter='*Soak*'.  Issue 4 stays open on it.
 TEST(DriverRuntime, DISABLED_TenMinuteAcceleratedSoak) {
   soak("rt_soak", 26, 5, 0.00002, 600, 145s);

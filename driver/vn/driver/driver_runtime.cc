@@ -136,8 +136,10 @@ struct DriverRuntime::State {
     }
     // Values out of the sensors' ranges or a time stamp off the output's grid:
     // a corrupted packet whose CRC matched by chance (message_builder.h).
-    const std::int64_t period_ns =
-        match->config.rate_divisor == 0 ? 0 : std::int64_t{match->config.rate_divisor} * 1'000'000'000 / protocol::binary::kImuRateHz;
+    // A polled output ($VNBOM, async mode 0) has no time grid.
+    const std::int64_t period_ns = match->config.rate_divisor == 0 || match->config.async_mode == 0
+                                       ? 0
+                                       : std::int64_t{match->config.rate_divisor} * 1'000'000'000 / protocol::binary::kImuRateHz;
     if (!plausibility.check(decoded, match->register_id - 75, period_ns)) {
       ++status.packets_implausible;
       return;
