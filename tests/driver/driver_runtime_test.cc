@@ -14,14 +14,19 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <condition_variable>
+#include <cstdlib>
 #include <deque>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "sim_process.h"
+#include "vn/driver/driver_config.h"
+#include "vn/protocol/binary_output.h"
 #include "vn/imu_t.hpp"
 #include "vn/reg_reply_t.hpp"
 
@@ -506,18 +511,47 @@ TEST(DriverRuntime, FactoryRestoreMidStreamIsDetectedAndReconfigured) {
 // static device reads, and every missing slot explained by a corruption the
 // parser counted (a corrupted packet fails its CRC or is discarded as
 // garbage: at least one CRC failure or one resync per lost packet).
+// vn-sim's --stats-file: "key: value" lines, and "overrun: START_S BYTES" ones.
+struct SimStats {
+  std::map<std::string, double> values;
+  std::vector<std::pair<double, double>> overruns;  // (simulated start [s], bytes lost)
+};
+SimStats readSimStats(const std::string& path) {
+  SimStats out;
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return out;
+  char line[256];
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    char key[64];
+    double a = 0, b = 0;
+    const int n = std::sscanf(line, " %63[^:]: %lf %lf", key, &a, &b);
+    if (n == 3 && std::string(key) == "overrun") out.overruns.emplace_back(a, b);
+    else if (n == 2) out.values[key] = a;
+  }
+  std::fclose(f);
+  return out;
+}
+
 void soak(const std::string& tag, int offset, double speed, double corrupt, double device_s,
           std::chrono::seconds wall) {
   const std::string port = testing::uniquePath(tag);
+  const std::string stats_path = port + ".stats";
+  std::remove(stats_path.c_str());
   std::vector<std::string> args = {"--port", port, "--scenario", "static", "--speed", std::to_string(speed),
                                    "--lcm-url", testing::uniqueLcm(offset), "--duration",
-                                   std::to_string(device_s + 60), "--seed", "7"};
+                                   std::to_string(device_s + 60), "--seed", "7", "--stats-file", stats_path};
   if (corrupt > 0) args.insert(args.end(), {"--corrupt", std::to_string(corrupt)});
   Process sim(kSim, args);
   ASSERT_TRUE(testing::waitForPath(port, 10s));
   Recorder rec;
   auto o = optionsFor(port);
   o.status_period = 1000ms;
+  // VN_SOAK_RAW_LOG=FILE keeps the bytes the driver read, for `vn-driver --decode`.
+  std::ofstream raw_log;
+  if (const char* raw_path = std::getenv("VN_SOAK_RAW_LOG")) {
+    raw_log.open(raw_path, std::ios::binary);
+    o.raw_log = &raw_log;
+  }
   RuntimeThread rt(o, rec);
   ASSERT_TRUE(rt.ok()) << rt.error();
   ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
@@ -528,6 +562,33 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
   const auto deadline = Clock::now() + wall;
   while (Clock::now() < deadline && covered(rec.imu()) < device_s) std::this_thread::sleep_for(500ms);
   rt.stop();  // publishes the final counters
+  sim.stop();  // writes its line counters
+  SimStats line = readSimStats(stats_path);
+  std::remove(stats_path.c_str());
+  auto& sim_stats = line.values;
+  ASSERT_TRUE(sim_stats.count("bytes_undelivered")) << "vn-sim wrote no " << stats_path;
+  ASSERT_EQ(line.overruns.size(), static_cast<std::size_t>(sim_stats["overruns"]));
+  // Only overruns that began inside the window count: before the driver
+  // streams, nobody reads the port (or reads it at another baud).  TimeStartup
+  // is vn-sim's simulated time (no reset in this run); one tick of margin.
+  const double window_start_s = rec.imuCount() > from ? static_cast<double>(rec.imu()[from].startup_ns) * 1e-9 : 0.0;
+  std::int64_t undelivered = 0, overruns = 0;
+  for (const auto& [start_s, bytes] : line.overruns) {
+    if (start_s < window_start_s - 0.00125) continue;
+    undelivered += static_cast<std::int64_t>(bytes);
+    ++overruns;
+  }
+  // Packets the sim could not deliver (the host's buffers overflowed while
+  // the reader was starved) are no driver's loss: at most one IMU packet per
+  // IMU packet's worth of undelivered bytes, plus the two each run cuts.
+  auto outputs = outputRequests(o.config);
+  ASSERT_TRUE(outputs.ok()) << outputs.message();
+  std::size_t imu_packet = 0;
+  for (const auto& out : *outputs)
+    if (out.config.selection.fields[static_cast<int>(protocol::binary::Group::kImu)] != 0)
+      imu_packet = protocol::binary::packetSize(out.config.selection);
+  ASSERT_GT(imu_packet, 0u);
+  const std::int64_t undeliverable = undelivered / static_cast<std::int64_t>(imu_packet) + 2 * overruns;
   const auto all = rec.imu();
   const status_t last = rec.lastStatus();
   std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
@@ -538,41 +599,52 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
               static_cast<long long>(grid.gaps), static_cast<long long>(grid.longest_gap),
               static_cast<long long>(last.crc_failures), static_cast<long long>(last.resyncs),
               static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
+  std::printf("%s: vn-sim sent %.0f bytes, %.0f never reached the driver in %.0f overruns of its %.0f-byte host "
+              "buffer (peak use %.0f), of them %lld bytes in %lld overruns while streaming (<= %lld IMU packets); "
+              "driver: %lld implausible packets dropped\n",
+              tag.c_str(), sim_stats["bytes_sent"], sim_stats["bytes_undelivered"], sim_stats["overruns"],
+              sim_stats["host_buffer"], sim_stats["host_buffer_peak"], static_cast<long long>(undelivered),
+              static_cast<long long>(overruns), static_cast<long long>(undeliverable),
+              static_cast<long long>(last.packets_implausible));
   EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
   EXPECT_EQ(grid.off_grid, 0) << "a sample off the 2.5 ms grid: a bad packet was published";
   EXPECT_EQ(grid.device_resets, 0);
   expectPlausibleStatic(window);
   if (corrupt > 0) {
     EXPECT_GT(last.crc_failures, 0) << "no corruption reached the parser";
-    EXPECT_LE(grid.missing, last.crc_failures + last.resyncs) << "intact packets were lost";
+    EXPECT_LE(grid.missing, last.crc_failures + last.resyncs + undeliverable) << "intact packets were lost";
   } else {
-    EXPECT_EQ(grid.missing, 0) << "intact packets were lost";
+    EXPECT_LE(grid.missing, undeliverable) << "intact packets were lost";
     EXPECT_EQ(last.crc_failures, 0);
   }
 }
 
-// DISABLED in the suite: with vn-sim's seeded corruption one packet at
-// TimeStartup 7.49 s loses a byte inside its payload, and the CRC-16 over the
-// shifted bytes matches by chance, so the driver publishes it (|a| 4e-9,
-// |w| 4.5e8).  CRC and header checks cannot catch it; the fix left for issue 4
-// is to require the next frame start right after a packet when those bytes
-// are already received.  Run it: --gtest_also_run_disabled_tests.
-TEST(DriverRuntime, DISABLED_CorruptedBytesAreSkippedAndNeverPublished) {
+// With vn-sim's seeded corruption one packet at TimeStartup 7.49 s loses a
+// byte inside its payload and the CRC-16 over the shifted bytes matches by
+// chance (it was published once: |a| 4e-9, |w| 4.5e8).  The stream parser's
+// framing rule (a packet that swallowed the next sync byte) and the driver's
+// PlausibilityCheck (sensor ranges, TimeStartup grid) now keep it out.
+TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
   soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
 }
 
-// Ten minutes of device time at four times real time, with rare corruption.
-// Not faster: at 10x vn-sim's pty drops bytes even for `cat` (its writes
-// find the pty full), which would be losses no driver can avoid.
+// Ten minutes of device time at five times real time (about 125 s wall,
+// within the 150 s budget), with rare corruption.  vn-sim keeps what the pty
+// refuses in a host buffer of 64 KiB x speed and reports what overflows it,
+// so bytes it could not deliver (a starved reader) are told from packets the
+// driver lost.
 //
-// DISABLED in the suite: it fails on the shared 2-core machine (39 819 IMU
-// samples missing in 1 852 gaps over the 600 s; ~4.4 MB never reached the
-// driver's read(), so the loss is upstream of the parser - vn-sim's output
-// buffer or pty while the reader was starved - but not yet confirmed).  Run
-// it by hand: driver_runtime_test --gtest_also_run_disabled_tests
+// DISABLED in the suite: not reliable under load on the shared 2-core
+// machine.  Four runs while other helpers built (load 12-16): three passed
+// (missing samples all explained by counted corruption or by vn-sim's
+// overruns while streaming: 0, 1.33 MB and 1.59 MB undelivered; nothing bad
+// published), one failed its wall budget: 590.4 s of device time covered in
+// the 145 s (vn-sim and the driver below 5x), 2780 missing in 1868 gaps,
+// 140 184 bytes undelivered in one overrun, nothing bad published.  Run it
+// by hand: driver_runtime_test --gtest_also_run_disabled_tests
 // --gtest_filter='*Soak*'.  Issue 4 stays open on it.
 TEST(DriverRuntime, DISABLED_TenMinuteAcceleratedSoak) {
-  soak("rt_soak", 26, 4, 0.00002, 600, 200s);
+  soak("rt_soak", 26, 5, 0.00002, 600, 145s);
 }
 
 }  // namespace
