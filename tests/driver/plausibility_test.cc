@@ -211,5 +211,26 @@ TEST(Plausibility, ADeviceResetStartsANewTimeLineAfterOnePacket) {
   EXPECT_TRUE(check.check(staticImu(1'000'000), 0, kPeriodNs).ok());
 }
 
+TEST(Plausibility, APolledCopyOffTheGridIsAcceptedOnceAfterItsPoll) {
+  PlausibilityCheck check;
+  const std::uint64_t t0 = 3'000'000'000;
+  ASSERT_TRUE(check.check(staticImu(t0), 0, kPeriodNs).ok());
+  const std::uint64_t polled = t0 + kPeriodNs / 2;  // $VNBOM answered between two async packets
+  EXPECT_FALSE(check.check(staticImu(polled), 0, kPeriodNs).ok()) << "no poll sent: off the grid";
+  check.expectPolled(0);
+  EXPECT_TRUE(check.check(staticImu(polled + 1'000), 0, kPeriodNs).ok()) << "the poll's answer";
+  // The async time line goes on from t0, and only one copy was forgiven.
+  EXPECT_TRUE(check.check(staticImu(t0 + kPeriodNs), 0, kPeriodNs).ok());
+  EXPECT_FALSE(check.check(staticImu(t0 + kPeriodNs + kPeriodNs / 2), 0, kPeriodNs).ok());
+  // The allowance ends after kPolledWindow packets of that output.
+  check.expectPolled(0);
+  std::uint64_t t = t0 + kPeriodNs;
+  for (int i = 0; i < PlausibilityCheck::kPolledWindow; ++i) {
+    t += kPeriodNs;
+    ASSERT_TRUE(check.check(staticImu(t), 0, kPeriodNs).ok());
+  }
+  EXPECT_FALSE(check.check(staticImu(t + kPeriodNs / 2), 0, kPeriodNs).ok());
+}
+
 }  // namespace
 }  // namespace vn::driver

@@ -120,7 +120,10 @@ struct DriverRuntime::State {
     encodeAndPublish(reply_channel, reply);
   }
   void serve(DeviceSession* session) {
-    while (auto reply = service.serveOne(session)) publishReply(*reply);
+    while (auto reply = service.serveOne(session)) {
+      if (const int polled = service.takeSentBinaryPoll()) plausibility.expectPolled(polled - 1);
+      publishReply(*reply);
+    }
   }
 
   void onBinary(const protocol::Message& m, std::int64_t now) {

@@ -409,15 +409,21 @@ Status PlausibilityCheck::checkTime(std::int64_t t, int output, std::int64_t per
     const double off = std::abs(static_cast<double>(step - k * period_ns));
     return k >= 1 && off <= limits_.period_tolerance * static_cast<double>(period_ns);
   };
+  const bool polled_may_arrive = line.polled_window > 0;
+  if (polled_may_arrive) --line.polled_window;
   if (!line.anchored || fits(line.last_ns)) {
-    line = TimeLine{true, t, false, 0};
+    line = TimeLine{true, t, false, 0, line.polled_window};
+    return Status::Ok();
+  }
+  if (polled_may_arrive && t > line.last_ns) {
+    line.polled_window = 0;  // the polled copy: the async time line goes on from last_ns
     return Status::Ok();
   }
   // A step the time line cannot make: a corrupted time stamp, or a reset of
   // the device.  A second packet that follows this one consistently starts
   // the new time line.
   if (line.has_candidate && fits(line.candidate_ns)) {
-    line = TimeLine{true, t, false, 0};
+    line = TimeLine{true, t, false, 0, 0};
     return Status::Ok();
   }
   const std::int64_t last = line.last_ns;
@@ -427,6 +433,10 @@ Status PlausibilityCheck::checkTime(std::int64_t t, int output, std::int64_t per
                        " ns of the same output; the next one must come later by a whole number of periods (" +
                        std::to_string(period_ns) + " ns) and less than " +
                        std::to_string(limits_.max_time_step_ns / 1'000'000'000) + " s");
+}
+
+void PlausibilityCheck::expectPolled(int output) {
+  if (output >= 0 && output < kMaxOutputs) lines_[output].polled_window = kPolledWindow;
 }
 
 Status PlausibilityCheck::check(const bin::BinaryOutput& out, int output, std::int64_t period_ns) {

@@ -108,6 +108,11 @@ class PlausibilityCheck {
   protocol::Status check(const protocol::binary::BinaryOutput& out, int output = -1, std::int64_t period_ns = 0);
   // Forgets the time lines (a new connection or configuration).
   void reset();
+  // A $VNBOM for `output` (0-2) was sent: its answer is a copy of the output
+  // at the poll's instant, off the async grid.  One off-grid packet among the
+  // next kPolledWindow of that output is accepted without moving the time line.
+  void expectPolled(int output);
+  static constexpr int kPolledWindow = 4;
 
   const PlausibilityLimits& limits() const { return limits_; }
 
@@ -120,6 +125,7 @@ class PlausibilityCheck {
     std::int64_t last_ns = 0;
     bool has_candidate = false;  // a rejected step that may start a new time line
     std::int64_t candidate_ns = 0;
+    int polled_window = 0;  // packets left in which a polled copy may arrive
   };
   PlausibilityLimits limits_;
   TimeLine lines_[kMaxOutputs];

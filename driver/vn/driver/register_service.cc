@@ -191,6 +191,7 @@ reg_reply_t RegisterService::serve(const reg_request_t& request, DeviceSession* 
     reply.ok = s.ok();
     reply.result = s.ok() ? reg_reply_t::RESULT_OK : reg_reply_t::RESULT_NOT_CONNECTED;
     reply.message = s.ok() ? "polled; the packet arrives on the data channels" : s.message();
+    if (s.ok()) sent_binary_poll_ = command.argument;
     return finish(std::move(reply));
   }
   if (op == reg_request_t::OP_RAW)

@@ -17,6 +17,7 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "vn/driver/device_session.h"
@@ -61,6 +62,9 @@ class RegisterService {
 
   std::uint64_t handled() const { return handled_; }
   std::uint64_t failed() const { return failed_; }
+  // The Binary Output Register (1-3) of the last $VNBOM written since the
+  // previous call, 0 if none: its answer arrives as a binary packet.
+  int takeSentBinaryPoll() { return std::exchange(sent_binary_poll_, 0); }
 
  private:
   reg_reply_t finish(reg_reply_t reply);
@@ -71,6 +75,7 @@ class RegisterService {
   WrittenHook on_written_;
   std::uint64_t handled_ = 0;
   std::uint64_t failed_ = 0;
+  int sent_binary_poll_ = 0;
 };
 
 }  // namespace vn::driver
