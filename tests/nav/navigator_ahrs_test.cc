@@ -11,9 +11,10 @@
 namespace vn::nav::testing {
 namespace {
 
-// DISABLED until met: the INS's first updates after the hand-over move the
-// attitude output by 0.07 deg against the 0.05 deg this test allows.
-TEST(NavigatorAhrs, DISABLED_NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
+// Measured: largest output step 0.043 deg (it was 0.07 deg before the INS
+// took the AHRS tilt as correlated with the accelerometer bias and blended
+// its first corrections in).
+TEST(NavigatorAhrs, NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
   auto c = vn::sim::simConfigFromYamlText(
       "seed: 5\nscenario: {name: static, duration: 45, static: {heading: 70, pitch: 2, roll: -3}}\n"
       "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, outages: [\"0:30\"]}\n");
@@ -34,7 +35,7 @@ TEST(NavigatorAhrs, DISABLED_NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutA
   Eigen::Quaterniond prev_q = Eigen::Quaterniond::Identity();
   double max_step = 0.0, max_ahrs_tilt_err = 0.0, max_ahrs_yaw_err = 0.0;
   bool saw_ahrs = false, saw_ins = false;
-  double handover_time = -1.0;
+  double handover_time = -1.0, max_step_time = -1.0;
   while (!sim->done()) {
     const vn::sim::PhysicsSample& s = sim->step();
     ImuSample imu;
@@ -73,15 +74,21 @@ TEST(NavigatorAhrs, DISABLED_NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutA
     }
     // At rest the attitude does not change: once the AHRS has settled (15 s),
     // every change between outputs is a jump.
-    if (sol.valid && prev_valid && t > 15.0) max_step = std::max(max_step, rotationVectorFromQuaternion(sol.q_nb * prev_q.conjugate()).norm());
+    if (sol.valid && prev_valid && t > 15.0) {
+      const double step = rotationVectorFromQuaternion(sol.q_nb * prev_q.conjugate()).norm();
+      if (step > max_step) {
+        max_step = step;
+        max_step_time = t;
+      }
+    }
     prev_valid = sol.valid;
     prev_q = sol.q_nb;
   }
   EXPECT_TRUE(saw_ahrs);
   EXPECT_TRUE(saw_ins);
   EXPECT_GT(handover_time, 30.0);
-  std::printf("AHRS: max tilt error %.3f deg, max yaw error %.3f deg; largest output step %.4f deg (hand-over at %.2f s)\n",
-              max_ahrs_tilt_err / kDeg, max_ahrs_yaw_err / kDeg, max_step / kDeg, handover_time);
+  std::printf("AHRS: max tilt error %.3f deg, max yaw error %.3f deg; largest output step %.4f deg at %.3f s (hand-over at %.2f s)\n",
+              max_ahrs_tilt_err / kDeg, max_ahrs_yaw_err / kDeg, max_step / kDeg, max_step_time, handover_time);
   EXPECT_LT(max_ahrs_tilt_err, 0.5 * kDeg);
   EXPECT_LT(max_ahrs_yaw_err, 3.0 * kDeg);
   EXPECT_LT(max_step, 0.05 * kDeg) << "no jump in the attitude output, hand-over included";

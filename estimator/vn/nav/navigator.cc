@@ -29,6 +29,7 @@ constexpr double kMg = 9.80665e-3;              // m/s^2 per mg
 constexpr double kGaussMarkovAllanPeak = 0.617364;  // Allan peak of a unit Gauss-Markov process
 constexpr double kGpsEpochDecimalYear = 1980.0 + 5.0 / 366.0;  // 1980-01-06 00:00
 constexpr double kSecondsPerYear = 365.2425 * 86400.0;
+constexpr double kAhrsSettleTime = 5.0;  // s after its start before the AHRS tilt is the accelerometer's levelling
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -147,6 +148,9 @@ class InsNavigator final : public Navigator {
     w_ib_.setZero();
     f_b_.setZero();
     gravity_ = gravityNed(0.0, 0.0);
+    blend_q_.setIdentity();
+    blend_until_ = -1e300;
+    ahrs_start_time_ = 1e300;
   }
 
   void setKnownMagneticDisturbance(bool present) override { kmd_ = present; }
@@ -196,6 +200,7 @@ class InsNavigator final : public Navigator {
     const bool first = !have_imu_;
     have_imu_ = true;
     last_imu_time_ = imu.time;
+    decayBlend(imu.dt);
 
     InertialIncrement raw{imu.delta_theta, imu.delta_v, imu.dt};
     InertialIncrement inc = raw;
@@ -409,12 +414,31 @@ class InsNavigator final : public Navigator {
     ahrs_.setKnownMagneticDisturbance(kmd_);
     ahrs_.setKnownAccelerationDisturbance(kad_);
     if (!ahrs_.initialized()) {
-      if (new_mag) (void)ahrs_.initialize(f_b_, mag_last_, ref);
+      if (new_mag && ahrs_.initialize(f_b_, mag_last_, ref)) ahrs_start_time_ = last_imu_time_;
       return;
     }
     ahrs_.propagate(inc.delta_theta, inc.dt);
+    const Eigen::Quaterniond before = ahrs_.attitude();
     ahrs_.updateAccel(f_b_, gravity_.norm());
     if (new_mag) ahrs_.updateMag(mag_last_, ref);
+    if (blending()) absorbCorrection(ahrs_.attitude() * before.conjugate());
+  }
+
+  // ---------------------------------------------------------------- hand-over blending
+  // The attitude output is blend_q_ * (the running filter's attitude); during
+  // the blend window every attitude correction of the filter goes into
+  // blend_q_ instead of the output, and blend_q_ decays to the identity.
+  bool blending() const { return last_imu_time_ <= blend_until_; }
+  void startBlend() {
+    if (o_.handover_blend_time > 0.0) blend_until_ = last_imu_time_ + o_.handover_blend_time;
+  }
+  void absorbCorrection(const Eigen::Quaterniond& correction) {
+    blend_q_ = (blend_q_ * correction.conjugate()).normalized();
+  }
+  void decayBlend(double dt) {
+    if (blend_q_.w() >= 1.0 - 1e-15 || !(o_.handover_blend_time > 0.0)) return;
+    const double k = std::exp(-3.0 * dt / o_.handover_blend_time);
+    blend_q_ = quaternionFromRotationVector(rotationVectorFromQuaternion(blend_q_) * k);
   }
 
   // GNSS is back (or there for the first time) while the AHRS holds the
@@ -440,17 +464,47 @@ class InsNavigator final : public Navigator {
     ErrorMatrix& P = kf_.covariance();
     const Eigen::Matrix3d Pa = ahrs_.attitudeCovariance();
     if (Pa.allFinite() && Pa.trace() > 0.0) P.block<3, 3>(ekf::kAtt, ekf::kAtt) = 0.5 * (Pa + Pa.transpose());
+    // Only a settled AHRS at rest has the accelerometer's levelling as its
+    // tilt (moving, its error is mostly the motion's acceleration; in its
+    // first seconds, its start-up transient).
+    if (x_.v_n.norm() < o_.mag_low_speed && last_imu_time_ - ahrs_start_time_ > kAhrsSettleTime) {
+      correlateTiltWithAccelBias();
+    }
     kf_.condition();
+    startBlend();
+  }
+
+  // Roll and pitch levelled from the accelerometer (the AHRS, the coarse
+  // alignment) carry its bias: the tilt is exactly the one that makes the
+  // biased specific force look like gravity, f_n x phi + C_nb d_ba = 0 for the
+  // horizontal axes.  Telling the filter so (tilt = A d_ba + its own noise,
+  // with the cross-covariance A P_bb) keeps GNSS updates at rest from trading
+  // tilt against bias in steps, and lets turns separate them later.
+  void correlateTiltWithAccelBias() {
+    using namespace ekf;
+    ErrorMatrix& P = kf_.covariance();
+    const double g = gravity_.norm();
+    const Eigen::Matrix3d C = x_.q_nb.toRotationMatrix();
+    Eigen::Matrix<double, 2, 3> A;
+    A.row(0) = C.row(1) / g;   // phi_N =  (C d_ba)_E / g
+    A.row(1) = -C.row(0) / g;  // phi_E = -(C d_ba)_N / g
+    const Eigen::Matrix3d Pbb = P.block<3, 3>(kAccelBias, kAccelBias);
+    const Eigen::Matrix<double, 2, 3> Ptb = A * Pbb;
+    P.block<2, 2>(kAtt, kAtt) += Ptb * A.transpose();
+    P.block<2, 3>(kAtt, kAccelBias) = Ptb;
+    P.block<3, 2>(kAccelBias, kAtt) = Ptb.transpose();
   }
 
   // A loss of GNSS long past the INS's usefulness: the AHRS takes over the attitude.
   void handOverToAhrs() {
     const Eigen::Matrix3d Pa = kf_.covariance().block<3, 3>(ekf::kAtt, ekf::kAtt);
     ahrs_.initialize(x_.q_nb, x_.gyro_bias, Pa);
+    ahrs_start_time_ = last_imu_time_;
     running_ = false;
     align_.reset();
     last_lla_ = Eigen::Vector3d(x_.latitude, x_.longitude, x_.height);
     mode_ = InsMode::kNotTracking;
+    startBlend();
   }
 
   void tryStartFromCourse(const GnssSample& g, const Eigen::Vector3d& sigma_p) {
@@ -573,7 +627,9 @@ class InsNavigator final : public Navigator {
     x_.longitude += dlon;
     x_.height += dh;
     x_.v_n += dv;
-    x_.q_nb = (quaternionFromRotationVector(dx.segment<3>(kAtt)) * x_.q_nb).normalized();
+    const Eigen::Quaterniond attitude_correction = quaternionFromRotationVector(dx.segment<3>(kAtt));
+    x_.q_nb = (attitude_correction * x_.q_nb).normalized();
+    if (blending()) absorbCorrection(attitude_correction);
     x_.gyro_bias += dx.segment<3>(kGyroBias);
     x_.accel_bias += dx.segment<3>(kAccelBias);
     x_.baro_bias += dx(kBaroBias);
@@ -747,7 +803,7 @@ class InsNavigator final : public Navigator {
         // The AHRS solution: attitude only; the position is the last known.
         s.valid = true;
         s.ahrs = true;
-        s.q_nb = ahrs_.attitude();
+        s.q_nb = (blend_q_ * ahrs_.attitude()).normalized();
         s.C_bn = s.q_nb.toRotationMatrix().transpose();
         s.ypr = yprFromDcm(s.C_bn);
         s.gyro_bias = ahrs_.gyroBias();
@@ -774,8 +830,8 @@ class InsNavigator final : public Navigator {
       return;
     }
     s.valid = true;
-    s.q_nb = x_.q_nb;
-    s.C_bn = x_.q_nb.toRotationMatrix().transpose();
+    s.q_nb = (blend_q_ * x_.q_nb).normalized();
+    s.C_bn = s.q_nb.toRotationMatrix().transpose();
     s.ypr = yprFromDcm(s.C_bn);
     s.latitude = x_.latitude;
     s.longitude = x_.longitude;
@@ -784,7 +840,7 @@ class InsNavigator final : public Navigator {
     s.velocity_ned = x_.v_n;
     s.velocity_body = s.C_bn * x_.v_n;
     s.velocity_ecef = rotationNedToEcef(x_.latitude, x_.longitude) * x_.v_n;
-    s.accel_ned = x_.q_nb * f_b_;
+    s.accel_ned = s.q_nb * f_b_;
     s.linear_accel_ned = s.accel_ned + gravity_;
     s.linear_accel_body = s.C_bn * s.linear_accel_ned;
     s.baro_bias = x_.baro_bias;
@@ -815,6 +871,9 @@ class InsNavigator final : public Navigator {
   InertialIncrement prev_raw_;
   Eigen::Vector3d w_ib_ = Eigen::Vector3d::Zero(), f_b_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond blend_q_ = Eigen::Quaterniond::Identity();  // output = blend_q_ * filter attitude
+  double blend_until_ = -1e300;                                   // device time the blend window ends
+  double ahrs_start_time_ = 1e300;                                // device time the AHRS (re)started
 
   double acc_T_ = 0.0;
   Eigen::Matrix3d acc_C_ = Eigen::Matrix3d::Zero();
@@ -903,6 +962,7 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"mag_field_tolerance", positive(o.mag_field_tolerance)},
       {"use_ahrs", boolean(o.use_ahrs)},
       {"ahrs_after_gnss_loss", nonneg(o.ahrs_after_gnss_loss)},
+      {"handover_blend_time", nonneg(o.handover_blend_time)},
       {"has_ahrs_position", boolean(o.has_ahrs_position)},
       {"ahrs_position", vec(o.ahrs_position)},
       {"ahrs", Reader([&o](const YAML::Node& n, const std::string&) -> Status {
@@ -954,6 +1014,9 @@ Result<std::unique_ptr<Navigator>> Navigator::create(const NavigatorOptions& o, 
        !(o.initial_position_sigma.minCoeff() > 0.0) || !(o.initial_velocity_sigma.minCoeff() > 0.0) ||
        !(o.initial_attitude_sigma.minCoeff() > 0.0))) {
     return Status::Error("navigator.initial_*: latitude within +-90 deg, finite values, sigmas > 0");
+  }
+  if (!std::isfinite(o.handover_blend_time) || o.handover_blend_time < 0.0) {
+    return Status::Error("navigator.handover_blend_time: must be >= 0 s (0: no blending)");
   }
   if (Status s = validate(o.ahrs); !s) return s;
   return std::unique_ptr<Navigator>(new InsNavigator(o, wmm));

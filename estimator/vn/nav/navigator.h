@@ -76,6 +76,11 @@ struct NavigatorOptions {
   bool has_ahrs_position = false;           // a position for the WMM reference when no fix was ever seen
   Eigen::Vector3d ahrs_position = Eigen::Vector3d::Zero();  // deg, deg, m
   AhrsOptions ahrs;                         // YAML: `ahrs:` mapping (ahrs_filter.h)
+  // After a hand-over (AHRS -> INS or back) the new filter's first
+  // corrections are not passed to the attitude output at once but blended in
+  // over about this time (an exponential with a third of it as time
+  // constant), so the output turns smoothly instead of stepping.
+  double handover_blend_time = 2.0;         // s; 0: no blending
 
   // Optional initial state (skips the self-alignment); sigmas are 1 sigma.
   bool has_initial_state = false;
