@@ -91,6 +91,17 @@ NavigatorOptions navOptions(const vn::sim::SimConfig& c) {
 // DISABLED in the suite until the target is met (issue 5 stays open): measured
 // pitch 0.022 deg and roll 0.053 deg RMS against 0.02 deg (seed 1); position,
 // velocity and heading meet theirs.  Run with --gtest_also_run_disabled_tests.
+// Diagnosis (session 3): the roll error is a body-fixed offset of -0.046 deg
+// that the filter's accelerometer-y bias absorbs (estimate off by 0.85 mg =
+// 0.049 deg x g).  It follows the simulated accelerometer misalignment (vn-sim
+// draws 0.05 deg 1 sigma per element): its z-axis row picks up the lateral
+// acceleration of the turns (S_a(2,1) = 0.083 deg for seed 1), which the
+// vertical channel sees exactly as a roll error would; body-fixed roll and the
+// y bias cannot be told apart on a drive.  With the misalignment set to zero
+// (test below) roll drops to 0.029 deg; gyro g-sensitivity, gyro
+// misalignment and temperature drift set to zero change it by < 0.001 deg.
+// With a perfect IMU the filter reaches 0.017 / 0.018 deg, so 0.02 deg is near
+// the floor of GNSS velocity aiding at 0.05 m/s.
 TEST(InsAccuracy, DISABLED_DriveWithGnssMagAndBaroMeetsTheTargets) {
   const auto c = config(driveYaml(240.0, 1));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
@@ -105,6 +116,53 @@ TEST(InsAccuracy, DISABLED_DriveWithGnssMagAndBaroMeetsTheTargets) {
   }
 }
 
+// The diagnosis above as a reproducible run: the same drive with an ideally
+// aligned accelerometer triad.  DISABLED: measured pitch 0.0215, roll 0.0288
+// deg RMS (still above 0.02); the rest met.
+TEST(InsAccuracy, DISABLED_DriveWithAnAlignedAccelerometerMeetsTheTiltTarget) {
+  const auto c = config(driveYaml(240.0, 1) + "imu: {accel: {misalignment_sigma: 0}}\n");
+  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+  EXPECT_FALSE(r.any_nan);
+  const Scores s = score(r, 60.0);
+  print("drive, accelerometer misalignment 0 (diagnosis)", s);
+  expectTargets(s);
+}
+
+// Error budget, run by hand (DISABLED_ only to keep the suite's time): the same
+// runs with every simulated IMU error set to zero.  Measured: drive (seed 1)
+// pitch 0.0171, roll 0.0176 deg; positions only (seed 4, the filter told the
+// IMU is nearly perfect) horizontal 0.51 m, velocity 0.073 m/s, heading
+// 0.156 deg -- the positions-only shortfall is not the IMU's.
+constexpr const char* kPerfectImu =
+    "imu: {gyro: {noise_density: 0, bias_instability: 0, turn_on_bias_sigma: 0, scale_factor_sigma: 0, "
+    "misalignment_sigma: 0, temperature_sigma: 0, g_sensitivity_sigma: 0}, accel: {noise_density: 0, "
+    "bias_instability: 0, turn_on_bias_sigma: 0, scale_factor_sigma: 0, misalignment_sigma: 0, "
+    "temperature_sigma: 0}}\n";
+
+TEST(InsAccuracy, DISABLED_ErrorBudgetDriveWithAPerfectImu) {
+  const auto c = config(driveYaml(240.0, 1) + kPerfectImu);
+  const Scores s = score(runNavigator(c, navOptions(c), HarnessOptions{}), 60.0);
+  print("drive, perfect IMU (error budget)", s);
+  expectTargets(s);
+}
+
+TEST(InsAccuracy, DISABLED_ErrorBudgetPositionsOnlyWithAPerfectImu) {
+  const auto c = config(driveYaml(240.0, 4) + kPerfectImu);
+  NavigatorOptions o = navOptions(c);
+  o.gyro_noise_density = 0.0001;
+  o.accel_noise_density = 0.005;
+  o.gyro_bias_instability = 0.1;
+  o.accel_bias_instability = 0.001;
+  HarnessOptions h;
+  h.imu_decimation = 4;
+  h.gnss_velocity = false;
+  h.use_mag = false;
+  h.use_baro = false;
+  const Scores s = score(runNavigator(c, o, h), 60.0);
+  print("positions only, perfect IMU (error budget)", s);
+  expectTargets(s);
+}
+
 TEST(InsAccuracy, DriveFilterIsConsistent) {
   const auto c = config(driveYaml(240.0, 2));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
@@ -116,7 +174,12 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
 }
 
 // DISABLED until met: worst horizontal error 5.6 m against 5 m (re-converged
-// to 0.38 m within 10 s, which is met).
+// to 0.38 m within 10 s, which is met).  Session 3: the worst is the second
+// outage (170-200 s); the tilt error grows there from 0.02-0.04 to 0.07 deg
+// (pitch -0.07, roll +0.06), and 0.07 deg x g over 30 s is 5.4 m.  Tuning the
+// bias instability / correlation time / initial accelerometer bias sigma
+// moved it between 5.6 and 6.2 m; no single simulated error source
+// (accelerometer misalignment, g-sensitivity, temperature) explains it.
 TEST(InsAccuracy, DISABLED_ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
   const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
@@ -136,6 +199,14 @@ TEST(InsAccuracy, DISABLED_ThirtySecondOutagesStayWithinFiveMetresAndReconvergeI
 
 // DISABLED until met: horizontal 0.62 m, vertical 0.35 m, velocity 0.116 m/s,
 // pitch 0.061, roll 0.041, heading 0.42 deg RMS against 0.35/0.35/0.04/0.02/0.02/0.15.
+// Session 3: the error stays at this level for the whole run (not a slow
+// start-up).  With a perfect simulated IMU, and the filter told so (noise and
+// bias instability 1/30 of the VN-200's), it is still 0.51 m / 0.073 m/s /
+// heading 0.16 deg, against 0.19 m / 0.014 m/s / 0.04 deg when GNSS velocity is
+// given too: heading (and with it the velocity) is observed only through the
+// accelerations of the route when only positions come in.  Not a time offset
+// (the position error does not follow the velocity), not the 200 Hz
+// decimation (800 Hz gives the same); the gate never matters (x2 changes nothing).
 TEST(InsAccuracy, DISABLED_PositionsOnlyAt200HzSelfAlignsAndMeetsTheTargets) {
   const auto c = config(driveYaml(240.0, 4));
   HarnessOptions h;
