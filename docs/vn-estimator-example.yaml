@@ -3,6 +3,7 @@
 navigator:                     # the INS filter's options, every one in estimator/vn/nav/navigator.h
   antenna_offset: [0, 0, 0]    #   m, body (register 57)
   gnss_loss_timeout: 45        #   s without fixes -> Loss of GNSS
+  handover_blend_time: 2.0     #   s the attitude output blends in the new filter after an AHRS <-> INS hand-over (0: off)
 # heave:                       # register 116's parameters: see estimator/vn/nav/heave_filter.h
 #   delay: 50                  #   s
 heave_enabled: true            # run the heave filter, publish HEAVE
