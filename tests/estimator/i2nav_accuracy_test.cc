@@ -73,6 +73,8 @@ Result<std::vector<I2navNavRecord>> runEstimator(const std::string& dir, const s
 // DISABLED until met (issue 5): horizontal 0.52 m, vertical 0.33 m, velocity
 // 0.110 m/s, roll 0.074, pitch 0.087, heading 0.34 deg RMS against
 // 0.35/0.35/0.04/0.02/0.02/0.15.  Run with --gtest_also_run_disabled_tests.
+// Re-measured in session 3 with the same figures; why positions only fall
+// short (even with a perfect IMU): tests/nav/ins_accuracy_test.cc.
 TEST(I2navAccuracy, DISABLED_DriveFromIncrementsAndPositionsOnlyMeetsTheIssueTargets) {
   const std::string dir = vn::driver::testing::uniquePath("est_i2nav_drive");
   std::filesystem::create_directories(dir);
