@@ -94,5 +94,84 @@ TEST(NavigatorAhrs, NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
   EXPECT_LT(max_step, 0.05 * kDeg) << "no jump in the attitude output, hand-over included";
 }
 
+struct HandOverRun {
+  double max_step_after_handover = 0.0;  // rad, largest output step in the 2 s after the hand-over
+  double handover_time = -1.0;
+  Eigen::Quaterniond final_q = Eigen::Quaterniond::Identity();
+};
+
+HandOverRun runHandOver(double blend_time) {
+  HandOverRun out;
+  auto c = vn::sim::simConfigFromYamlText(
+      "seed: 6\nscenario: {name: static, duration: 40, static: {heading: 200, pitch: -1, roll: 4}}\n"
+      "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, outages: [\"0:30\"]}\n");
+  EXPECT_TRUE(c.ok());
+  if (!c.ok()) return out;
+  auto sim = vn::sim::PhysicsSimulation::create(*c, VN_DATA_DIR);
+  auto wmm = MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
+  EXPECT_TRUE(sim.ok() && wmm.ok());
+  if (!sim.ok() || !wmm.ok()) return out;
+  NavigatorOptions o;
+  o.decimal_year = c->scenario_options.decimal_year;
+  o.has_ahrs_position = true;
+  o.ahrs_position = Eigen::Vector3d(c->scenario_options.latitude_deg, c->scenario_options.longitude_deg,
+                                    c->scenario_options.height);
+  o.handover_blend_time = blend_time;
+  auto nav = Navigator::create(o, &*wmm);
+  EXPECT_TRUE(nav.ok());
+  if (!nav.ok()) return out;
+  const Eigen::Matrix3d mag_C = c->mag.soft_iron.inverse();
+  Eigen::Quaterniond prev_q = Eigen::Quaterniond::Identity();
+  bool prev_valid = false;
+  while (!sim->done()) {
+    const vn::sim::PhysicsSample& s = sim->step();
+    ImuSample imu;
+    imu.time = s.truth.truth.time;
+    imu.dt = s.imu.dt;
+    imu.delta_theta = s.imu.delta_theta;
+    imu.delta_v = s.imu.delta_v;
+    imu.has_mag = true;
+    imu.mag = mag_C * (s.mag - c->mag.hard_iron);
+    (*nav)->addImu(imu);
+    if (s.gnss) {
+      GnssSample g;
+      g.time = s.gnss->time;
+      g.fix = static_cast<int>(s.gnss->fix);
+      g.latitude = s.gnss->latitude;
+      g.longitude = s.gnss->longitude;
+      g.height = s.gnss->height;
+      g.position_sigma = s.gnss->position_sigma_ned;
+      g.has_velocity = g.fix >= 2;
+      g.velocity_ned = s.gnss->velocity_ned;
+      g.velocity_sigma = 0.05;
+      (*nav)->addGnss(g);
+    }
+    const NavSolution& sol = (*nav)->solution();
+    if (sol.valid && !sol.ahrs && out.handover_time < 0.0) out.handover_time = imu.time;
+    if (sol.valid && prev_valid && out.handover_time > 0.0 && imu.time <= out.handover_time + 2.0) {
+      out.max_step_after_handover =
+          std::max(out.max_step_after_handover, rotationVectorFromQuaternion(sol.q_nb * prev_q.conjugate()).norm());
+    }
+    prev_valid = sol.valid;
+    prev_q = sol.q_nb;
+  }
+  out.final_q = prev_q;
+  return out;
+}
+
+// handover_blend_time: the INS's first corrections reach the output smoothed
+// (no larger steps than without the blend), and the blend dies out: 8 s
+// later the output is the filter's own attitude.
+TEST(NavigatorAhrs, HandOverBlendSmoothsTheFirstCorrectionsAndDiesOut) {
+  const HandOverRun blended = runHandOver(2.0);
+  const HandOverRun plain = runHandOver(0.0);
+  std::printf("largest step in the 2 s after the hand-over: %.4f deg blended, %.4f deg without\n",
+              blended.max_step_after_handover / kDeg, plain.max_step_after_handover / kDeg);
+  EXPECT_GT(blended.handover_time, 30.0);
+  EXPECT_NEAR(blended.handover_time, plain.handover_time, 1e-9);
+  EXPECT_LE(blended.max_step_after_handover, plain.max_step_after_handover);
+  EXPECT_LT(rotationVectorFromQuaternion(blended.final_q * plain.final_q.conjugate()).norm(), 0.001 * kDeg);
+}
+
 }  // namespace
 }  // namespace vn::nav::testing
