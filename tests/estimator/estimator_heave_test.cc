@@ -31,7 +31,10 @@ TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTarg
   auto sim = vn::sim::PhysicsSimulation::create(config, VN_DATA_DIR);
   ASSERT_TRUE(sim) << sim.message();
 
-  std::vector<double> true_heave;  // by 800 Hz sample index
+  // The true heave by 800 Hz sample index, filed under each sample's own
+  // time (the first sample is at 1/800 s, not 0: indexing by push order read
+  // one past the end and scored the heave against garbage).
+  std::vector<double> true_heave;
   // For attribution: the same heave filter fed with the TRUE down acceleration.
   nav::HeaveFilter reference(p.config().heave);
   double sum_ref = 0, accel_diff_sum = 0, accel_diff_sq = 0;
@@ -46,7 +49,9 @@ TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTarg
   };
   while (!sim->done()) {
     const auto& s = sim->step();
-    true_heave.push_back(s.truth.truth.heave);
+    const auto k_now = static_cast<std::size_t>(indexOf(testing::startupNs(s.truth.truth.time)));
+    if (true_heave.size() <= k_now) true_heave.resize(k_now + 1, NAN);
+    true_heave[k_now] = s.truth.truth.heave;
     if (s.gnss) {
       testing::toGnssMessage(s, *s.gnss, gnss);
       p.addGnss(gnss);
@@ -71,13 +76,17 @@ TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTarg
     ++heave_msgs;
     ASSERT_TRUE(std::isfinite(h.heave_m) && std::isfinite(h.delayed_heave_m));
     if (s.truth.truth.time < 150.0 || !h.valid) continue;
-    const double e = h.heave_m - true_heave[static_cast<std::size_t>(indexOf(h.time_startup_ns))];
+    const long k_rt = indexOf(h.time_startup_ns);
+    ASSERT_TRUE(k_rt >= 0 && static_cast<std::size_t>(k_rt) < true_heave.size());
+    const double e = h.heave_m - true_heave[static_cast<std::size_t>(k_rt)];
+    ASSERT_TRUE(std::isfinite(e)) << "no truth at the HEAVE time stamp";
     sum_rt += e * e;
     ++n_rt;
     if (h.has_delayed) {
       const long k = indexOf(h.delayed_time_startup_ns);
-      ASSERT_GE(k, 0);
+      ASSERT_TRUE(k >= 0 && static_cast<std::size_t>(k) < true_heave.size());
       const double d = h.delayed_heave_m - true_heave[static_cast<std::size_t>(k)];
+      ASSERT_TRUE(std::isfinite(d)) << "no truth at the delayed time stamp";
       sum_delayed += d * d;
       ++n_delayed;
     }

@@ -142,6 +142,32 @@ TEST(HeaveFilter, GarbageAndTimeJumpsNeverProduceNaN) {
   }
 }
 
+// vn-driver's imu_t carries the interval as a float: 0.00125f is
+// 0.0012499999721 s.  The delayed heave's time stamp must still be the time
+// its value refers to (a filter that counted 40 such intervals as short of
+// 50 ms closed every block one sample late and stamped the delayed heave
+// 1.25 s off: 0.45 m RMS error on the 2 m ship sea).
+TEST(HeaveFilter, DelayedTimeStampHoldsWithFloatIntervals) {
+  HeaveFilter f(HeaveOptions{});
+  const double w = kTwoPi / 8.0, step = 1.0 / 800.0;
+  const double dt = static_cast<double>(static_cast<float>(step));
+  ASSERT_LT(dt, step);
+  double sd = 0.0, last = -1.0;
+  int nd = 0;
+  for (int i = 1; i * step <= 300.0; ++i) {
+    const double t = i * step;
+    const double a = -w * (std::sin(w * t) - std::sin(w * (t - step))) / step;  // z = cos(w t)
+    f.update(t, dt, a);
+    const HeaveOutput& o = f.output();
+    if (!o.has_delayed || o.delayed_time == last || o.delayed_time < 150.0) continue;
+    last = o.delayed_time;
+    sd += std::pow(o.delayed_heave - std::cos(w * o.delayed_time), 2);
+    ++nd;
+  }
+  ASSERT_GT(nd, 1000);
+  EXPECT_LT(std::sqrt(sd / nd), 0.005);
+}
+
 TEST(HeaveFilter, DelayedHeaveIsFiftySecondsOldWithItsOwnTimeStamp) {
   HeaveFilter f(HeaveOptions{});
   const double dt = 1.0 / 800.0;

@@ -74,7 +74,7 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   enabled_ = validate(options_).ok() && options_.initial_wave_period > 0.0;
   if (!enabled_) return;
   const std::size_t window = windowFor(options_);
-  ring_.assign(window, 0.0);
+  ring_.assign(window, Block{});
   work_.assign(window, 0.0);
   reset();
 }
@@ -90,7 +90,6 @@ void HeaveFilter::reset() {
   was_positive_ = false;
   block_sum_ = block_time_ = 0.0;
   ring_head_ = ring_count_ = 0;
-  ring_last_time_ = 0.0;
 }
 
 double HeaveFilter::cutoff(double fixed) const {
@@ -146,7 +145,11 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
 
   block_sum_ += a * dt;
   block_time_ += dt;
-  if (block_time_ >= kDecimatedStep - 1e-9) {
+  // A block closes at the sample nearest to kDecimatedStep: dt arrives as a
+  // float (0.00125f is 0.0012499999721 s), so "block_time >= step" would wait
+  // for a 41st sample at 800 Hz and stretch every block by 2.5 %.  Each block
+  // keeps its own centre time, so the delayed stamp never assumes the step.
+  if (block_time_ + 0.5 * dt >= kDecimatedStep) {
     pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_);
     block_sum_ = block_time_ = 0.0;
   }
@@ -172,27 +175,24 @@ void HeaveFilter::trackPeriod(double time) {
 }
 
 void HeaveFilter::pushDelayed(double time, double accel) {
-  ring_[ring_head_] = accel;
+  ring_[ring_head_] = Block{time, accel};
   ring_head_ = (ring_head_ + 1) % ring_.size();
   ring_count_ = std::min(ring_count_ + 1, ring_.size());
-  ring_last_time_ = time;
   if (ring_count_ == ring_.size()) computeDelayed();
 }
 
 void HeaveFilter::computeDelayed() {
   const std::size_t n = ring_.size();
-  const double h = kDecimatedStep;
-  // Double integration (trapezoidal) of the window, oldest first, into the
-  // middle of the work buffer.
-  double v = 0.0, z = 0.0, a_prev = ring_[ring_head_];
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = ring_[(ring_head_ + i) % n];
-    if (i > 0) {
-      const double v_new = v + 0.5 * h * (a_prev + a);
-      z += 0.5 * h * (v + v_new);
-      v = v_new;
-    }
-    a_prev = a;
+  const auto at = [this, n](std::size_t i) -> const Block& { return ring_[(ring_head_ + i) % n]; };
+  // Double integration (trapezoidal, on the blocks' own times) of the window,
+  // oldest first.
+  double v = 0.0, z = 0.0;
+  work_[0] = 0.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double h = at(i).time - at(i - 1).time;
+    const double v_new = v + 0.5 * h * (at(i - 1).accel + at(i).accel);
+    z += 0.5 * h * (v + v_new);
+    v = v_new;
     work_[i] = z;
   }
   // Remove the quadratic that the unknown initial heave and rate and the
@@ -201,9 +201,12 @@ void HeaveFilter::computeDelayed() {
   // leakage that shifts the centre value) at ~(period / window)^3 instead of
   // ~period / window.  Zero phase by construction: the centre value uses the
   // window symmetrically.
+  const double t0 = at(0).time, span = at(n - 1).time - t0;
+  const std::size_t centre = (n - 1) / 2;
+  const double tc = 2.0 * (at(centre).time - t0) / span - 1.0;
   double s[5] = {0, 0, 0, 0, 0}, b[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
-    const double u = static_cast<double>(i) / static_cast<double>(n - 1);
+    const double u = (at(i).time - t0) / span;
     const double t = 2.0 * u - 1.0;
     const double taper = std::sin(kPi * u) * std::sin(kPi * u);
     double p = taper;
@@ -214,16 +217,17 @@ void HeaveFilter::computeDelayed() {
     }
   }
   // Normal equations [s0 s1 s2; s1 s2 s3; s2 s3 s4] c = b, by Cramer's rule;
-  // only the value at the centre (t = 0), c0, is needed.
+  // the polynomial is needed at the centre block only.
   const auto det3 = [](double a11, double a12, double a13, double a21, double a22, double a23, double a31,
                        double a32, double a33) {
     return a11 * (a22 * a33 - a23 * a32) - a12 * (a21 * a33 - a23 * a31) + a13 * (a21 * a32 - a22 * a31);
   };
   const double d = det3(s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4]);
   const double c0 = det3(b[0], s[1], s[2], b[1], s[2], s[3], b[2], s[3], s[4]) / d;
-  const std::size_t centre = (n - 1) / 2;
-  output_.delayed_heave = work_[centre] - c0;
-  output_.delayed_time = ring_last_time_ - static_cast<double>(n - 1 - centre) * h;
+  const double c1 = det3(s[0], b[0], s[2], s[1], b[1], s[3], s[2], b[2], s[4]) / d;
+  const double c2 = det3(s[0], s[1], b[0], s[1], s[2], b[1], s[2], s[3], b[2]) / d;
+  output_.delayed_heave = work_[centre] - (c0 + tc * (c1 + tc * c2));
+  output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
 }
 

@@ -103,10 +103,13 @@ class HeaveFilter {
   double peak_ = 0.0;           // m, largest |heave| since the last crossing
   bool was_positive_ = false;
   // Delayed heave: decimated samples in a ring, and work buffers.
+  struct Block {
+    double time = 0.0;   // s, centre of the block
+    double accel = 0.0;  // m/s^2, its mean-removed mean acceleration
+  };
   double block_sum_ = 0.0, block_time_ = 0.0;
-  std::vector<double> ring_;    // decimated mean-removed acceleration
+  std::vector<Block> ring_;     // decimated mean-removed acceleration
   std::size_t ring_head_ = 0, ring_count_ = 0;
-  double ring_last_time_ = 0.0;
   std::vector<double> work_;
 };
 
