@@ -16,9 +16,13 @@
 namespace vn::estimator {
 namespace {
 
-// DISABLED until met (issue 5): real-time 0.392 m and delayed 0.448 m RMS
-// against 4 cm / 1.5 cm (Hs 2 m, Tp 8 s), while the same heave filter on the
-// true acceleration gives 0.048 m: the gap between the two is not diagnosed.
+// DISABLED until met (issue 5), Hs 2 m, Tp 8 s, seed 4, RMS 150-300 s:
+// real-time 0.0570 m against 0.04 m, delayed 0.0186 m against 0.015 m.  The
+// same heave filter on the noise-free true acceleration: real-time 0.048 m,
+// so the attitude costs little; the shortfall is the heave filter's own
+// (heave_ship_test).  The 0.39 / 0.45 m measured before were two bugs: this
+// test read the truth one sample past its end, and the filter stamped the
+// delayed heave 1.25 s off with imu_t's float dt.
 TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {
   auto wmm = nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   ASSERT_TRUE(wmm);
