@@ -17,10 +17,12 @@ namespace vn::estimator {
 namespace {
 
 // DISABLED until met (issue 5), Hs 2 m, Tp 8 s, seed 4, RMS 150-300 s:
-// real-time 0.0570 m against 0.04 m, delayed 0.0186 m against 0.015 m.  The
-// same heave filter on the noise-free true acceleration: real-time 0.048 m,
-// so the attitude costs little; the shortfall is the heave filter's own
-// (heave_ship_test).  The 0.39 / 0.45 m measured before were two bugs: this
+// real-time 0.106 m against 0.04 m (0.057 m with the third-order filter of
+// 59f3962), delayed 0.0186 m against 0.015 m.  The same heave filter on the
+// noise-free true acceleration: real-time 0.088 m, so the attitude costs
+// little; the shortfall is the heave filter's own (heave_ship_test: 8.5 cm
+// at Hs 2 m Tp 8 s, a case the fourth-order chain does worse than the
+// third-order one).  The 0.39 / 0.45 m measured before were two bugs: this
 // test read the truth one sample past its end, and the filter stamped the
 // delayed heave 1.25 s off with imu_t's float dt.
 TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {

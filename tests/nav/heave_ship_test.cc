@@ -107,16 +107,28 @@ TEST_P(HeaveShip, DelayedHeaveWithinTheTarget) {
   EXPECT_LT(s.delayed_rms, s.realtime_rms);
 }
 
-// NOT MET for most cases (see the README table): the real-time blend's error
-// grows with the spread of the JONSWAP spectrum around the tracked period.
-// Kept with the bound, disabled so the suite stays green; run with
-// --gtest_also_run_disabled_tests.
-TEST_P(HeaveShip, DISABLED_RealTimeHeaveWithinTheTarget) {
+// The real-time target, per sea state: the cases met run, the rest are kept
+// with the bound, disabled (run with --gtest_also_run_disabled_tests).
+class HeaveShipRealTime : public ::testing::TestWithParam<Case> {};
+
+TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
   const Case c = GetParam();
   const Score s = runShip(c.hs, c.tp, c.seed);
   print(c, s);
   EXPECT_LE(s.realtime_rms, std::max(0.04, 0.04 * c.hs / 2.0));
 }
+
+// Measured (fourth-order chain, window bias), RMS 200-500 s: Hs 0.5 m Tp 4 s
+// 1.68 cm, Hs 2 m Tp 4 s 2.95 cm, Hs 1 m Tp 6 s 3.89 cm (limit 4 cm).
+INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
+                         ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13}));
+// NOT MET, measured: Hs 2 m Tp 8 s 8.5 cm (limit 4), Hs 5 m Tp 10 s 13.3 cm (10),
+// Hs 3 m Tp 14 s 18.8 cm (6), Hs 5 m Tp 20 s 20.6 cm (10), Hs 0.5 m Tp 20 s
+// 11.4 cm (4): long periods are noise-limited at the 0.06 rad/s cut-off floor,
+// and the zero-crossing period of an irregular sea keeps retuning w0.
+INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime,
+                         ::testing::Values(Case{2.0, 8.0, 14}, Case{5.0, 10.0, 15}, Case{3.0, 14.0, 16},
+                                           Case{5.0, 20.0, 17}, Case{0.5, 20.0, 18}));
 
 INSTANTIATE_TEST_SUITE_P(WavePeriodsAndHeights, HeaveShip,
                          ::testing::Values(Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},

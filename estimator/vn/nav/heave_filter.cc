@@ -88,8 +88,10 @@ void HeaveFilter::reset() {
   last_crossing_ = -1.0;
   peak_ = 0.0;
   was_positive_ = false;
-  block_sum_ = block_time_ = 0.0;
+  block_sum_ = block_time_ = block_bias_ = 0.0;
   ring_head_ = ring_count_ = 0;
+  window_bias_ = 0.0;
+  have_window_bias_ = false;
 }
 
 double HeaveFilter::cutoff(double fixed) const {
@@ -118,25 +120,34 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
 
   // The chains see the raw input: their high-pass branch removes a constant
   // bias by itself, and feeding them a bias estimate that still drifts would
-  // amplify its rate by 1 / w_c^3.  Only the wave-model branch passes the
-  // bias (as -bias / w0^2), so the estimate is subtracted there.
-  const double raw = accel_down;
+  // amplify its rate.  Only the wave-model branch passes the bias (as
+  // -bias / w0^2), so the estimate is subtracted there.
+  // Before the first delayed window the running mean is the bias estimate;
+  // after it, the window's own (see computeDelayed), which does not wander
+  // with the waves.
+  const double raw = accel_down - (have_window_bias_ ? window_bias_ : bias_);
   const auto step = [raw, dt](Chain& c, double w) {
-    const double x3 = raw - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;
-    c.x2 += dt * x3;
+    const double w2 = w * w;
+    const double x4 = raw - 4.0 * w * c.x3 - 6.0 * w2 * c.x2 - 4.0 * w2 * w * c.x1 - w2 * w2 * c.x;
+    c.x3 += dt * x4;
+    c.x2 += dt * c.x3;
     c.x1 += dt * c.x2;
     c.x += dt * c.x1;
-    return raw - 3.0 * w * c.x2 - 3.0 * w * w * c.x1 - w * w * w * c.x;  // x''' after the step
   };
   const double wh = cutoff(options_.heave_cutoff_freq);
   const double wr = cutoff(options_.heave_rate_cutoff_freq);
   step(heave_chain_, wh);
-  const double r3 = step(rate_chain_, wr);
+  step(rate_chain_, wr);
   const double inv_w02 = 1.0 / (omega0_ * omega0_);
   const Chain& h = heave_chain_;
   const Chain& r = rate_chain_;
-  output_.heave = h.x1 - (3.0 * wh * h.x2 + 3.0 * wh * wh * h.x1 + wh * wh * wh * h.x - bias_) * inv_w02;
-  output_.heave_rate = r.x2 - (3.0 * wr * r3 + 3.0 * wr * wr * r.x2 + wr * wr * wr * r.x1) * inv_w02;
+  // X = a / (s + w)^4.  Double integration: s (s + 4w) X = X'' + 4w X'.
+  // Wave model: (1 - F1) a = (6w^2 s^2 + 4w^3 s + w^4) X, times -1 / w0^2.
+  const double wh2 = wh * wh, wr2 = wr * wr;
+  output_.heave = h.x2 + 4.0 * wh * h.x1 - (6.0 * wh2 * h.x2 + 4.0 * wh2 * wh * h.x1 + wh2 * wh2 * h.x) * inv_w02;
+  // The rate is s times the same blend, on its own chain.
+  output_.heave_rate =
+      r.x3 + 4.0 * wr * r.x2 - (6.0 * wr2 * r.x3 + 4.0 * wr2 * wr * r.x2 + wr2 * wr2 * r.x1) * inv_w02;
   output_.time = time;
   // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
   output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
@@ -144,13 +155,15 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   output_.wave_period = kTwoPi / omega0_;
 
   block_sum_ += a * dt;
+  block_bias_ += bias_ * dt;
   block_time_ += dt;
   // A block closes at the sample nearest to kDecimatedStep: dt arrives as a
   // float (0.00125f is 0.0012499999721 s), so "block_time >= step" would wait
   // for a 41st sample at 800 Hz and stretch every block by 2.5 %.  Each block
   // keeps its own centre time, so the delayed stamp never assumes the step.
   if (block_time_ + 0.5 * dt >= kDecimatedStep) {
-    pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_);
+    pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_, block_bias_ / block_time_);
+    block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
   }
 }
@@ -174,8 +187,8 @@ void HeaveFilter::trackPeriod(double time) {
   peak_ = 0.0;
 }
 
-void HeaveFilter::pushDelayed(double time, double accel) {
-  ring_[ring_head_] = Block{time, accel};
+void HeaveFilter::pushDelayed(double time, double accel, double bias) {
+  ring_[ring_head_] = Block{time, accel, bias};
   ring_head_ = (ring_head_ + 1) % ring_.size();
   ring_count_ = std::min(ring_count_ + 1, ring_.size());
   if (ring_count_ == ring_.size()) computeDelayed();
@@ -227,6 +240,13 @@ void HeaveFilter::computeDelayed() {
   const double c1 = det3(s[0], b[0], s[2], s[1], b[1], s[3], s[2], b[2], s[4]) / d;
   const double c2 = det3(s[0], s[1], b[0], s[1], s[2], b[1], s[2], s[3], b[2]) / d;
   output_.delayed_heave = work_[centre] - (c0 + tc * (c1 + tc * c2));
+  // The quadratic's t^2 term is the bias left in the window (z = b tau^2 / 2,
+  // tau = (t + 1) span / 2): with the mean of the running estimate removed
+  // from the ring, the window's bias for the real-time chains.
+  double mean_bias = 0.0;
+  for (std::size_t i = 0; i < n; ++i) mean_bias += at(i).bias;
+  window_bias_ = mean_bias / static_cast<double>(n) + 8.0 * c2 / (span * span);
+  have_window_bias_ = true;
   output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
 }

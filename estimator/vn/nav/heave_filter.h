@@ -5,16 +5,20 @@
 // estimate that is more accurate, each with the device time it refers to.
 // Parameters are those of the Heave Configuration register (116).
 //
-// Real time: the acceleration drives one third-order chain
-// X = a / (s + w_c)^3 that yields two heave sources blended complementarily:
-//   double integration, high-passed:   s^3 / (s + w_c)^3 * a / s^2
-//   the wave model a = -w0^2 z:        (1 - s^3 / (s + w_c)^3) * (-a / w0^2)
+// Real time: the bias-removed acceleration drives one fourth-order chain
+// X = a / (s + w_c)^4 that yields two heave sources blended complementarily:
+//   double integration, high-passed:  F1 a / s^2,  F1 = s^3 (s + 4 w_c) / (s + w_c)^4
+//   the wave model a = -w0^2 z:       (1 - F1) * (-a / w0^2)
 // The first is exact at high frequency but drifts with noise and bias below
-// w_c; the second is exact at the dominant wave frequency w0 (no phase error)
-// and bounded; it passes a sensor bias as -bias / w0^2, so the long-term mean
-// of the input (the heave acceleration of waves averages to zero) is
-// subtracted there.  w0 tracks the zero-crossing period of the estimate; the
-// cut-off w_c follows w0 unless register 116 fixes it.
+// w_c; the second is exact at the dominant wave frequency w0 and bounded.
+// 1 - F1 falls as 6 (w_c / w)^2, so away from w0 the blend errs by
+// 6 (w_c / w)^2 |w^2 / w0^2 - 1| (a third-order s^3 / (s + w_c)^3 errs by
+// 3 w_c / w |...|).  The bias is removed before the chain: a running mean
+// at first, then the bias the delayed window's detrend finds (it does not
+// wander with the waves; a bias left in the chain would ring through the
+// slow (s + w_c)^4 transient at every retune of w_c).  w0 tracks the
+// zero-crossing period of the estimate; the cut-off follows w0 unless
+// register 116 fixes it.
 // Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
 // twice over a window of 2 x delay seconds and detrended by a Hann-tapered
 // least-squares quadratic (the unknown initial heave, rate and residual
@@ -48,7 +52,7 @@ struct HeaveOptions {
   double delay = 50.0;                    // s, of the delayed heave
   // Adaptive cut-off = adaptive_cutoff_ratio * w0, never below min_cutoff_freq
   // (below it accelerometer noise, double integrated, dominates).
-  double adaptive_cutoff_ratio = 0.03;
+  double adaptive_cutoff_ratio = 0.11;
   double min_cutoff_freq = 0.06;          // rad/s
   double bias_time_constant = 200.0;      // s, of the acceleration mean removed as bias
 };
@@ -80,13 +84,13 @@ class HeaveFilter {
   const HeaveOutput& output() const { return output_; }
 
  private:
-  // One third-order chain x''' = a - 3w x'' - 3w^2 x' - w^3 x.
+  // One fourth-order chain X = a / (s + w)^4: X and its first three derivatives.
   struct Chain {
-    double x = 0.0, x1 = 0.0, x2 = 0.0;
+    double x = 0.0, x1 = 0.0, x2 = 0.0, x3 = 0.0;
   };
   double cutoff(double fixed) const;
   void trackPeriod(double time);
-  void pushDelayed(double time, double accel);
+  void pushDelayed(double time, double accel, double bias);
   void computeDelayed();
 
   HeaveOptions options_;
@@ -106,8 +110,11 @@ class HeaveFilter {
   struct Block {
     double time = 0.0;   // s, centre of the block
     double accel = 0.0;  // m/s^2, its mean-removed mean acceleration
+    double bias = 0.0;   // m/s^2, the running mean removed from it
   };
-  double block_sum_ = 0.0, block_time_ = 0.0;
+  double block_sum_ = 0.0, block_time_ = 0.0, block_bias_ = 0.0;
+  double window_bias_ = 0.0;      // m/s^2, bias from the last delayed window
+  bool have_window_bias_ = false;
   std::vector<Block> ring_;     // decimated mean-removed acceleration
   std::size_t ring_head_ = 0, ring_count_ = 0;
   std::vector<double> work_;
