@@ -1,4 +1,4 @@
-# Every tests/<area>/<name>_test.cc is one GoogleTest program; ctest runs each test case.
+# The tests/<area>/*_test.cc files of an area form one GoogleTest program; ctest runs each test case.
 # A test links the library of its area (protocol -> vn_protocol, ...).
 set(VN_TEST_LIBS_protocol vn_protocol)
 set(VN_TEST_LIBS_sim vn_sim)
@@ -36,7 +36,31 @@ target_compile_definitions(vn_test_pch PRIVATE
 target_precompile_headers(vn_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/Geometry>
   <Eigen/Dense> <string> <vector> <chrono> <thread> <filesystem>)
 
-# vn_tests builds every test program and nothing else (scripts/test --sanitize).
+# Test support compiled once and linked into every test program: main()
+# (support/test_main.cc: a <name>_test symlink runs only that file's tests)
+# and the counting allocation functions of support/allocation_counter.h.
+add_library(vn_test_support OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/allocation_counter.cc)
+target_link_libraries(vn_test_support PRIVATE GTest::gtest GTest::gmock)
+target_compile_options(vn_test_support PRIVATE -pthread)
+
+# Programs the process tests of an area run (found at VN_BINARY_DIR).
+set(VN_TEST_PROGRAMS vn-sim vn-driver vn-estimator vn-calib vnctl vn-report)
+set(VN_TEST_PROGRAMS_sim vn-sim)
+set(VN_TEST_PROGRAMS_lcmtypes vn_lcmtypes_jar)
+foreach(area driver estimator calib ctl report ops)
+  set(VN_TEST_PROGRAMS_${area} ${VN_TEST_PROGRAMS})
+endforeach()
+
+# One program per area: tests/<area>/*_test.cc all link into <area>_tests
+# (108 links of the same static libraries were a third of the build).  The
+# tests of one file do not rely on being alone in their program: ctest runs
+# each test case in a process of its own, fixtures and helpers live in
+# anonymous namespaces, and the shared pieces (ChildReaper in
+# driver/sim_process.h, the allocation counter) are registered once per program.
+# build/tests/<name>_test stays a way to run one file's tests (a symlink, see
+# support/test_main.cc).  vn_tests builds every test program and what the
+# tests run, and nothing else (scripts/test).
 add_custom_target(vn_tests)
 foreach(area ${test_areas})
   if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area} OR area STREQUAL "bench" OR area STREQUAL "fuzz" OR area STREQUAL "data"
@@ -44,38 +68,46 @@ foreach(area ${test_areas})
     continue()
   endif()
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cc)
+  if(NOT tests)
+    continue()
+  endif()
+  set(libs)
+  foreach(lib ${VN_TEST_LIBS_${area}})
+    if(TARGET ${lib})
+      list(APPEND libs ${lib})
+    endif()
+  endforeach()
+  set(program ${area}_tests)
+  add_executable(${program} ${tests} $<TARGET_OBJECTS:vn_test_support>)
+  target_link_libraries(${program} PRIVATE ${libs} GTest::gtest GTest::gmock)
+  target_compile_options(${program} PRIVATE -pthread)
+  target_precompile_headers(${program} REUSE_FROM vn_test_pch)
+  target_compile_definitions(${program} PRIVATE
+    VN_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VN_BINARY_DIR="${CMAKE_BINARY_DIR}" VN_DATA_DIR="${VN_DATA_DIR}")
+  foreach(dependency ${VN_TEST_PROGRAMS_${area}})
+    if(TARGET ${dependency})
+      add_dependencies(${program} ${dependency})
+    endif()
+  endforeach()
   foreach(test_source ${tests})
     get_filename_component(name ${test_source} NAME_WE)
-    set(libs)
-    foreach(lib ${VN_TEST_LIBS_${area}})
-      if(TARGET ${lib})
-        list(APPEND libs ${lib})
-      endif()
-    endforeach()
-    add_executable(${name} ${test_source})
-    target_link_libraries(${name} PRIVATE ${libs} GTest::gtest_main GTest::gmock)
-    target_compile_options(${name} PRIVATE -pthread)
-    target_precompile_headers(${name} REUSE_FROM vn_test_pch)
-    target_compile_definitions(${name} PRIVATE
-      VN_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VN_BINARY_DIR="${CMAKE_BINARY_DIR}" VN_DATA_DIR="${VN_DATA_DIR}")
-    # Process tests in these areas run the built programs (VN_BINARY_DIR).
-    if(area MATCHES "^(driver|estimator|calib|ctl|report|ops)$")
-      foreach(program vn-sim vn-driver vn-estimator vn-calib vnctl vn-report)
-        if(TARGET ${program})
-          add_dependencies(${name} ${program})
-        endif()
-      endforeach()
-    endif()
-    add_dependencies(vn_tests ${name})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+    add_custom_command(TARGET ${program} POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E create_symlink ${program} ${CMAKE_CURRENT_BINARY_DIR}/${name}
+      VERBATIM)
   endforeach()
+  add_dependencies(vn_tests ${program})
+  gtest_discover_tests(${program} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 endforeach()
 
+# Benchmarks are part of `all` (scripts/build) but not of vn_tests
+# (scripts/test); vn_benchmarks builds just them.
 if(VN_BENCHMARKS)
+  add_custom_target(vn_benchmarks)
   file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
   foreach(bench_source ${benches})
     get_filename_component(name ${bench_source} NAME_WE)
     add_executable(${name} ${bench_source})
+    add_dependencies(vn_benchmarks ${name})
     # Every library a benchmark may measure (static: only what it uses is linked in).
     target_link_libraries(${name} PRIVATE vn_protocol vn_nav vn_sim benchmark::benchmark)
     foreach(lib vn_driver vn_estimator vn_calib)
@@ -114,23 +146,10 @@ foreach(fuzz_source ${fuzzers})
 endforeach()
 
 # The jar test runs `jar tf`, java and scripts/lcm-spy against build/lcmtypes.jar.
-if(TARGET lcmtypes_jar_test)
-  add_dependencies(lcmtypes_jar_test vn_lcmtypes_jar)
-  target_compile_definitions(lcmtypes_jar_test PRIVATE
+if(TARGET lcmtypes_tests)
+  target_compile_definitions(lcmtypes_tests PRIVATE
     VN_JAR_EXECUTABLE="${Java_JAR_EXECUTABLE}" VN_JAVA_EXECUTABLE="${Java_JAVA_EXECUTABLE}" VN_LCM_JAR="${LCM_JAR}")
 endif()
-
-# Process-level vn-sim tests run the built program.
-if(TARGET vn_sim_process_test)
-  add_dependencies(vn_sim_process_test vn-sim)
-endif()
-
-# Driver tests run vn-sim and vn-driver as processes.
-foreach(t device_session_test driver_process_test register_service_test)
-  if(TARGET ${t})
-    add_dependencies(${t} vn-sim vn-driver)
-  endif()
-endforeach()
 
 # The driver latency benchmark runs vn-sim and vn-driver as processes.
 if(TARGET driver_latency_bench)
