@@ -89,11 +89,15 @@ foreach(area ${test_areas})
       add_dependencies(${program} ${dependency})
     endif()
   endforeach()
+  # `cmake --build build --target <name>_test` keeps working: it builds the
+  # area's program.
   foreach(test_source ${tests})
     get_filename_component(name ${test_source} NAME_WE)
     add_custom_command(TARGET ${program} POST_BUILD
       COMMAND ${CMAKE_COMMAND} -E create_symlink ${program} ${CMAKE_CURRENT_BINARY_DIR}/${name}
       VERBATIM)
+    add_custom_target(${name})
+    add_dependencies(${name} ${program})
   endforeach()
   add_dependencies(vn_tests ${program})
   gtest_discover_tests(${program} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
