@@ -1,38 +1,17 @@
-// Building messages must not allocate per packet (800 Hz): this program
-// replaces the global operator new to count calls around decode + build.
+// Building messages must not allocate per packet (800 Hz): the global
+// operator new counts calls around decode + build (support/allocation_counter.h).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <memory>
-#include <new>
 #include <random>
 #include <vector>
 
 #include "../protocol/binary_test_util.h"
+#include "../support/allocation_counter.h"
 #include "vn/driver/clock_offset.h"
 #include "vn/driver/message_builder.h"
 #include "vn/driver/rate_meter.h"
 #include "vn/protocol/binary_output.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace vn::driver {
 namespace {
@@ -53,21 +32,21 @@ TEST(MessageAllocation, DecodeAndBuildEveryMessageDoNotAllocate) {
   ASSERT_TRUE(n.ok()) << n.message();
   MessageBuilder builder;
 
-  long before = g_allocations.load();
+  long before = vn::test::allocations();
   for (int i = 0; i < 10; ++i) {
     if (!bin::decodePacket(std::span(buf).first(*n), *out).ok()) break;
     builder.build(*out, 1000 + i);
   }
-  long after = g_allocations.load();
+  long after = vn::test::allocations();
   EXPECT_EQ(after - before, 0);
   EXPECT_EQ(builder.gnssRaw().sats.size(), 255u);
   EXPECT_EQ(builder.imu().utime, 1009);
 
   // The counter works: growing a vector past its capacity allocates.
-  before = g_allocations.load();
+  before = vn::test::allocations();
   std::vector<int> grow;
   grow.push_back(1);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(vn::test::allocations() - before, 0);
 }
 
 TEST(MessageAllocation, ClockOffsetAndRatesDoNotAllocatePerPacket) {
@@ -78,7 +57,7 @@ TEST(MessageAllocation, ClockOffsetAndRatesDoNotAllocatePerPacket) {
   vn::status_t status{};
   rates.fill(0, status);  // the first fill sizes the strings and vectors
   std::uint64_t sum = 0;  // unsigned: 40 000 host times overflow a signed sum
-  long before = g_allocations.load();
+  long before = vn::test::allocations();
   for (std::int64_t i = 0; i < 40'000; ++i) {  // 50 s at 800 Hz: the bucket ring wraps
     const std::int64_t device_ns = 1'000'000'000 + i * 1'250'000;
     const std::int64_t host_us = 1'765'000'000'000'000 + device_ns / 1000 + (i * 7919) % 900;
@@ -88,7 +67,7 @@ TEST(MessageAllocation, ClockOffsetAndRatesDoNotAllocatePerPacket) {
     if (i % 2 == 0) rates.count(ins, host_us);
     if (i % 800 == 0) rates.fill(host_us, status);
   }
-  long after = g_allocations.load();
+  long after = vn::test::allocations();
   EXPECT_EQ(after - before, 0);
   EXPECT_NE(sum, 0u);
   EXPECT_NEAR(status.rates_hz[0], 800.0f, 1.0f);
