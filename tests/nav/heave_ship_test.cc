@@ -86,6 +86,8 @@ struct Case {
   double hs, tp;
   int seed;
 };
+// A stable name for ctest (the default prints the struct's bytes, padding included).
+void PrintTo(const Case& c, std::ostream* os) { *os << "Hs " << c.hs << " m, Tp " << c.tp << " s, seed " << c.seed; }
 
 class HeaveShip : public ::testing::TestWithParam<Case> {};
 

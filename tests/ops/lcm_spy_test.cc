@@ -17,7 +17,8 @@ TEST(LcmSpy, DecodesTheStacksChannelsUnderXvfb) {
   const std::string url = uniqueLcm(61);
   Process sim(kSim, {"--port", port, "--scenario", "drive", "--speed", "1", "--lcm-url", url, "--duration", "300"});
   ASSERT_TRUE(waitForPath(port, std::chrono::seconds(10))) << "vn-sim made no pty at " << port;
-  Process driver(kDriver, {"--port", port, "--lcm-url", url});
+  // VN200_TIME goes out for every packet only when asked (vn-driver --help).
+  Process driver(kDriver, {"--port", port, "--lcm-url", url, "--time-every-packet"});
 
   const std::string cp = "/usr/share/java/lcm.jar:/usr/share/java/jchart2d.jar:" + kBin + "/lcmtypes.jar";
   int status = -1;
