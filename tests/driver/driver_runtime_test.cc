@@ -628,23 +628,18 @@ TEST(DriverRuntime, CorruptedBytesAreSkippedAndNeverPublished) {
   soak("rt_corrupt", 25, 1, 0.0005, 8, 40s);
 }
 
-// Ten minutes of device time at five times real time (about 125 s wall,
-// within the 150 s budget), with rare corruption.  vn-sim keeps what the pty
-// refuses in a host buffer of 64 KiB x speed and reports what overflows it,
-// so bytes it could not deliver (a starved reader) are told from packets the
-// driver lost.
-//
-// DISABLED in the suite: not reliable under load on the shared 2-core
-// machine.  Four runs while other helpers built (load 12-16): three passed
-// (missing samples all explained by counted corruption or by vn-sim's
-// overruns while streaming: 0, 1.33 MB and 1.59 MB undelivered; nothing bad
-// published), one failed its wall budget: 590.4 s of device time covered in
-// the 145 s (vn-sim and the driver below 5x), 2780 missing in 1868 gaps,
-// 140 184 bytes undelivered in one overrun, nothing bad published.  Run it
-// by hand: driver_runtime_test --gtest_also_run_disabled_tests
-// --gtest_filter='*Soak*'.  Issue 4 stays open on it.
-TEST(DriverRuntime, DISABLED_TenMinuteAcceleratedSoak) {
-  soak("rt_soak", 26, 5, 0.00002, 600, 145s);
+// Ten minutes of device time at five times real time (about 125 s wall on an
+// idle machine), with rare corruption.  vn-sim keeps what the pty refuses in
+// a host buffer of 64 KiB x speed and reports what overflows it, so bytes it
+// could not deliver (a starved reader) are told from packets the driver lost.
+// The wall budget (240 s) only bounds the wait: on a loaded machine vn-sim
+// itself runs below 5x (one run at load 12-16 covered 590 s of device time in
+// 145 s), which says nothing about the driver.  Idle run (load 1.4): 601.9 s
+// of device time, 238 830 IMU samples, 1920 missing in 1904 gaps against 2120
+// CRC failures, 0 bytes undelivered (host buffer peak 5 105 bytes), nothing
+// implausible or off the grid published.
+TEST(DriverRuntime, TenMinuteAcceleratedSoak) {
+  soak("rt_soak", 26, 5, 0.00002, 600, 240s);
 }
 
 }  // namespace

@@ -11,6 +11,35 @@
 namespace vn::nav::testing {
 namespace {
 
+// One simulator step into the navigator: the IMU increments with the
+// magnetometer corrected by the simulated hard/soft iron, and the GNSS fix
+// when the receiver delivers one.  Returns the IMU sample fed.
+ImuSample feedStep(Navigator& nav, const vn::sim::PhysicsSample& s, const Eigen::Matrix3d& mag_C,
+                   const Eigen::Vector3d& hard_iron) {
+  ImuSample imu;
+  imu.time = s.truth.truth.time;
+  imu.dt = s.imu.dt;
+  imu.delta_theta = s.imu.delta_theta;
+  imu.delta_v = s.imu.delta_v;
+  imu.has_mag = true;
+  imu.mag = mag_C * (s.mag - hard_iron);
+  nav.addImu(imu);
+  if (s.gnss) {
+    GnssSample g;
+    g.time = s.gnss->time;
+    g.fix = static_cast<int>(s.gnss->fix);
+    g.latitude = s.gnss->latitude;
+    g.longitude = s.gnss->longitude;
+    g.height = s.gnss->height;
+    g.position_sigma = s.gnss->position_sigma_ned;
+    g.has_velocity = g.fix >= 2;
+    g.velocity_ned = s.gnss->velocity_ned;
+    g.velocity_sigma = 0.05;
+    nav.addGnss(g);
+  }
+  return imu;
+}
+
 // Measured: largest output step 0.043 deg (it was 0.07 deg before the INS
 // took the AHRS tilt as correlated with the accelerometer bias and blended
 // its first corrections in).
@@ -38,27 +67,7 @@ TEST(NavigatorAhrs, NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
   double handover_time = -1.0, max_step_time = -1.0;
   while (!sim->done()) {
     const vn::sim::PhysicsSample& s = sim->step();
-    ImuSample imu;
-    imu.time = s.truth.truth.time;
-    imu.dt = s.imu.dt;
-    imu.delta_theta = s.imu.delta_theta;
-    imu.delta_v = s.imu.delta_v;
-    imu.has_mag = true;
-    imu.mag = mag_C * (s.mag - c->mag.hard_iron);
-    (*nav)->addImu(imu);
-    if (s.gnss) {
-      GnssSample g;
-      g.time = s.gnss->time;
-      g.fix = static_cast<int>(s.gnss->fix);
-      g.latitude = s.gnss->latitude;
-      g.longitude = s.gnss->longitude;
-      g.height = s.gnss->height;
-      g.position_sigma = s.gnss->position_sigma_ned;
-      g.has_velocity = g.fix >= 2;
-      g.velocity_ned = s.gnss->velocity_ned;
-      g.velocity_sigma = 0.05;
-      (*nav)->addGnss(g);
-    }
+    const ImuSample imu = feedStep(**nav, s, mag_C, c->mag.hard_iron);
     const NavSolution& sol = (*nav)->solution();
     const double t = imu.time;
     if (sol.valid && sol.ahrs && t > 10.0) {
@@ -124,28 +133,7 @@ HandOverRun runHandOver(double blend_time) {
   Eigen::Quaterniond prev_q = Eigen::Quaterniond::Identity();
   bool prev_valid = false;
   while (!sim->done()) {
-    const vn::sim::PhysicsSample& s = sim->step();
-    ImuSample imu;
-    imu.time = s.truth.truth.time;
-    imu.dt = s.imu.dt;
-    imu.delta_theta = s.imu.delta_theta;
-    imu.delta_v = s.imu.delta_v;
-    imu.has_mag = true;
-    imu.mag = mag_C * (s.mag - c->mag.hard_iron);
-    (*nav)->addImu(imu);
-    if (s.gnss) {
-      GnssSample g;
-      g.time = s.gnss->time;
-      g.fix = static_cast<int>(s.gnss->fix);
-      g.latitude = s.gnss->latitude;
-      g.longitude = s.gnss->longitude;
-      g.height = s.gnss->height;
-      g.position_sigma = s.gnss->position_sigma_ned;
-      g.has_velocity = g.fix >= 2;
-      g.velocity_ned = s.gnss->velocity_ned;
-      g.velocity_sigma = 0.05;
-      (*nav)->addGnss(g);
-    }
+    const ImuSample imu = feedStep(**nav, sim->step(), mag_C, c->mag.hard_iron);
     const NavSolution& sol = (*nav)->solution();
     if (sol.valid && !sol.ahrs && out.handover_time < 0.0) out.handover_time = imu.time;
     if (sol.valid && prev_valid && out.handover_time > 0.0 && imu.time <= out.handover_time + 2.0) {
