@@ -27,6 +27,7 @@ struct HarnessOptions {
   bool use_baro = true;
   double score_after = 60.0;   // s
   double nees_interval = 0.1;  // s between consistency samples
+  double start_after = 0.0;    // s: the navigator sees nothing before (a start while moving)
 };
 
 // One scored epoch.
@@ -98,6 +99,10 @@ inline RunResult runNavigator(const vn::sim::SimConfig& config, const NavigatorO
     const vn::sim::PhysicsSample& s = sim->step();
     comb.add(s.imu.delta_theta, s.imu.delta_v, s.imu.dt);
     const vn::sim::TruthState& t = s.truth.truth;
+    if (t.time < h.start_after) {
+      comb.clear();
+      continue;
+    }
     if (comb.n >= h.imu_decimation) {
       ImuSample imu;
       imu.time = t.time;

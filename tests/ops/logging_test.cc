@@ -49,7 +49,10 @@ TEST(LoggingPlayback, ReplayIntoEstimatorEqualsOfflineProcessing) {
                        "300"});
     ASSERT_TRUE(waitForPath(port, std::chrono::seconds(10)));
     Process driver(kDriver, {"--port", port, "--lcm-url", live_url});
-    Process logger("/usr/bin/lcm-logger", {"--lcm-url=" + live_url, "-q", "-c", "VN200_.*", recorded});
+    // A 4 MiB socket buffer (scripts/setup raises net.core.rmem_max to it): with
+    // the default 208 KiB a logger on a busy machine drops messages.
+    Process logger("/usr/bin/lcm-logger", {"--lcm-url=" + live_url + "&recv_buf_size=4194304", "-q", "-c", "VN200_.*",
+                                           recorded});
     std::this_thread::sleep_for(std::chrono::seconds(12));
     logger.stop();
   }
@@ -70,7 +73,8 @@ TEST(LoggingPlayback, ReplayIntoEstimatorEqualsOfflineProcessing) {
   const std::string replayed = (dir / "replayed.lcm").string();
   {
     Process estimator(kEstimator, {"--lcm-url", replay_url});
-    Process logger("/usr/bin/lcm-logger", {"--lcm-url=" + replay_url, "-q", "-c", "INS_STATE", replayed});
+    Process logger("/usr/bin/lcm-logger",
+                   {"--lcm-url=" + replay_url + "&recv_buf_size=4194304", "-q", "-c", "INS_STATE", replayed});
     std::this_thread::sleep_for(std::chrono::seconds(2));  // both subscribed before the first message
     Process player("/usr/bin/lcm-logplayer", {"--lcm-url=" + replay_url, recorded});
     EXPECT_EQ(player.waitExit(std::chrono::seconds(60)), 0) << "lcm-logplayer did not finish the log";

@@ -41,6 +41,8 @@ class Alignment {
   // acceleration estimate or a complete window.
   bool levelWithAcceleration(double yaw, double gravity);
   bool hasAcceleration() const { return has_accel_; }
+  // GNSS velocities were given (addVelocity): an acceleration estimate will follow.
+  bool hasVelocityInput() const { return has_velocity_input_; }
   double accelerationSigma() const { return accel_sigma_; }  // m/s^2
 
   // GNSS inputs (antenna).  The velocity overrides the position fit.

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -451,6 +452,19 @@ class InsNavigator final : public Navigator {
     const bool have_velocity = g.has_velocity || align_.hasCourse();
     if (!have_velocity) return;
     x_.q_nb = ahrs_.attitude();
+    // Moving, the AHRS's tilt holds the vehicle's own acceleration (2 m/s^2
+    // is 11 deg, and an INS started with it diverges): level with the GNSS
+    // acceleration taken out, at the course, as the course start does; with
+    // GNSS velocities, wait the second they need for that acceleration.
+    bool levelled_in_motion = false;
+    if (align_.hasCourse()) {
+      if (align_.levelWithAcceleration(align_.course(), gravity_.norm())) {
+        x_.q_nb = align_.attitude();
+        levelled_in_motion = true;
+      } else if (align_.hasVelocityInput()) {
+        return;
+      }
+    }
     x_.gyro_bias = ahrs_.gyroBias();
     x_.v_n = g.has_velocity ? g.velocity_ned : align_.velocity();
     const Eigen::Vector3d l_n = x_.q_nb * o_.antenna_offset;
@@ -466,7 +480,13 @@ class InsNavigator final : public Navigator {
                    Eigen::Vector3d::Constant(1.0));
     ErrorMatrix& P = kf_.covariance();
     const Eigen::Matrix3d Pa = ahrs_.attitudeCovariance();
-    if (Pa.allFinite() && Pa.trace() > 0.0) P.block<3, 3>(ekf::kAtt, ekf::kAtt) = 0.5 * (Pa + Pa.transpose());
+    if (levelled_in_motion) {
+      const double tilt = std::max(align_.tiltSigma(), 0.3 * kDeg);
+      const double yaw = std::max(align_.courseSigma() * 2.0, 1.0 * kDeg);
+      P.block<3, 3>(ekf::kAtt, ekf::kAtt) = Eigen::Vector3d(tilt * tilt, tilt * tilt, yaw * yaw).asDiagonal();
+    } else if (Pa.allFinite() && Pa.trace() > 0.0) {
+      P.block<3, 3>(ekf::kAtt, ekf::kAtt) = 0.5 * (Pa + Pa.transpose());
+    }
     // Only a settled AHRS at rest has the accelerometer's levelling as its
     // tilt (moving, its error is mostly the motion's acceleration; in its
     // first seconds, its start-up transient).
@@ -520,7 +540,14 @@ class InsNavigator final : public Navigator {
     if (!align_.levelled() || !align_.hasCourse() || !have_imu_) return;
     // The antenna's course is the body's heading for a vehicle without sideslip;
     // tilt from the specific force with the GNSS acceleration taken out.
-    if (!align_.levelWithAcceleration(align_.course(), gravity_.norm())) align_.setHeading(align_.course());
+    // Levelled while moving, the specific force holds the vehicle's own
+    // acceleration (2 m/s^2 is 11 deg of tilt, and a start with it diverges):
+    // with GNSS velocities, wait for the acceleration they give (a second of
+    // them) and take it out; with positions only there is none to wait for.
+    if (!align_.levelWithAcceleration(align_.course(), gravity_.norm())) {
+      if (align_.hasVelocityInput()) return;
+      align_.setHeading(align_.course());
+    }
     x_.q_nb = align_.attitude();
     x_.latitude = g.latitude;
     x_.longitude = g.longitude;
@@ -550,6 +577,9 @@ class InsNavigator final : public Navigator {
         !mag_last_valid_) {
       return;
     }
+    // This start assumes the vehicle at rest (zero velocity, tilt levelled from
+    // gravity alone): moving, the course start levels with the acceleration.
+    if (align_.hasCourse()) return;
     if (o_.decimal_year <= 0.0 && decimal_year_ <= 0.0) return;  // no date for the reference field
     const Eigen::Vector3d ref = referenceField(last_lla_);
     InsState probe;
