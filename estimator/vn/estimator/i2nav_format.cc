@@ -62,6 +62,26 @@ Status lineError(const std::string& name, const Line& line, const std::string& w
   return Status::Error(name + ":" + std::to_string(line.number) + ": " + what);
 }
 
+// Calls on_line(line) for every record line; the first error, a field that
+// is not a number or what on_line returns, ends the read.
+template <typename OnLine>
+Status forEachLine(std::istream& in, const std::string& name, OnLine on_line) {
+  std::string text;
+  Line line;
+  while (true) {
+    auto more = nextLine(in, name, text, line);
+    if (!more) return more.status();
+    if (!*more) return Status::Ok();
+    if (Status s = on_line(line); !s.ok()) return s;
+  }
+}
+
+Status notAfterPrevious(const std::string& name, const Line& line, double time, double previous) {
+  return lineError(name, line,
+                   "time " + std::to_string(time) + " s is not after the previous record's " +
+                       std::to_string(previous) + " s; expected strictly increasing times");
+}
+
 template <typename T, typename Reader>
 Result<T> readFile(const std::string& path, Reader reader) {
   std::ifstream in(path);
@@ -73,12 +93,7 @@ Result<T> readFile(const std::string& path, Reader reader) {
 
 Result<std::vector<nav::ImuSample>> readI2navImu(std::istream& in, const std::string& name) {
   std::vector<nav::ImuSample> out;
-  std::string text;
-  Line line;
-  while (true) {
-    auto more = nextLine(in, name, text, line);
-    if (!more) return more.status();
-    if (!*more) break;
+  const Status read = forEachLine(in, name, [&](const Line& line) -> Status {
     if (line.count != 7 && line.count != 8) {
       return lineError(name, line,
                        std::to_string(line.count) +
@@ -91,16 +106,14 @@ Result<std::vector<nav::ImuSample>> readI2navImu(std::istream& in, const std::st
     s.delta_v = {line.v[4], line.v[5], line.v[6]};
     if (!out.empty()) {
       const double dt = s.time - out.back().time;
-      if (!(dt > 0.0)) {
-        return lineError(name, line,
-                         "time " + std::to_string(s.time) + " s is not after the previous record's " +
-                             std::to_string(out.back().time) + " s; expected strictly increasing times");
-      }
+      if (!(dt > 0.0)) return notAfterPrevious(name, line, s.time, out.back().time);
       s.dt = dt < 0.1 ? dt : out.back().dt;
       if (out.size() == 1) out.front().dt = s.dt;
     }
     out.push_back(s);
-  }
+    return Status::Ok();
+  });
+  if (!read.ok()) return read;
   if (out.size() < 2) {
     return Status::Error(name + ": " + std::to_string(out.size()) +
                          " IMU records; expected at least 2 (the interval comes from the times)");
@@ -110,12 +123,7 @@ Result<std::vector<nav::ImuSample>> readI2navImu(std::istream& in, const std::st
 
 Result<std::vector<nav::GnssSample>> readI2navGnss(std::istream& in, const std::string& name, int num_sats) {
   std::vector<nav::GnssSample> out;
-  std::string text;
-  Line line;
-  while (true) {
-    auto more = nextLine(in, name, text, line);
-    if (!more) return more.status();
-    if (!*more) break;
+  const Status read = forEachLine(in, name, [&](const Line& line) -> Status {
     if (line.count != 7 && line.count != 13) {
       return lineError(name, line,
                        std::to_string(line.count) +
@@ -148,24 +156,17 @@ Result<std::vector<nav::GnssSample>> readI2navGnss(std::istream& in, const std::
         return lineError(name, line, "velocity sigmas must be > 0 m/s (columns 11-13)");
       }
     }
-    if (!out.empty() && !(g.time > out.back().time)) {
-      return lineError(name, line,
-                       "time " + std::to_string(g.time) + " s is not after the previous record's " +
-                           std::to_string(out.back().time) + " s; expected strictly increasing times");
-    }
+    if (!out.empty() && !(g.time > out.back().time)) return notAfterPrevious(name, line, g.time, out.back().time);
     out.push_back(g);
-  }
+    return Status::Ok();
+  });
+  if (!read.ok()) return read;
   return out;
 }
 
 Result<std::vector<I2navNavRecord>> readI2navNav(std::istream& in, const std::string& name) {
   std::vector<I2navNavRecord> out;
-  std::string text;
-  Line line;
-  while (true) {
-    auto more = nextLine(in, name, text, line);
-    if (!more) return more.status();
-    if (!*more) break;
+  const Status read = forEachLine(in, name, [&](const Line& line) -> Status {
     if (line.count != 11) {
       return lineError(name, line,
                        std::to_string(line.count) +
@@ -186,7 +187,9 @@ Result<std::vector<I2navNavRecord>> readI2navNav(std::istream& in, const std::st
     r.pitch_deg = v[9];
     r.yaw_deg = v[10];
     out.push_back(r);
-  }
+    return Status::Ok();
+  });
+  if (!read.ok()) return read;
   return out;
 }
 
