@@ -30,6 +30,7 @@
 #include <thread>
 
 #include "../driver/sim_process.h"
+#include "../support/bus_recorder.h"
 #include "vn/imu_t.hpp"
 #include "vn/ins_state_t.hpp"
 #include "vn/nav/wgs84.h"
@@ -48,43 +49,6 @@ const std::string kSim = VN_BINARY_DIR "/tools/vn-sim";
 const std::string kDriver = VN_BINARY_DIR "/driver/vn-driver";
 const std::string kEstimator = VN_BINARY_DIR "/estimator/vn-estimator";
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-// Logs the bus to a file from its own thread, doing nothing else.
-class BusLog {
- public:
-  BusLog(const std::string& url, const std::string& path)
-      : lcm_(url + "&recv_buf_size=4194304"), log_(std::make_unique<lcm::LogFile>(path, "w")) {
-    lcm_.subscribe(".*", &BusLog::onMessage, this)->setQueueCapacity(100000);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_.handleTimeout(50);
-    });
-  }
-  ~BusLog() { stop(); }
-  bool good() { return lcm_.good() && log_ && log_->good(); }
-  std::size_t insStates() const { return ins_states_; }
-  void stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    log_.reset();
-  }
-
- private:
-  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    lcm::LogEvent e;
-    e.eventnum = 0;
-    e.timestamp = rbuf->recv_utime;
-    e.channel = channel;
-    e.datalen = static_cast<std::int32_t>(rbuf->data_size);
-    e.data = rbuf->data;
-    log_->writeEvent(&e);
-    if (channel == "INS_STATE") ++ins_states_;
-  }
-  lcm::LCM lcm_;
-  std::unique_ptr<lcm::LogFile> log_;
-  std::atomic<bool> stop_{false};
-  std::atomic<std::size_t> ins_states_{0};
-  std::thread thread_;
-};
 
 struct Logged {
   std::set<std::int64_t> imu;  // TimeStartup of every VN200_IMU
@@ -116,7 +80,7 @@ TEST(EstimatorLiveLoss, PausedEstimatorLosesNoImuMessageAndEqualsOffline) {
   std::ofstream(sim_yaml) << "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, "
                              "velocity_noise: 0.05}\n";
   std::ofstream(est_yaml) << "output_divisor: 8\n";  // 200 Hz device time, as the demo
-  auto bus = std::make_unique<BusLog>(url, bus_log);
+  auto bus = std::make_unique<vn::test_support::BusRecorder>(url, bus_log);
   ASSERT_TRUE(bus->good());
   // The estimator with its default receive settings (what this test is about).
   Process estimator(kEstimator, {"--lcm-url", url, "--config", est_yaml, "--record", own_log});

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "../driver/sim_process.h"
+#include "../support/bus_recorder.h"
 #include "../support/estimator_inputs.h"
 #include "vn/estimator/i2nav_format.h"
 #include "vn/heave_t.hpp"
@@ -41,59 +42,6 @@ const std::string kSim = VN_BINARY_DIR "/tools/vn-sim";
 const std::string kDriver = VN_BINARY_DIR "/driver/vn-driver";
 const std::string kEstimator = VN_BINARY_DIR "/estimator/vn-estimator";
 constexpr double kDegToRad = std::numbers::pi / 180.0;
-
-// Records every message on the bus into an LCM log (receive time as the event
-// time), doing nothing else in the handler so it keeps up on a loaded machine
-// (and with a 4 MB socket buffer, the kernel's rmem_max here).  Decoding
-// happens afterwards, from the file.
-class Recorder {
- public:
-  Recorder(const std::string& url, const std::string& path)
-      : lcm_(url + "&recv_buf_size=4194304"), log_(path, "w"), path_(path) {
-    lcm_.subscribe(".*", &Recorder::onMessage, this);
-    thread_ = std::thread([this] {
-      while (!stop_) lcm_.handleTimeout(50);
-    });
-  }
-  ~Recorder() { stop(); }
-  void stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    log_.close();  // destroying the LogFile closes and flushes it before the file is read back
-  }
-  bool good() { return lcm_.good() && log_.good(); }
-  std::size_t count(const std::string& channel) {
-    std::lock_guard lock(mutex_);
-    return counts_[channel];
-  }
-  lcm::LCM& lcm() { return lcm_; }
-
- private:
-  struct Log {
-    Log(const std::string& path, const char* mode) : file(std::make_unique<lcm::LogFile>(path, mode)) {}
-    bool good() const { return file && file->good(); }
-    void close() { file.reset(); }
-    std::unique_ptr<lcm::LogFile> file;
-  };
-  void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    lcm::LogEvent e;
-    e.eventnum = 0;
-    e.timestamp = rbuf->recv_utime;
-    e.channel = channel;
-    e.datalen = static_cast<std::int32_t>(rbuf->data_size);
-    e.data = rbuf->data;
-    log_.file->writeEvent(&e);
-    std::lock_guard lock(mutex_);
-    ++counts_[channel];
-  }
-  lcm::LCM lcm_;
-  Log log_;
-  std::string path_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-  std::mutex mutex_;
-  std::map<std::string, std::size_t> counts_;
-};
 
 struct Recording {
   std::vector<vn::ins_state_t> ins;
@@ -151,7 +99,7 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
                     own_log = dir + "/estimator_record.lcm";
   std::ofstream(sim_yaml) << "gnss: {horizontal_sigma: 1.5, vertical_sigma: 3.0, position_correlation_time: 0.001, "
                              "velocity_noise: 0.05}\n";
-  auto recorder = std::make_unique<Recorder>(url, live_log);
+  auto recorder = std::make_unique<vn::test_support::BusRecorder>(url, live_log);
   ASSERT_TRUE(recorder->good());
   auto estimator = std::make_unique<Process>(
       kEstimator, std::vector<std::string>{"--lcm-url", url + "&recv_buf_size=4194304", "--record", own_log}, true);
