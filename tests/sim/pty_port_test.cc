@@ -107,6 +107,34 @@ TEST(PtyPort, ReportsA128000BaudTermios2HostSetting) {
   ::close(client);
 }
 
+// The simulator must know when a host program has the port open (a closed
+// serial port receives nothing); its own hold on the slave does not count.
+TEST(PtyPort, KnowsWhetherAHostHasThePortOpen) {
+  std::string link = uniqueLink("hostopen");
+  auto port = PtyPort::open(link);
+  ASSERT_TRUE(port.ok()) << port.message();
+  EXPECT_FALSE(port->hostOpen()) << "nobody opened it yet";
+  const int a = openClient(link, B115200);
+  ASSERT_GE(a, 0);
+  EXPECT_TRUE(port->hostOpen());
+  const int b = ::open(link.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
+  ASSERT_GE(b, 0);
+  ::close(a);
+  EXPECT_TRUE(port->hostOpen()) << "one of two host descriptors is still open";
+  // Bytes written now wait for b; closing b discards them.
+  const std::uint8_t bytes[3] = {1, 2, 3};
+  ASSERT_EQ(port->write(bytes), 3u);
+  ::close(b);
+  EXPECT_FALSE(port->hostOpen());
+  const int c = ::open(link.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
+  ASSERT_GE(c, 0);
+  EXPECT_TRUE(port->hostOpen());
+  std::uint8_t buf[8];
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_LE(::read(c, buf, sizeof buf), 0) << "the closed port's unread bytes reached the next host";
+  ::close(c);
+}
+
 TEST(PtyPort, CloseRemovesLinkAndReopenReplacesIt) {
   std::string link = uniqueLink("relink");
   {

@@ -43,6 +43,13 @@ TEST(SerialLink, SendsNoFasterThanTheLineRate) {
   EXPECT_EQ(link.bytesSent(), 599u);
 }
 
+// A host program that has the port open and does not read it.
+int openWithoutReading(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
+  EXPECT_GE(fd, 0) << path;
+  return fd;
+}
+
 // Feeds `total` bytes (a counting pattern) through the line at 115200 baud,
 // 20 ms of simulated time per step, nobody reading.  Returns the bytes sent.
 std::uint64_t pushWithoutReading(SerialLink& link, std::size_t total) {
@@ -92,12 +99,14 @@ TEST(SerialLink, BytesThePtyRefusesWaitInTheHostBufferAndArriveInOrder) {
   auto pty = PtyPort::open(path);
   ASSERT_TRUE(pty.ok()) << pty.message();
   SerialLink link(std::move(*pty), 115200);
+  const int host = openWithoutReading(path);
   // 60 kB: more than the pty holds (about 18 kB), less than it plus the buffer.
   const std::uint64_t sent = pushWithoutReading(link, 60'000);
   EXPECT_EQ(link.bytesUndelivered(), 0u);
   EXPECT_EQ(link.overruns(), 0u);
   EXPECT_GT(link.hostBufferPeak(), 0u) << "the pty alone cannot hold 60 kB";
   const std::vector<std::uint8_t> got = drainAsHost(link, path, 1000.0);
+  ::close(host);
   ASSERT_EQ(got.size(), sent);
   for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], i % 251) << "byte " << i;
 }
@@ -108,6 +117,7 @@ TEST(SerialLink, WhatOverflowsTheHostBufferIsCountedAsUndelivered) {
   ASSERT_TRUE(pty.ok()) << pty.message();
   SerialLink link(std::move(*pty), 115200);
   link.setHostBuffer(1000);
+  const int host = openWithoutReading(path);
   const std::uint64_t sent = pushWithoutReading(link, 60'000);
   EXPECT_GT(link.bytesUndelivered(), 30'000u);
   // One stall of the reader; the kernel moves pty bytes to the line
@@ -121,7 +131,70 @@ TEST(SerialLink, WhatOverflowsTheHostBufferIsCountedAsUndelivered) {
   EXPECT_EQ(link.hostBufferPeak(), 1000u);
   // Every byte sent is either read by the host or counted undelivered.
   const std::vector<std::uint8_t> got = drainAsHost(link, path, 1000.0);
+  ::close(host);
   EXPECT_EQ(got.size() + link.bytesUndelivered(), sent);
+}
+
+// Sends `message` and moves it onto the line (115200 baud: 1 s is plenty).
+void sendAndFlush(SerialLink& link, const std::vector<std::uint8_t>& message, double& now) {
+  ASSERT_TRUE(link.send(message));
+  for (int i = 0; i < 50; ++i) {
+    link.flush(now);
+    now += 0.02;
+  }
+}
+
+std::vector<std::uint8_t> pattern(std::size_t n, std::uint8_t first) {
+  std::vector<std::uint8_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<std::uint8_t>(first + i);
+  return v;
+}
+
+// A real serial port that no program has open receives nothing: a program
+// that opens it later sees only what the device sends after that, never a
+// backlog from before.
+TEST(SerialLink, AClosedPortReceivesNothingAndALaterHostSeesOnlyWhatFollows) {
+  const std::string path = "/tmp/vn_link_test_closed_" + std::to_string(::getpid());
+  auto pty = PtyPort::open(path);
+  ASSERT_TRUE(pty.ok()) << pty.message();
+  SerialLink link(std::move(*pty), 115200);
+  double now = 0;
+  const std::vector<std::uint8_t> before = pattern(1500, 0);
+  sendAndFlush(link, before, now);
+  EXPECT_EQ(link.bytesSent(), before.size());
+  EXPECT_EQ(link.bytesUndelivered(), before.size()) << "nobody had the port open";
+  EXPECT_EQ(link.overruns(), 1u) << "one closed stretch is one overrun";
+
+  const int host = openWithoutReading(path);
+  const std::vector<std::uint8_t> after = pattern(700, 100);
+  sendAndFlush(link, after, now);
+  const std::vector<std::uint8_t> got = drainAsHost(link, path, now);
+  ::close(host);
+  EXPECT_EQ(got, after);
+  EXPECT_EQ(link.bytesUndelivered(), before.size());
+}
+
+// Closing the port discards what the host left unread (in the pty and in the
+// host buffer behind it): the next program to open it starts clean.
+TEST(SerialLink, WhatTheLastHostLeftUnreadIsGoneWhenItCloses) {
+  const std::string path = "/tmp/vn_link_test_reopen_" + std::to_string(::getpid());
+  auto pty = PtyPort::open(path);
+  ASSERT_TRUE(pty.ok()) << pty.message();
+  SerialLink link(std::move(*pty), 115200);
+  int host = openWithoutReading(path);
+  double now = 0;
+  const std::vector<std::uint8_t> unread = pattern(1200, 7);
+  sendAndFlush(link, unread, now);
+  EXPECT_EQ(link.bytesUndelivered(), 0u) << "the host had it open";
+  ::close(host);
+  link.flush(now);  // learns of the close
+
+  host = openWithoutReading(path);
+  const std::vector<std::uint8_t> fresh = pattern(300, 200);
+  sendAndFlush(link, fresh, now);
+  const std::vector<std::uint8_t> got = drainAsHost(link, path, now);
+  ::close(host);
+  EXPECT_EQ(got, fresh) << "the first host's unread bytes must not reach the second";
 }
 
 }  // namespace

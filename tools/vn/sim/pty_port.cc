@@ -1,10 +1,12 @@
 #include "vn/sim/pty_port.h"
 
 #include <fcntl.h>
+#include <sys/inotify.h>
 #include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -66,6 +68,13 @@ protocol::Result<PtyPort> PtyPort::open(const std::string& link_path) {
   ::cfsetspeed(&tio, B115200);
   if (::tcsetattr(port.slave_fd_, TCSANOW, &tio) != 0) return errnoError("tcsetattr");
 
+  // Watched only after our own open of the slave, so that one is not counted.
+  // Without inotify (the per-user instance limit reached) the port behaves
+  // as if a host always had it open: output waits for the next reader.
+  port.notify_fd_ = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  if (port.notify_fd_ >= 0 && ::inotify_add_watch(port.notify_fd_, name, IN_OPEN | IN_CLOSE) < 0)
+    ::close(std::exchange(port.notify_fd_, -1));
+
   if (::symlink(name, link_path.c_str()) != 0) return errnoError("cannot create link " + link_path);
   port.link_path_ = link_path;
   return port;
@@ -78,6 +87,8 @@ PtyPort& PtyPort::operator=(PtyPort&& other) noexcept {
     close();
     master_fd_ = std::exchange(other.master_fd_, -1);
     slave_fd_ = std::exchange(other.slave_fd_, -1);
+    notify_fd_ = std::exchange(other.notify_fd_, -1);
+    host_opens_ = std::exchange(other.host_opens_, 0);
     link_path_ = std::move(other.link_path_);
     slave_path_ = std::move(other.slave_path_);
     other.link_path_.clear();
@@ -99,6 +110,8 @@ void PtyPort::close() {
     }
     link_path_.clear();
   }
+  if (notify_fd_ >= 0) ::close(std::exchange(notify_fd_, -1));
+  host_opens_ = 0;
   if (slave_fd_ >= 0) ::close(std::exchange(slave_fd_, -1));
   if (master_fd_ >= 0) ::close(std::exchange(master_fd_, -1));
 }
@@ -113,6 +126,30 @@ std::size_t PtyPort::write(std::span<const std::uint8_t> bytes) {
   if (master_fd_ < 0 || bytes.empty()) return 0;
   ssize_t n = ::write(master_fd_, bytes.data(), bytes.size());
   return n > 0 ? static_cast<std::size_t>(n) : 0;
+}
+
+bool PtyPort::hostOpen() {
+  if (notify_fd_ < 0) return master_fd_ >= 0;
+  alignas(inotify_event) char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(notify_fd_, buf, sizeof buf);
+    if (n <= 0) break;
+    for (ssize_t at = 0; at < n;) {
+      const auto* e = reinterpret_cast<const inotify_event*>(buf + at);
+      const int before = host_opens_;
+      if (e->mask & IN_Q_OVERFLOW) {
+        host_opens_ = std::max(host_opens_, 1);  // events lost: keep delivering
+      } else if (e->mask & IN_OPEN) {
+        ++host_opens_;
+      } else if (e->mask & IN_CLOSE) {
+        host_opens_ = std::max(0, host_opens_ - 1);
+      }
+      // The last host closed: what it left unread is gone, as on a real port.
+      if (before > 0 && host_opens_ == 0 && slave_fd_ >= 0) ::tcflush(slave_fd_, TCIFLUSH);
+      at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+    }
+  }
+  return host_opens_ > 0;
 }
 
 int PtyPort::hostBaud() const {

@@ -44,6 +44,16 @@ class PtyPort {
   // whose two ends disagree about the baud rate.
   int hostBaud() const;
 
+  // Whether a host program has the port open now.  A real serial port that
+  // no program has open receives nothing: the bytes the device sends then
+  // are lost, and a program that opens it later sees only what comes after.
+  // The simulator holds the slave end open itself (so the master never sees
+  // a hang-up), so it learns of the host's opens and closes from inotify on
+  // the slave device; when the last host closes, what it left unread is
+  // discarded.  Cheap (one non-blocking read); call it before each write.
+  // Without inotify (its per-user instance limit reached) it says true.
+  bool hostOpen();
+
   // Removes the link and the pty, as an unplugged cable does to /dev/ttyUSB0.
   void close();
 
@@ -51,6 +61,8 @@ class PtyPort {
   PtyPort() = default;
   int master_fd_ = -1;
   int slave_fd_ = -1;  // held open so the master never sees a hang-up between clients
+  int notify_fd_ = -1;  // inotify on the slave device: the host's opens and closes
+  int host_opens_ = 0;  // host file descriptors open on the slave now
   std::string link_path_;
   std::string slave_path_;
 };

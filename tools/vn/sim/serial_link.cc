@@ -61,7 +61,14 @@ std::size_t SerialLink::hostBufferFor(double speed) {
   return static_cast<std::size_t>(static_cast<double>(kHostTtyBuffer) * std::max(1.0, speed));
 }
 
-void SerialLink::drainHost() {
+void SerialLink::drainHost(double now) {
+  if (!port_.hostOpen()) {
+    // A closed port receives nothing: what waited for the host that closed
+    // it is lost with it.
+    undeliver(host_.size(), now);
+    host_.clear();
+    return;
+  }
   while (!host_.empty()) {
     const std::size_t n = std::min(host_.size(), drain_.size());
     std::copy_n(host_.begin(), n, drain_.begin());
@@ -72,7 +79,11 @@ void SerialLink::drainHost() {
 }
 
 void SerialLink::deliver(std::span<const std::uint8_t> bytes, double now) {
-  drainHost();
+  drainHost(now);
+  if (!port_.hostOpen()) {  // a closed port receives nothing
+    undeliver(bytes.size(), now);
+    return;
+  }
   // In order: nothing may overtake the bytes still waiting.
   if (host_.empty()) bytes = bytes.subspan(port_.write(bytes));
   if (bytes.empty()) {
@@ -83,21 +94,23 @@ void SerialLink::deliver(std::span<const std::uint8_t> bytes, double now) {
   const std::size_t kept = std::min(room, bytes.size());
   host_.insert(host_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(kept));
   host_peak_ = std::max(host_peak_, host_.size());
-  if (kept < bytes.size()) {  // an overrun: as when nobody reads a real port
-    const std::uint64_t lost = bytes.size() - kept;
-    undelivered_ += lost;
-    if (!overrunning_) {
-      ++overruns_;
-      if (overrun_log_.size() < kMaxOverrunLog) overrun_log_.push_back({now, 0});
-    }
-    if (overruns_ <= kMaxOverrunLog) overrun_log_.back().bytes += lost;
-    overrunning_ = true;
+  if (kept < bytes.size()) undeliver(bytes.size() - kept, now);  // an overrun: nobody reads in time
+}
+
+void SerialLink::undeliver(std::uint64_t lost, double now) {
+  if (lost == 0) return;
+  undelivered_ += lost;
+  if (!overrunning_) {
+    ++overruns_;
+    if (overrun_log_.size() < kMaxOverrunLog) overrun_log_.push_back({now, 0});
   }
+  if (overruns_ <= kMaxOverrunLog) overrun_log_.back().bytes += lost;
+  overrunning_ = true;
 }
 
 void SerialLink::flush(double now) {
-  drainHost();
-  if (host_.empty()) overrunning_ = false;
+  drainHost(now);
+  if (host_.empty() && port_.hostOpen()) overrunning_ = false;  // a closed port is one long overrun
   bool matches = hostBaudMatches();
   while (!queue_.empty()) {
     std::size_t n = std::min(pacer_.allowance(now), queue_.size());

@@ -59,6 +59,9 @@ class SerialLink {
   // line delivers N times as many bytes per wall second, so the link holds
   // what the pty refuses in a host buffer of this many bytes, sized by
   // hostBufferFor(speed), and counts what overflows it as undelivered.
+  // While no host program has the port open (PtyPort::hostOpen) nothing is
+  // delivered at all, as on a closed serial port: those bytes count as
+  // undelivered too, and the buffer is emptied.
   static constexpr std::size_t kHostTtyBuffer = 65536;
   // kHostTtyBuffer scaled by the speed-up, so the host survives the same
   // wall-clock stall it would at real time (0.7 s at 921600 baud); as fast
@@ -94,8 +97,11 @@ class SerialLink {
   std::uint8_t garble(std::uint8_t byte);
   // Hands line bytes to the host end: the pty, or the host buffer behind it.
   void deliver(std::span<const std::uint8_t> bytes, double now);
-  // Moves what waits in the host buffer into the pty, as far as it takes it.
-  void drainHost();
+  // Moves what waits in the host buffer into the pty, as far as it takes it
+  // (drops it when the host has closed the port).
+  void drainHost(double now);
+  // Counts `lost` bytes as undelivered, in the current overrun or a new one.
+  void undeliver(std::uint64_t lost, double now);
   // Switches the baud once the bytes queued before the request have left.
   bool applyPendingBaud();
 
