@@ -32,16 +32,45 @@
 //     (tracepoints; needs root or perf_event_paranoid <= -1) and context
 //     switches over the span: <name>_per_imu = count / IMU messages received.
 //     Counts, unlike times, do not depend on the machine's load.
+//
+// BM_PtyUdpFloor (`--benchmark_filter=Floor`): the floor under the driver on
+// this machine.  Same vn-sim + proxy set-up; the driver configures vn-sim
+// (921600, the three outputs), is measured as above, then SIGKILLed, and this
+// program re-executes itself as a minimal forwarder (floorChild below: no
+// driver code, no LCM library) on the same pty, one variant after the other,
+// each measured the same way for VN_LATENCY_SECONDS:
+//   lcm_way   poll + read + sendto(address) of an LCM-framed datagram the
+//             size of a VN200_IMU message, per wake-up, on a socket like
+//             LCM's; a second socket joined to the group with a drop-all BPF
+//             filter stands for the driver's own (filtered) LCM socket;
+//   connected the same with connect() + send() (no address per datagram);
+//   no_own    the same as lcm_way without the second socket (only the bench
+//             subscribes: one loopback delivery per datagram instead of two);
+//   no_poll   blocking read() (VMIN=1) instead of poll + read;
+//   no_loop   IP_MULTICAST_LOOP off: no local delivery at all (no latency,
+//             only CPU and counts).
+// Latency of a floor datagram = the same write -> SO_TIMESTAMP span as the
+// driver's IMU message (the bench parses the forwarded bytes to find the
+// IMU packet's TimeStartup).  Counters: <variant>_<figure>; per_pkt = per IMU
+// packet the proxy wrote in the span.  runq_us_per_wake = time the process
+// waited runnable for a CPU (/proc/PID/task/*/schedstat) per context switch:
+// the load's share of the latency.
 #define VN_SIM_PROCESS_NO_GTEST
 #include <benchmark/benchmark.h>
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <lcm/lcm-cpp.hpp>
+#include <linux/filter.h>
+#include <netinet/in.h>
 #include <poll.h>
+#include <sys/socket.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -88,6 +117,22 @@ long contextSwitches(pid_t pid) {
       total += std::stol(line.substr(line.find(':') + 1));
   }
   return total;
+}
+
+// Nanoseconds every thread of `pid` spent on a CPU and waiting runnable for one.
+std::pair<double, double> schedStat(pid_t pid) {
+  double run = 0, wait = 0;
+  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    std::ifstream in(e.path() / "schedstat");
+    double r = 0, w = 0;
+    if (in >> r >> w) {
+      run += r;
+      wait += w;
+    }
+  }
+  return {run, wait};
 }
 
 double loadAverage() {
@@ -142,7 +187,7 @@ const std::vector<std::pair<std::string, std::string>> kPerfEvents = {
     {"raw_syscalls:sys_enter", "syscalls"},        {"syscalls:sys_enter_sendmsg", "sendmsg"},
     {"syscalls:sys_enter_recvmsg", "recvmsg"},     {"syscalls:sys_enter_poll", "poll"},
     {"syscalls:sys_enter_pselect6", "select"},     {"syscalls:sys_enter_read", "read"},
-    {"context-switches", "ctxsw"}};
+    {"syscalls:sys_enter_sendto", "sendto"},       {"context-switches", "ctxsw"}};
 
 int runQuiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()); }
 
@@ -157,6 +202,10 @@ struct Proxy {
   std::vector<double> handled_us;  // write -> this proxy's handler
   bool measuring = false;
   std::size_t imu_seen = 0;
+  std::size_t imu_written = 0;  // IMU packets written to the driver's pty
+  vn::protocol::StreamParser floor_parser;
+  vn::protocol::binary::BinaryOutput floor_decoded;
+  std::size_t floor_seen = 0;  // IMU packets that came back in floor datagrams
 
   void mirrorBaud() {
     termios tb{};
@@ -184,10 +233,39 @@ struct Proxy {
     }
     std::span<const std::uint8_t> rest(data, n);
     while (auto m = parser.next(rest)) {
-      if (m->kind != vn::protocol::MessageKind::kBinary) continue;
-      if (!vn::protocol::binary::decodePacket(m->bytes, decoded).ok()) continue;
-      if (decoded.present.has(vn::protocol::binary::Group::kTime, vn::protocol::binary::time::kTimeStartup))
-        written_us[static_cast<std::int64_t>(decoded.time.startup_ns)] = t;
+      if (auto startup = imuStartup(m->kind, m->bytes, decoded)) {
+        written_us[*startup] = t;
+        ++imu_written;
+      }
+    }
+  }
+  // The TimeStartup of an IMU packet (the GNSS and INS packets share the
+  // IMU's time stamps, and the latency measured is the IMU message's).
+  static std::optional<std::int64_t> imuStartup(vn::protocol::MessageKind kind, std::span<const std::uint8_t> bytes,
+                                                vn::protocol::binary::BinaryOutput& out) {
+    using vn::protocol::binary::Group;
+    if (kind != vn::protocol::MessageKind::kBinary) return std::nullopt;
+    if (!vn::protocol::binary::decodePacket(bytes, out).ok()) return std::nullopt;
+    if (!out.present.has(Group::kTime, vn::protocol::binary::time::kTimeStartup) ||
+        !out.present.has(Group::kImu, vn::protocol::binary::imu::kAccel))
+      return std::nullopt;
+    return static_cast<std::int64_t>(out.time.startup_ns);
+  }
+  // A floor datagram: LCM framing around [u32 n][n bytes the floor read].
+  void onFloor(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    std::uint32_t n = 0;
+    if (rbuf->data_size < sizeof n) return;
+    std::memcpy(&n, rbuf->data, sizeof n);
+    if (n > rbuf->data_size - sizeof n) return;
+    std::span<const std::uint8_t> rest(static_cast<const std::uint8_t*>(rbuf->data) + sizeof n, n);
+    while (auto m = floor_parser.next(rest)) {
+      auto startup = imuStartup(m->kind, m->bytes, floor_decoded);
+      if (!startup) continue;
+      ++floor_seen;
+      auto it = written_us.find(*startup);
+      if (it == written_us.end()) continue;
+      if (measuring) latency_us.push_back(static_cast<double>(rbuf->recv_utime - it->second));
+      written_us.erase(it);
     }
   }
   void onImu(const lcm::ReceiveBuffer* rbuf, const std::string&, const vn::imu_t* m) {
@@ -341,6 +419,269 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
 }
 BENCHMARK(BM_DriverSerialToLcmLatency)->Iterations(1)->Unit(benchmark::kSecond);
 
+// ---- The floor: a minimal forwarder on the driver's pty (no driver code) ----
+
+constexpr const char* kFloorChannel = "VN200_FLOOR";
+
+// The bytes of one LCM datagram carrying a VN200_IMU message (LCM's short
+// header: magic + sequence number, then the channel name and its NUL).
+std::size_t imuDatagramSize() { return 8 + std::strlen("VN200_IMU") + 1 + static_cast<std::size_t>(vn::imu_t{}.getEncodedSize()); }
+
+// argv: pty group port variant datagram_size.  Runs until killed.
+int floorChild(const std::string& pty, const std::string& group, int port, const std::string& variant,
+               std::size_t datagram_size) {
+  const bool block = variant == "no_poll", own = variant != "no_own", loop = variant != "no_loop",
+             connected = variant == "connected";
+  const int fd = ::open(pty.c_str(), O_RDWR | O_NOCTTY | (block ? 0 : O_NONBLOCK));
+  if (fd < 0) return 2;
+  termios t{};
+  ::tcgetattr(fd, &t);
+  ::cfmakeraw(&t);
+  ::cfsetispeed(&t, B921600);
+  ::cfsetospeed(&t, B921600);
+  t.c_cc[VMIN] = 1;
+  t.c_cc[VTIME] = 0;
+  ::tcsetattr(fd, TCSANOW, &t);
+  ::tcflush(fd, TCIFLUSH);
+
+  sockaddr_in dest{};
+  dest.sin_family = AF_INET;
+  dest.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (::inet_pton(AF_INET, group.c_str(), &dest.sin_addr) != 1) return 3;
+  // As LCM's send socket: TTL 0, loopback on (unless no_loop).
+  const int out = ::socket(AF_INET, SOCK_DGRAM, 0);
+  const unsigned char ttl = 0, lp = loop ? 1 : 0;
+  ::setsockopt(out, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  ::setsockopt(out, IPPROTO_IP, IP_MULTICAST_LOOP, &lp, sizeof lp);
+  if (connected && ::connect(out, reinterpret_cast<const sockaddr*>(&dest), sizeof dest) != 0) return 4;
+  if (own) {
+    // Stands for the driver's own LCM receive socket: joined to the group,
+    // a BPF filter that drops everything (the driver's passes REG_REQ only).
+    const int in = ::socket(AF_INET, SOCK_DGRAM, 0);
+    const int one = 1;
+    ::setsockopt(in, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in any{};
+    any.sin_family = AF_INET;
+    any.sin_port = dest.sin_port;
+    any.sin_addr.s_addr = htonl(INADDR_ANY);
+    if (::bind(in, reinterpret_cast<const sockaddr*>(&any), sizeof any) != 0) return 5;
+    ip_mreq mreq{};
+    mreq.imr_multiaddr = dest.sin_addr;
+    mreq.imr_interface.s_addr = htonl(INADDR_ANY);
+    if (::setsockopt(in, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) return 6;
+    sock_filter drop[] = {BPF_STMT(BPF_RET | BPF_K, 0)};
+    sock_fprog prog{1, drop};
+    if (::setsockopt(in, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof prog) != 0) return 7;
+  }
+
+  std::array<std::uint8_t, 1400> dgram{};  // under LCM's 1400-byte fragmentation threshold
+  const std::size_t channel_len = std::strlen(kFloorChannel) + 1;
+  const std::size_t head = 8 + channel_len + sizeof(std::uint32_t);
+  const std::uint32_t magic = htonl(0x4c433032);  // "LC02"
+  std::memcpy(dgram.data(), &magic, 4);
+  std::memcpy(dgram.data() + 8, kFloorChannel, channel_len);
+  std::uint32_t seq = 0;
+  for (;;) {
+    if (!block) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, -1) <= 0) continue;
+    }
+    const ssize_t n = ::read(fd, dgram.data() + head, dgram.size() - head);
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
+    if (n <= 0) return 8;
+    const std::uint32_t seq_be = htonl(seq++), len = static_cast<std::uint32_t>(n);
+    std::memcpy(dgram.data() + 4, &seq_be, 4);
+    std::memcpy(dgram.data() + 8 + channel_len, &len, 4);
+    const std::size_t size = std::max(datagram_size, head + len);
+    if (connected) ::send(out, dgram.data(), size, 0);
+    else ::sendto(out, dgram.data(), size, 0, reinterpret_cast<const sockaddr*>(&dest), sizeof dest);
+  }
+}
+
+struct PhaseFigures {
+  double cpu_pct = 0, median_us = 0, p99_us = 0, max_us = 0, ctxsw_per_pkt = 0, runq_us_per_wake = 0, pkt_hz = 0;
+  double received = 0;
+  std::unordered_map<std::string, double> perf_per_pkt;
+};
+
+void BM_PtyUdpFloor(benchmark::State& state) {
+  const double seconds = std::getenv("VN_LATENCY_SECONDS") ? std::atof(std::getenv("VN_LATENCY_SECONDS")) : 20.0;
+  const std::string tag = std::to_string(::getpid());
+  const std::string sim_port = "/tmp/vn_floor_sim_" + tag, drv_port = "/tmp/vn_floor_drv_" + tag;
+  const std::string group = "239.255.76.67";
+  const int lcm_port = 7598;
+  const std::string url = "udpm://" + group + ":" + std::to_string(lcm_port) + "?ttl=0";
+  const std::string cfg = "/tmp/vn_floor_cfg_" + tag + ".yaml";
+  std::ofstream(cfg) << "outputs:\n"
+                        "  - name: imu\n    rate_hz: 800\n"
+                        "    fields: [Time.TimeStartup, Imu.Accel, Imu.AngularRate, Imu.DeltaTheta, Imu.DeltaVel]\n"
+                        "  - name: gnss\n    rate_hz: 5\n"
+                        "    fields: [Time.TimeStartup, Gnss.Utc, Gnss.Tow, Gnss.Week, Gnss.NumSats, Gnss.Fix,\n"
+                        "             Gnss.PosLla, Gnss.PosEcef, Gnss.VelNed, Gnss.VelEcef, Gnss.PosU, Gnss.VelU]\n"
+                        "  - name: ins\n    rate_hz: 50\n"
+                        "    fields: [Time.TimeStartup, Time.TimeGps, Attitude.YawPitchRoll, Attitude.Quaternion,\n"
+                        "             Ins.InsStatus, Ins.PosLla, Ins.VelNed]\n";
+  const bool perf = std::getenv("VN_LATENCY_PERF") != nullptr;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  for (auto _ : state) {
+    Process sim(VN_BINARY_DIR "/tools/vn-sim",
+                {"--port", sim_port, "--scenario", "static", "--lcm-url", url, "--duration", "900"});
+    if (!vn::driver::testing::waitForPath(sim_port, 10s)) {
+      state.SkipWithError("vn-sim did not start");
+      break;
+    }
+    Proxy proxy;
+    proxy.a = ::open(sim_port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    proxy.b_master = ::posix_openpt(O_RDWR | O_NOCTTY);
+    ::grantpt(proxy.b_master);
+    ::unlockpt(proxy.b_master);
+    ::fcntl(proxy.b_master, F_SETFL, O_NONBLOCK);
+    ::unlink(drv_port.c_str());
+    if (proxy.a < 0 || proxy.b_master < 0 || ::symlink(::ptsname(proxy.b_master), drv_port.c_str()) != 0) {
+      state.SkipWithError("cannot set up the ptys");
+      break;
+    }
+    // Held open so that the driver's exit does not hang the pty up before the floor opens it.
+    const int hold = ::open(::ptsname(proxy.b_master), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    termios ta{};
+    ::tcgetattr(proxy.a, &ta);
+    ::cfmakeraw(&ta);
+    ::tcsetattr(proxy.a, TCSANOW, &ta);
+    lcm::LCM lcm(url);
+    lcm.subscribe("VN200_IMU", &Proxy::onImu, &proxy);
+    lcm.subscribe(kFloorChannel, &Proxy::onFloor, &proxy);
+
+    std::array<std::uint8_t, 65536> buf{};
+    auto step = [&](int timeout_ms) {
+      pollfd fds[3] = {{proxy.a, POLLIN, 0}, {proxy.b_master, POLLIN, 0}, {lcm.getFileno(), POLLIN, 0}};
+      if (::poll(fds, 3, timeout_ms) <= 0) return;
+      if (fds[1].revents & POLLIN) {
+        ssize_t n = ::read(proxy.b_master, buf.data(), buf.size());
+        if (n > 0) {
+          proxy.mirrorBaud();
+          [[maybe_unused]] ssize_t w = ::write(proxy.a, buf.data(), static_cast<std::size_t>(n));
+        }
+      }
+      if (fds[0].revents & POLLIN) {
+        proxy.mirrorBaud();
+        ssize_t n = ::read(proxy.a, buf.data(), buf.size());
+        if (n > 0) proxy.forwardToDriver(buf.data(), static_cast<std::size_t>(n));
+      }
+      if (fds[2].revents & POLLIN) lcm.handle();
+      proxy.mirrorBaud();
+    };
+    auto runFor = [&](std::chrono::duration<double> d) {
+      const auto end = vn::driver::testing::Clock::now() + d;
+      while (vn::driver::testing::Clock::now() < end) step(5);
+    };
+    auto measure = [&](pid_t pid) {
+      PhaseFigures f;
+      proxy.latency_us.clear();
+      proxy.written_us.clear();
+      std::optional<Process> perf_stat;
+      const std::string perf_out = "/tmp/vn_floor_perf." + tag + ".csv";
+      if (perf) {
+        std::string events;
+        for (const auto& [event, name] : kPerfEvents) events += (events.empty() ? "" : ",") + event;
+        perf_stat.emplace("/usr/bin/perf", std::vector<std::string>{"stat", "-x,", "-e", events, "-o", perf_out, "-p",
+                                                                    std::to_string(pid)});
+        runFor(500ms);  // perf attached before counting starts
+      }
+      const auto [run0, wait0] = schedStat(pid);
+      const long switches0 = contextSwitches(pid);
+      const std::size_t written0 = proxy.imu_written;
+      const auto t0 = vn::driver::testing::Clock::now();
+      proxy.measuring = true;
+      runFor(std::chrono::duration<double>(seconds));
+      proxy.measuring = false;
+      const double span = std::chrono::duration<double>(vn::driver::testing::Clock::now() - t0).count();
+      const auto [run1, wait1] = schedStat(pid);
+      const double switches = static_cast<double>(contextSwitches(pid) - switches0);
+      const double pkts = static_cast<double>(proxy.imu_written - written0);
+      if (perf_stat) {
+        perf_stat->signal(SIGINT);
+        perf_stat->waitExit(5s);
+        for (const auto& [event, count] : perfCounts(perf_out)) {
+          for (const auto& [e, name] : kPerfEvents)
+            if (e == event && pkts > 0) f.perf_per_pkt[name] = count / pkts;
+        }
+        std::remove(perf_out.c_str());
+      }
+      f.cpu_pct = 100.0 * (run1 - run0) * 1e-9 / span;
+      f.ctxsw_per_pkt = pkts > 0 ? switches / pkts : -1;
+      f.runq_us_per_wake = switches > 0 ? (wait1 - wait0) * 1e-3 / switches : -1;
+      f.pkt_hz = pkts / span;
+      f.received = static_cast<double>(proxy.latency_us.size());
+      f.median_us = percentile(proxy.latency_us, 0.5);
+      f.p99_us = percentile(proxy.latency_us, 0.99);
+      f.max_us = percentile(proxy.latency_us, 1.0);
+      return f;
+    };
+    auto report = [&](const std::string& name, const PhaseFigures& f) {
+      state.counters[name + "_cpu_pct"] = f.cpu_pct;
+      state.counters[name + "_median_us"] = f.median_us;
+      state.counters[name + "_p99_us"] = f.p99_us;
+      state.counters[name + "_ctxsw_per_pkt"] = f.ctxsw_per_pkt;
+      for (const auto& [counter, v] : f.perf_per_pkt) state.counters[name + "_" + counter + "_per_pkt"] = v;
+      std::string perf_text;
+      for (const auto& [e, counter] : kPerfEvents) {
+        auto it = f.perf_per_pkt.find(counter);
+        if (it != f.perf_per_pkt.end() && it->second > 0.005) perf_text += " " + counter + "=" + std::to_string(it->second).substr(0, 5);
+      }
+      std::printf("%-10s cpu %5.2f %%  median %7.1f us  p99 %8.1f us  max %8.1f us  received %6.0f  pkt %5.1f Hz  "
+                  "ctxsw/pkt %.2f  runq %.1f us/wake  load %.1f%s\n",
+                  name.c_str(), f.cpu_pct, f.median_us, f.p99_us, f.max_us, f.received, f.pkt_hz, f.ctxsw_per_pkt,
+                  f.runq_us_per_wake, loadAverage(), perf_text.empty() ? "" : ("  per pkt:" + perf_text).c_str());
+      std::fflush(stdout);
+    };
+
+    // The driver configures vn-sim (and is the first figure), then goes.
+    {
+      Process driver(VN_BINARY_DIR "/driver/vn-driver", {"--port", drv_port, "--lcm-url", url, "--config", cfg},
+                     std::getenv("VN_LATENCY_VERBOSE") == nullptr);
+      const auto until = vn::driver::testing::Clock::now() + 30s;
+      while (proxy.imu_seen < 800 && vn::driver::testing::Clock::now() < until) step(5);
+      if (proxy.imu_seen < 800) {
+        state.SkipWithError("the driver never streamed IMU through the proxy");
+        break;
+      }
+      runFor(1s);
+      report("driver", measure(driver.pid()));
+      driver.signal(SIGKILL);  // no clean-up: vn-sim keeps streaming as configured
+      driver.waitExit(5s);
+    }
+    const std::size_t size = imuDatagramSize();
+    state.counters["datagram_bytes"] = static_cast<double>(size);
+    for (const std::string variant : {"lcm_way", "connected", "no_own", "no_poll", "no_loop"}) {
+      Process floor(self, {"--floor-child", drv_port, group, std::to_string(lcm_port), variant, std::to_string(size)});
+      const std::size_t seen0 = proxy.floor_seen;
+      const auto until = vn::driver::testing::Clock::now() + 10s;
+      if (variant == "no_loop") runFor(1s);
+      else
+        while (proxy.floor_seen < seen0 + 800 && vn::driver::testing::Clock::now() < until) step(5);
+      if (variant != "no_loop" && proxy.floor_seen < seen0 + 800) {
+        std::printf("%-10s no datagram came back (exit %d)\n", variant.c_str(), floor.waitExit(0ms));
+        continue;
+      }
+      report(variant, measure(floor.pid()));
+    }
+    if (hold >= 0) ::close(hold);
+    ::close(proxy.a);
+    ::close(proxy.b_master);
+    ::unlink(drv_port.c_str());
+  }
+  std::remove(cfg.c_str());
+}
+BENCHMARK(BM_PtyUdpFloor)->Iterations(1)->Unit(benchmark::kSecond);
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 7 && std::string(argv[1]) == "--floor-child")
+    return floorChild(argv[2], argv[3], std::atoi(argv[4]), argv[5], static_cast<std::size_t>(std::atol(argv[6])));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
