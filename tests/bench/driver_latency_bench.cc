@@ -39,8 +39,10 @@
 // program re-executes itself as a minimal forwarder (floorChild below: no
 // driver code, no LCM library) on the same pty, one variant after the other,
 // each measured the same way for VN_LATENCY_SECONDS:
-//   lcm_way   poll + read + sendto(address) of an LCM-framed datagram the
-//             size of a VN200_IMU message, per wake-up, on a socket like
+//   lcm_way   poll + read, then one sendto(address) per complete binary
+//             packet in the read (framed with scanPacket: no CRC, no decode)
+//             of an LCM-framed datagram at least the size of a VN200_IMU
+//             message, on a socket like
 //             LCM's; a second socket joined to the group with a drop-all BPF
 //             filter stands for the driver's own (filtered) LCM socket;
 //   connected the same with connect() + send() (no address per datagram);
@@ -55,6 +57,11 @@
 // packet the proxy wrote in the span.  runq_us_per_wake = time the process
 // waited runnable for a CPU (/proc/PID/task/*/schedstat) per context switch:
 // the load's share of the latency.
+//   VN_LATENCY_PERF=1: system calls per packet as above;
+//   VN_LATENCY_RECORD=1: `perf record -e cpu-clock -g` of each phase instead,
+//     into /tmp/vn_floor_<phase>.perf.data (kernel call graphs; this VM has
+//     no hardware counters, so software cpu-clock sampling):
+//     perf report -i /tmp/vn_floor_lcm_way.perf.data --no-children --sort sym
 #define VN_SIM_PROCESS_NO_GTEST
 #include <benchmark/benchmark.h>
 #include <arpa/inet.h>
@@ -79,6 +86,7 @@
 
 #include "../driver/sim_process.h"
 #include "vn/imu_t.hpp"
+#include "vn/protocol/binary_layout.h"
 #include "vn/protocol/binary_output.h"
 #include "vn/protocol/stream_parser.h"
 
@@ -481,20 +489,47 @@ int floorChild(const std::string& pty, const std::string& group, int port, const
   std::memcpy(dgram.data(), &magic, 4);
   std::memcpy(dgram.data() + 8, kFloorChannel, channel_len);
   std::uint32_t seq = 0;
+  auto publish = [&](const std::uint8_t* packet, std::size_t n) {
+    const std::uint32_t seq_be = htonl(seq++), len = static_cast<std::uint32_t>(n);
+    std::memcpy(dgram.data() + 4, &seq_be, 4);
+    std::memcpy(dgram.data() + 8 + channel_len, &len, 4);
+    std::memcpy(dgram.data() + head, packet, n);
+    const std::size_t size = std::max(datagram_size, head + n);
+    if (connected) ::send(out, dgram.data(), size, 0);
+    else ::sendto(out, dgram.data(), size, 0, reinterpret_cast<const sockaddr*>(&dest), sizeof dest);
+  };
+  // One datagram per complete binary packet, as the driver publishes one
+  // message per packet: framed by the protocol library's scanPacket (length
+  // from the header; no CRC, no decode), the rest of a read kept for the next.
+  std::array<std::uint8_t, 4096> pending{};
+  std::size_t have = 0;
   for (;;) {
     if (!block) {
       pollfd p{fd, POLLIN, 0};
       if (::poll(&p, 1, -1) <= 0) continue;
     }
-    const ssize_t n = ::read(fd, dgram.data() + head, dgram.size() - head);
+    const ssize_t n = ::read(fd, pending.data() + have, pending.size() - have);
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
     if (n <= 0) return 8;
-    const std::uint32_t seq_be = htonl(seq++), len = static_cast<std::uint32_t>(n);
-    std::memcpy(dgram.data() + 4, &seq_be, 4);
-    std::memcpy(dgram.data() + 8 + channel_len, &len, 4);
-    const std::size_t size = std::max(datagram_size, head + len);
-    if (connected) ::send(out, dgram.data(), size, 0);
-    else ::sendto(out, dgram.data(), size, 0, reinterpret_cast<const sockaddr*>(&dest), sizeof dest);
+    have += static_cast<std::size_t>(n);
+    std::size_t i = 0;
+    while (i < have) {
+      if (pending[i] != 0xFA) {
+        ++i;
+        continue;
+      }
+      const auto scan = vn::protocol::binary::scanPacket(std::span<const std::uint8_t>(pending.data() + i, have - i));
+      if (scan.state == vn::protocol::binary::Scan::kNeedMore) break;
+      if (scan.state == vn::protocol::binary::Scan::kInvalid || scan.length > dgram.size() - head) {
+        ++i;
+        continue;
+      }
+      publish(pending.data() + i, scan.length);
+      i += scan.length;
+    }
+    std::memmove(pending.data(), pending.data() + i, have - i);
+    have -= i;
+    if (have == pending.size()) have = 0;  // no packet this long: drop
   }
 }
 
@@ -522,6 +557,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
                         "    fields: [Time.TimeStartup, Time.TimeGps, Attitude.YawPitchRoll, Attitude.Quaternion,\n"
                         "             Ins.InsStatus, Ins.PosLla, Ins.VelNed]\n";
   const bool perf = std::getenv("VN_LATENCY_PERF") != nullptr;
+  const bool record = !perf && std::getenv("VN_LATENCY_RECORD") != nullptr;
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   for (auto _ : state) {
     Process sim(VN_BINARY_DIR "/tools/vn-sim",
@@ -574,7 +610,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
       const auto end = vn::driver::testing::Clock::now() + d;
       while (vn::driver::testing::Clock::now() < end) step(5);
     };
-    auto measure = [&](pid_t pid) {
+    auto measure = [&](pid_t pid, const std::string& phase) {
       PhaseFigures f;
       proxy.latency_us.clear();
       proxy.written_us.clear();
@@ -586,6 +622,11 @@ void BM_PtyUdpFloor(benchmark::State& state) {
         perf_stat.emplace("/usr/bin/perf", std::vector<std::string>{"stat", "-x,", "-e", events, "-o", perf_out, "-p",
                                                                     std::to_string(pid)});
         runFor(500ms);  // perf attached before counting starts
+      } else if (record) {
+        perf_stat.emplace("/usr/bin/perf", std::vector<std::string>{"record", "-q", "-e", "cpu-clock", "-g", "-o",
+                                                                    "/tmp/vn_floor_" + phase + ".perf.data", "-p",
+                                                                    std::to_string(pid)});
+        runFor(500ms);
       }
       const auto [run0, wait0] = schedStat(pid);
       const long switches0 = contextSwitches(pid);
@@ -600,7 +641,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
       const double pkts = static_cast<double>(proxy.imu_written - written0);
       if (perf_stat) {
         perf_stat->signal(SIGINT);
-        perf_stat->waitExit(5s);
+        perf_stat->waitExit(10s);
         for (const auto& [event, count] : perfCounts(perf_out)) {
           for (const auto& [e, name] : kPerfEvents)
             if (e == event && pkts > 0) f.perf_per_pkt[name] = count / pkts;
@@ -646,7 +687,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
         break;
       }
       runFor(1s);
-      report("driver", measure(driver.pid()));
+      report("driver", measure(driver.pid(), "driver"));
       driver.signal(SIGKILL);  // no clean-up: vn-sim keeps streaming as configured
       driver.waitExit(5s);
     }
@@ -663,7 +704,19 @@ void BM_PtyUdpFloor(benchmark::State& state) {
         std::printf("%-10s no datagram came back (exit %d)\n", variant.c_str(), floor.waitExit(0ms));
         continue;
       }
-      report(variant, measure(floor.pid()));
+      report(variant, measure(floor.pid(), variant));
+    }
+    {
+      // The driver once more, to bracket the floor runs in time (the load drifts).
+      Process driver(VN_BINARY_DIR "/driver/vn-driver", {"--port", drv_port, "--lcm-url", url, "--config", cfg},
+                     std::getenv("VN_LATENCY_VERBOSE") == nullptr);
+      const std::size_t seen0 = proxy.imu_seen;
+      const auto until = vn::driver::testing::Clock::now() + 30s;
+      while (proxy.imu_seen < seen0 + 800 && vn::driver::testing::Clock::now() < until) step(5);
+      if (proxy.imu_seen >= seen0 + 800) {
+        runFor(1s);
+        report("driver2", measure(driver.pid(), "driver2"));
+      }
     }
     if (hold >= 0) ::close(hold);
     ::close(proxy.a);
