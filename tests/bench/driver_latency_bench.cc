@@ -71,6 +71,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -726,6 +727,83 @@ void BM_PtyUdpFloor(benchmark::State& state) {
   std::remove(cfg.c_str());
 }
 BENCHMARK(BM_PtyUdpFloor)->Iterations(1)->Unit(benchmark::kSecond);
+
+// ---- What one system call costs on this machine (CPU time, no processes) ----
+// The floor's parts one at a time, in this thread: the per-call CPU cost does
+// not depend on the load as wall-clock latency does (the scheduler is not in
+// it), so it says what a packet's system calls cost here at least.
+
+// The cheapest system call: the entry/exit cost alone.
+void BM_SyscallGetppid(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(::syscall(SYS_getppid));
+}
+BENCHMARK(BM_SyscallGetppid);
+
+// poll() on a descriptor that is already readable (timeout 0): what the
+// driver's poll costs apart from sleeping.
+void BM_SyscallPollReady(benchmark::State& state) {
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    state.SkipWithError("pipe");
+    return;
+  }
+  [[maybe_unused]] ssize_t w = ::write(fds[1], "x", 1);
+  for (auto _ : state) {
+    pollfd p{fds[0], POLLIN, 0};
+    benchmark::DoNotOptimize(::poll(&p, 1, 0));
+  }
+  ::close(fds[0]);
+  ::close(fds[1]);
+}
+BENCHMARK(BM_SyscallPollReady);
+
+// sendto() of a VN200_IMU-sized datagram to the LCM group, TTL 0.
+// Arg 0: IP_MULTICAST_LOOP off (nothing delivered locally); arg N > 0: loop
+// on and N sockets joined to the group that drop everything with a BPF filter
+// (the driver's own filtered LCM socket is one; the delivery work - a clone
+// of the datagram per socket and the filter run - is done in the sender's
+// system call, as loopback delivery runs in the sender's softirq).
+void BM_MulticastSendto(benchmark::State& state) {
+  const int receivers = static_cast<int>(state.range(0));
+  const int port = 7597;
+  sockaddr_in dest{};
+  dest.sin_family = AF_INET;
+  dest.sin_port = htons(port);
+  ::inet_pton(AF_INET, "239.255.76.67", &dest.sin_addr);
+  const int out = ::socket(AF_INET, SOCK_DGRAM, 0);
+  const unsigned char ttl = 0, lp = receivers > 0 ? 1 : 0;
+  ::setsockopt(out, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  ::setsockopt(out, IPPROTO_IP, IP_MULTICAST_LOOP, &lp, sizeof lp);
+  std::vector<int> ins;
+  for (int i = 0; i < receivers; ++i) {
+    const int in = ::socket(AF_INET, SOCK_DGRAM, 0);
+    const int one = 1;
+    ::setsockopt(in, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in any{};
+    any.sin_family = AF_INET;
+    any.sin_port = dest.sin_port;
+    any.sin_addr.s_addr = htonl(INADDR_ANY);
+    ip_mreq mreq{};
+    mreq.imr_multiaddr = dest.sin_addr;
+    mreq.imr_interface.s_addr = htonl(INADDR_ANY);
+    sock_filter drop[] = {BPF_STMT(BPF_RET | BPF_K, 0)};
+    sock_fprog prog{1, drop};
+    if (::bind(in, reinterpret_cast<const sockaddr*>(&any), sizeof any) != 0 ||
+        ::setsockopt(in, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0 ||
+        ::setsockopt(in, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof prog) != 0) {
+      state.SkipWithError("cannot join the group");
+      return;
+    }
+    ins.push_back(in);
+  }
+  std::vector<std::uint8_t> datagram(imuDatagramSize(), 0);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(::sendto(out, datagram.data(), datagram.size(), 0,
+                                      reinterpret_cast<const sockaddr*>(&dest), sizeof dest));
+  for (int in : ins) ::close(in);
+  ::close(out);
+}
+BENCHMARK(BM_MulticastSendto)->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
 
