@@ -83,6 +83,7 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 
 #include "../driver/sim_process.h"
@@ -804,6 +805,43 @@ void BM_MulticastSendto(benchmark::State& state) {
   ::close(out);
 }
 BENCHMARK(BM_MulticastSendto)->Arg(0)->Arg(1)->Arg(2);
+
+// One wake-up of a sleeping thread by another: two threads ping-pong a byte
+// over two pipes, each blocked in read() until the other writes.  Counter
+// cpu_us_per_wakeup = the process's CPU time (both threads) per wake-up, i.e.
+// one write + one read + the sleep/wake-up itself; what every packet costs
+// the driver at least on top of its own system calls.
+void BM_WakeUpPingPong(benchmark::State& state) {
+  int ping[2], pong[2];
+  if (::pipe(ping) != 0 || ::pipe(pong) != 0) {
+    state.SkipWithError("pipe");
+    return;
+  }
+  std::thread peer([&] {
+    char c = 0;
+    while (::read(ping[0], &c, 1) == 1 && c != 'q') {
+      if (::write(pong[1], &c, 1) != 1) break;
+    }
+  });
+  auto processCpuNs = [] {
+    timespec ts{};
+    ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+  };
+  const double cpu0 = processCpuNs();
+  std::int64_t trips = 0;
+  for (auto _ : state) {
+    char c = 'p';
+    if (::write(ping[1], &c, 1) != 1 || ::read(pong[0], &c, 1) != 1) break;
+    ++trips;
+  }
+  const double cpu = processCpuNs() - cpu0;
+  [[maybe_unused]] ssize_t w = ::write(ping[1], "q", 1);
+  peer.join();
+  for (int fd : {ping[0], ping[1], pong[0], pong[1]}) ::close(fd);
+  state.counters["cpu_us_per_wakeup"] = trips > 0 ? cpu * 1e-3 / (2.0 * static_cast<double>(trips)) : -1;
+}
+BENCHMARK(BM_WakeUpPingPong)->UseRealTime();
 
 }  // namespace
 
