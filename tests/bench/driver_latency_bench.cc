@@ -58,6 +58,7 @@
 // waited runnable for a CPU (/proc/PID/task/*/schedstat) per context switch:
 // the load's share of the latency.
 //   VN_LATENCY_PERF=1: system calls per packet as above;
+//   VN_LATENCY_REALTIME=1: the driver with --realtime, the floor SCHED_FIFO 10 too;
 //   VN_LATENCY_RECORD=1: `perf record -e cpu-clock -g` of each phase instead,
 //     into /tmp/vn_floor_<phase>.perf.data (kernel call graphs; this VM has
 //     no hardware counters, so software cpu-clock sampling):
@@ -70,6 +71,7 @@
 #include <linux/filter.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <sys/syscall.h>
 #include <termios.h>
@@ -439,7 +441,13 @@ std::size_t imuDatagramSize() { return 8 + std::strlen("VN200_IMU") + 1 + static
 
 // argv: pty group port variant datagram_size.  Runs until killed.
 int floorChild(const std::string& pty, const std::string& group, int port, const std::string& variant,
-               std::size_t datagram_size) {
+               std::size_t datagram_size, bool realtime) {
+  if (realtime) {
+    // As vn-driver --realtime does for its streaming thread.
+    sched_param param{};
+    param.sched_priority = 10;
+    if (::sched_setscheduler(0, SCHED_FIFO, &param) != 0) return 9;
+  }
   const bool block = variant == "no_poll", own = variant != "no_own", loop = variant != "no_loop",
              connected = variant == "connected";
   const int fd = ::open(pty.c_str(), O_RDWR | O_NOCTTY | (block ? 0 : O_NONBLOCK));
@@ -560,6 +568,9 @@ void BM_PtyUdpFloor(benchmark::State& state) {
                         "             Ins.InsStatus, Ins.PosLla, Ins.VelNed]\n";
   const bool perf = std::getenv("VN_LATENCY_PERF") != nullptr;
   const bool record = !perf && std::getenv("VN_LATENCY_RECORD") != nullptr;
+  const bool realtime = std::getenv("VN_LATENCY_REALTIME") != nullptr;
+  std::vector<std::string> driver_args = {"--port", drv_port, "--lcm-url", url, "--config", cfg};
+  if (realtime) driver_args.push_back("--realtime");
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   for (auto _ : state) {
     Process sim(VN_BINARY_DIR "/tools/vn-sim",
@@ -680,8 +691,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
 
     // The driver configures vn-sim (and is the first figure), then goes.
     {
-      Process driver(VN_BINARY_DIR "/driver/vn-driver", {"--port", drv_port, "--lcm-url", url, "--config", cfg},
-                     std::getenv("VN_LATENCY_VERBOSE") == nullptr);
+      Process driver(VN_BINARY_DIR "/driver/vn-driver", driver_args, std::getenv("VN_LATENCY_VERBOSE") == nullptr);
       const auto until = vn::driver::testing::Clock::now() + 30s;
       while (proxy.imu_seen < 800 && vn::driver::testing::Clock::now() < until) step(5);
       if (proxy.imu_seen < 800) {
@@ -696,7 +706,10 @@ void BM_PtyUdpFloor(benchmark::State& state) {
     const std::size_t size = imuDatagramSize();
     state.counters["datagram_bytes"] = static_cast<double>(size);
     for (const std::string variant : {"lcm_way", "connected", "no_own", "no_poll", "no_loop"}) {
-      Process floor(self, {"--floor-child", drv_port, group, std::to_string(lcm_port), variant, std::to_string(size)});
+      std::vector<std::string> floor_args = {"--floor-child", drv_port, group, std::to_string(lcm_port), variant,
+                                             std::to_string(size)};
+      if (realtime) floor_args.push_back("--realtime");
+      Process floor(self, floor_args);
       const std::size_t seen0 = proxy.floor_seen;
       const auto until = vn::driver::testing::Clock::now() + 10s;
       if (variant == "no_loop") runFor(1s);
@@ -710,8 +723,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
     }
     {
       // The driver once more, to bracket the floor runs in time (the load drifts).
-      Process driver(VN_BINARY_DIR "/driver/vn-driver", {"--port", drv_port, "--lcm-url", url, "--config", cfg},
-                     std::getenv("VN_LATENCY_VERBOSE") == nullptr);
+      Process driver(VN_BINARY_DIR "/driver/vn-driver", driver_args, std::getenv("VN_LATENCY_VERBOSE") == nullptr);
       const std::size_t seen0 = proxy.imu_seen;
       const auto until = vn::driver::testing::Clock::now() + 30s;
       while (proxy.imu_seen < seen0 + 800 && vn::driver::testing::Clock::now() < until) step(5);
@@ -846,8 +858,9 @@ BENCHMARK(BM_WakeUpPingPong)->UseRealTime();
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 7 && std::string(argv[1]) == "--floor-child")
-    return floorChild(argv[2], argv[3], std::atoi(argv[4]), argv[5], static_cast<std::size_t>(std::atol(argv[6])));
+  if ((argc == 7 || argc == 8) && std::string(argv[1]) == "--floor-child")
+    return floorChild(argv[2], argv[3], std::atoi(argv[4]), argv[5], static_cast<std::size_t>(std::atol(argv[6])),
+                      argc == 8 && std::string(argv[7]) == "--realtime");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
