@@ -49,6 +49,7 @@
 //   no_own    the same as lcm_way without the second socket (only the bench
 //             subscribes: one loopback delivery per datagram instead of two);
 //   no_poll   blocking read() (VMIN=1) instead of poll + read;
+//   vmin      lcm_way with VMIN = one IMU packet (68 bytes), VTIME 0;
 //   no_loop   IP_MULTICAST_LOOP off: no local delivery at all (no latency,
 //             only CPU and counts).
 // Latency of a floor datagram = the same write -> SO_TIMESTAMP span as the
@@ -457,7 +458,11 @@ int floorChild(const std::string& pty, const std::string& group, int port, const
   ::cfmakeraw(&t);
   ::cfsetispeed(&t, B921600);
   ::cfsetospeed(&t, B921600);
-  t.c_cc[VMIN] = 1;
+  // vmin: poll() reports the pty readable only once VMIN bytes wait (VTIME 0),
+  // here the 68 bytes of the IMU packet (Time.TimeStartup + Imu.Accel,
+  // AngularRate, DeltaTheta, DeltaVel: 60 payload + 6 header + 2 CRC): does a
+  // partial packet then still cost a wake-up?
+  t.c_cc[VMIN] = variant == "vmin" ? 68 : 1;
   t.c_cc[VTIME] = 0;
   ::tcsetattr(fd, TCSANOW, &t);
   ::tcflush(fd, TCIFLUSH);
@@ -705,7 +710,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
     }
     const std::size_t size = imuDatagramSize();
     state.counters["datagram_bytes"] = static_cast<double>(size);
-    for (const std::string variant : {"lcm_way", "connected", "no_own", "no_poll", "no_loop"}) {
+    for (const std::string variant : {"lcm_way", "connected", "no_own", "no_poll", "vmin", "no_loop"}) {
       std::vector<std::string> floor_args = {"--floor-child", drv_port, group, std::to_string(lcm_port), variant,
                                              std::to_string(size)};
       if (realtime) floor_args.push_back("--realtime");
