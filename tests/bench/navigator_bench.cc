@@ -8,6 +8,7 @@
 
 #include "vn/nav/navigator.h"
 #include "vn/sim/physics.h"
+#include "vn/sim/gnss_sample.h"
 
 namespace {
 
@@ -39,17 +40,7 @@ const Recording& recording() {
       imu.pressure = s.baro.pressure;
       rec.imu.push_back(imu);
       if (s.gnss) {
-        vn::nav::GnssSample g;
-        g.time = s.gnss->time;
-        g.fix = static_cast<int>(s.gnss->fix);
-        g.latitude = s.gnss->latitude;
-        g.longitude = s.gnss->longitude;
-        g.height = s.gnss->height;
-        g.position_sigma = s.gnss->position_sigma_ned;
-        g.has_velocity = true;
-        g.velocity_ned = s.gnss->velocity_ned;
-        g.velocity_sigma = 0.05;
-        rec.gnss.push_back(g);
+        rec.gnss.push_back(vn::sim::gnssSampleFromFix(*s.gnss, 0.05));
         rec.gnss_after.push_back(rec.imu.size() - 1);
       }
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "vn/nav/rotations.h"
 #include "vn/nav/wmm.h"
 #include "vn/sim/physics.h"
+#include "vn/sim/gnss_sample.h"
 
 namespace vn::nav::testing {
 
@@ -158,17 +160,9 @@ inline RunResult runNavigator(const vn::sim::SimConfig& config, const NavigatorO
     }
     if (s.gnss) {
       const vn::sim::GnssFix& f = *s.gnss;
-      GnssSample g;
-      g.time = f.time;
-      g.fix = static_cast<int>(f.fix);
-      g.num_sats = f.num_sats;
-      g.latitude = f.latitude;
-      g.longitude = f.longitude;
-      g.height = f.height;
-      g.position_sigma = f.position_sigma_ned;
-      g.has_velocity = h.gnss_velocity;
-      g.velocity_ned = f.velocity_ned;
-      g.velocity_sigma = f.speed_sigma / std::sqrt(3.0);  // the receiver states a 3-D speed sigma
+      // The receiver states a 3-D speed sigma: per axis it is that over sqrt(3).
+      const GnssSample g = vn::sim::gnssSampleFromFix(
+          f, h.gnss_velocity ? std::optional<double>(f.speed_sigma / std::sqrt(3.0)) : std::nullopt);
       (*nav)->addGnss(g);
     }
   }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "nav_sim_harness.h"
+#include "vn/sim/gnss_sample.h"
 
 namespace vn::nav::testing {
 namespace {
@@ -25,17 +26,7 @@ ImuSample feedStep(Navigator& nav, const vn::sim::PhysicsSample& s, const Eigen:
   imu.mag = mag_C * (s.mag - hard_iron);
   nav.addImu(imu);
   if (s.gnss) {
-    GnssSample g;
-    g.time = s.gnss->time;
-    g.fix = static_cast<int>(s.gnss->fix);
-    g.latitude = s.gnss->latitude;
-    g.longitude = s.gnss->longitude;
-    g.height = s.gnss->height;
-    g.position_sigma = s.gnss->position_sigma_ned;
-    g.has_velocity = g.fix >= 2;
-    g.velocity_ned = s.gnss->velocity_ned;
-    g.velocity_sigma = 0.05;
-    nav.addGnss(g);
+    nav.addGnss(vn::sim::gnssSampleFromFix(*s.gnss, 0.05));
   }
   return imu;
 }

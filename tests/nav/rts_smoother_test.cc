@@ -10,6 +10,7 @@
 
 #include "nav_sim_harness.h"
 #include "vn/nav/rts_smoother.h"
+#include "vn/sim/gnss_sample.h"
 
 namespace vn::nav::testing {
 namespace {
@@ -57,16 +58,7 @@ Inputs makeInputs(const std::string& yaml) {
     if (s.gnss) {
       const vn::sim::GnssFix& f = *s.gnss;
       st.has_gnss = true;
-      st.gnss.time = f.time;
-      st.gnss.fix = static_cast<int>(f.fix);
-      st.gnss.num_sats = f.num_sats;
-      st.gnss.latitude = f.latitude;
-      st.gnss.longitude = f.longitude;
-      st.gnss.height = f.height;
-      st.gnss.position_sigma = f.position_sigma_ned;
-      st.gnss.has_velocity = true;
-      st.gnss.velocity_ned = f.velocity_ned;
-      st.gnss.velocity_sigma = f.speed_sigma / std::sqrt(3.0);
+      st.gnss = vn::sim::gnssSampleFromFix(f, f.speed_sigma / std::sqrt(3.0));  // 3-D speed sigma per axis
     }
     in.steps.push_back(st);
   }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "vn/imu_t.hpp"
 #include "vn/nav/rotations.h"
 #include "vn/sim/physics.h"
+#include "vn/sim/gnss_sample.h"
 #include "vn/sim/sim_config.h"
 
 namespace vn::estimator::testing {
@@ -125,14 +127,7 @@ inline Result<I2navData> exportI2nav(const vn::sim::SimConfig& config, const std
   while (!sim->done()) {
     const vn::sim::PhysicsSample& s = sim->step();
     if (s.gnss && s.gnss->fix != vn::sim::GnssFixType::kNoFix) {
-      nav::GnssSample g;
-      g.time = kTowAtStart + s.gnss->time;
-      g.fix = static_cast<int>(s.gnss->fix);
-      g.latitude = s.gnss->latitude;
-      g.longitude = s.gnss->longitude;
-      g.height = s.gnss->height;
-      g.position_sigma = s.gnss->position_sigma_ned;
-      out.gnss.push_back(g);
+      out.gnss.push_back(vn::sim::gnssSampleFromFix(*s.gnss, std::nullopt, kTowAtStart));  // positions only
     }
     if (s.imu.dt <= 0.0) continue;  // the t = 0 sample has no increment
     dv_acc += q_acc * s.imu.delta_v;
