@@ -7,9 +7,12 @@
 // sequence, and the cost per 800 Hz tick is printed.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "vn/nav/rotations.h"
 #include "vn/nav/wgs84.h"
@@ -21,6 +24,12 @@ namespace {
 using protocol::binary::InsMode;
 using protocol::binary::InsStatus;
 constexpr double kDeg = 0.017453292519943295;
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 SimConfig driveConfig() {
   SimConfig c;
@@ -46,9 +55,11 @@ DriveRun runDrive(bool use_navigator) {
   auto sim = PhysicsSimulation::create(c, VN_DATA_DIR);
   EXPECT_TRUE(sim.ok()) << sim.message();
   RegisterFile regs;
-  DeviceModelOptions options = DeviceModelOptions::fromConfig(c);
-  options.nav.use_navigator = use_navigator;
-  DeviceModel device(options, regs);
+  SimConfig with = c;
+  with.onboard_navigator = use_navigator;
+  auto options = DeviceModelOptions::fromConfig(with, VN_DATA_DIR);  // with the device's WMM
+  EXPECT_TRUE(options.ok()) << options.message();
+  DeviceModel device(*options, regs);
   DeviceSnapshot snap;
   DriveRun r;
   double s_h = 0, s_v = 0, s_vel = 0, s_y = 0, s_p = 0, s_r = 0;
@@ -56,9 +67,10 @@ DriveRun runDrive(bool use_navigator) {
   std::int64_t ticks = 0;
   while (!sim->done()) {
     const PhysicsSample& s = sim->step();
-    const auto start = std::chrono::steady_clock::now();
+    // CPU time of this thread, not wall time: the machine is shared and wall time counts the others.
+    const double start = threadCpuSeconds();
     device.step(s, regs, snap);
-    device_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    device_seconds += threadCpuSeconds() - start;
     ++ticks;
     const double t = s.truth.truth.time;
     const InsStatus st{snap.ins_status};
@@ -97,7 +109,7 @@ TEST(OnboardNavigator, DriveOutputsComeFromTheNavigatorAndTrackTheTruth) {
   const DriveRun filter = runDrive(true);
   std::printf("onboard navigator, drive 240 s after 60 s (%d ticks tracking): horizontal %.3f m, vertical %.3f m, "
               "horizontal velocity %.3f m/s, yaw %.3f deg, pitch %.3f deg, roll %.3f deg; Tracking from %.1f s; "
-              "DeviceModel::step %.2f us per tick (model alone %.2f us)\n",
+              "DeviceModel::step %.2f us CPU per tick (model alone %.2f us)\n",
               filter.scored, filter.rms_h, filter.rms_v, filter.rms_vel, filter.rms_yaw, filter.rms_pitch,
               filter.rms_roll, filter.first_tracking, filter.seconds_per_tick * 1e6, model.seconds_per_tick * 1e6);
   ASSERT_GT(filter.scored, 100000) << "Tracking for most of the 180 s scored";
@@ -132,6 +144,99 @@ TEST(OnboardNavigator, ChosenInTheSimulatorYaml) {
   auto bad = simConfigFromYamlText("onboard_filter: kalman\n");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.message().find("expected model or navigator"), std::string::npos) << bad.message();
+}
+
+}  // namespace
+}  // namespace vn::sim
+
+namespace vn::sim {
+namespace {
+
+// A unit at rest: heading only from the magnetometer against the device's WMM.
+// The manual's status word (register 63): Not tracking (awaiting
+// initialisation, no fix yet) -> Aligning -> Tracking (attitude 1 sigma under
+// 2 deg), and no other mode on the way.
+struct StaticRun {
+  std::vector<InsMode> sequence;  // the modes in the order they appeared, repeats folded
+  double first_tracking = -1;
+  double max_yaw_error = 0, max_tilt_error = 0;  // deg, while Tracking
+  Eigen::Vector3d gyro_bias_at_start = Eigen::Vector3d::Zero();
+};
+
+StaticRun runStatic(bool with_wmm, const Eigen::Vector3d& startup_gyro_bias = Eigen::Vector3d::Zero()) {
+  SimConfig c;
+  c.scenario = "static";
+  c.scenario_options.duration = 90.0;
+  c.scenario_options.seed = 3;
+  c.static_options.heading_deg = 70.0;
+  c.static_options.pitch_deg = 2.0;
+  c.static_options.roll_deg = -3.0;
+  c.onboard_navigator = true;
+  auto sim = PhysicsSimulation::create(c, VN_DATA_DIR);
+  EXPECT_TRUE(sim.ok()) << sim.message();
+  auto options = DeviceModelOptions::fromConfig(c, VN_DATA_DIR);
+  EXPECT_TRUE(options.ok()) << options.message();
+  if (!with_wmm) options->nav.magnetic_model.reset();
+  RegisterFile regs;
+  auto sfb = regs.get(74);
+  for (int i = 0; i < 3; ++i) sfb.setReal(static_cast<std::size_t>(i), startup_gyro_bias(i));
+  regs.set(sfb);
+  DeviceModel device(*options, regs);
+  DeviceSnapshot snap;
+  StaticRun r;
+  bool first = true;
+  while (!sim->done()) {
+    const PhysicsSample& s = sim->step();
+    device.step(s, regs, snap);
+    if (first) r.gyro_bias_at_start = device.nav().gyroBias();
+    first = false;
+    const InsMode m = InsStatus{snap.ins_status}.mode();
+    if (r.sequence.empty() || r.sequence.back() != m) r.sequence.push_back(m);
+    if (m != InsMode::kTracking) continue;
+    const double t = s.truth.truth.time;
+    if (r.first_tracking < 0) r.first_tracking = t;
+    const Eigen::Vector3d ypr_true = nav::yprToDegrees(nav::yprFromQuaternion(s.truth.truth.q_nb));
+    const auto& ypr = snap.out.attitude.ypr;
+    r.max_yaw_error = std::max(r.max_yaw_error, std::abs(std::remainder(ypr(0) - ypr_true(0), 360.0)));
+    r.max_tilt_error = std::max({r.max_tilt_error, std::abs(ypr(1) - ypr_true(1)),
+                                 std::abs(std::remainder(ypr(2) - ypr_true(2), 360.0))});
+  }
+  return r;
+}
+
+std::string modes(const std::vector<InsMode>& seq) {
+  std::string out;
+  for (InsMode m : seq) out += std::to_string(static_cast<int>(m)) + " ";
+  return out;
+}
+
+TEST(OnboardNavigator, StaticUnitGoesNotTrackingAligningTrackingWithTheMagneticModel) {
+  const StaticRun r = runStatic(true);
+  std::printf("static, onboard navigator with WMM: modes %s; Tracking from %.2f s; while Tracking "
+              "max yaw error %.3f deg, max pitch/roll error %.3f deg\n",
+              modes(r.sequence).c_str(), r.first_tracking, r.max_yaw_error, r.max_tilt_error);
+  const std::vector<InsMode> manual{InsMode::kNotTracking, InsMode::kAligning, InsMode::kTracking};
+  EXPECT_EQ(r.sequence, manual) << "modes seen: " << modes(r.sequence);
+  ASSERT_GT(r.first_tracking, 0.0);
+  EXPECT_LT(r.first_tracking, 60.0);
+  // Tracking means attitude 1 sigma under 2 deg (manual): the errors stay inside 3 sigma of that.
+  EXPECT_LT(r.max_yaw_error, 6.0);
+  EXPECT_LT(r.max_tilt_error, 0.5);
+}
+
+TEST(OnboardNavigator, StaticUnitWithoutAMagneticModelNeverTracks) {
+  // Why the device needs its WMM: at rest nothing else observes heading.
+  const StaticRun r = runStatic(false);
+  std::printf("static, onboard navigator without WMM: modes %s\n", modes(r.sequence).c_str());
+  EXPECT_LT(r.first_tracking, 0.0) << "modes seen: " << modes(r.sequence);
+}
+
+TEST(OnboardNavigator, FilterStartsFromRegister74Biases) {
+  const Eigen::Vector3d b(2e-4, -1e-4, 5e-5);  // rad/s, inside the turn-on bias spread
+  const StaticRun r = runStatic(true, b);
+  EXPECT_LT((r.gyro_bias_at_start - b).norm(), 1e-9) << "register 74 is the filter's starting bias estimate";
+  const std::vector<InsMode> manual{InsMode::kNotTracking, InsMode::kAligning, InsMode::kTracking};
+  EXPECT_EQ(r.sequence, manual) << "modes seen: " << modes(r.sequence);
 }
 
 }  // namespace

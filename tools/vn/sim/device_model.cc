@@ -29,6 +29,21 @@ DeviceModelOptions DeviceModelOptions::fromConfig(const SimConfig& config) {
   o.nav.seed = config.scenario_options.seed;
   o.nav.use_navigator = config.onboard_navigator;
   o.nav.navigator.antenna_offset = config.gnss.antenna_offset;  // the device knows it from register 57
+  o.nav.navigator.decimal_year = config.scenario_options.decimal_year;  // the WMM's date
+  // The manual's INS status word has no AHRS mode: before the first fix the
+  // INS is Not tracking (awaiting initialisation), then Aligning, then
+  // Tracking.  The host navigator's AHRS fallback would hand its settled
+  // attitude over at the first fix and skip Aligning (docs/manual-errata.md).
+  o.nav.navigator.use_ahrs = false;
+  return o;
+}
+
+Result<DeviceModelOptions> DeviceModelOptions::fromConfig(const SimConfig& config, const std::string& data_dir) {
+  DeviceModelOptions o = fromConfig(config);
+  if (!o.nav.use_navigator) return o;
+  auto wmm = nav::MagneticModel::load(data_dir + "/wmm/WMM2025.COF");
+  if (!wmm) return Status::Error("onboard navigator: " + wmm.message());
+  o.nav.magnetic_model = std::make_shared<const nav::MagneticModel>(std::move(*wmm));
   return o;
 }
 

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "vn/sim/device_snapshot.h"
 #include "vn/sim/device_time.h"
@@ -40,6 +41,9 @@ struct DeviceModelOptions {
 
   // Start date, distortion and seed from the simulation's configuration.
   static DeviceModelOptions fromConfig(const SimConfig& config);
+  // The same, and with the onboard navigator the device's magnetic model
+  // (data_dir/wmm/WMM2025.COF, the project's data folder) for its heading.
+  static Result<DeviceModelOptions> fromConfig(const SimConfig& config, const std::string& data_dir);
 };
 
 class DeviceModel {

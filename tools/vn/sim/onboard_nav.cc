@@ -7,6 +7,7 @@
 #include "vn/nav/rotations.h"
 #include "vn/nav/wgs84.h"
 #include "vn/sim/device_time.h"
+#include "vn/sim/gnss_sample.h"
 
 namespace vn::sim {
 namespace {
@@ -39,8 +40,10 @@ void OnboardNav::reset(const Eigen::Vector3d& startup_gyro_bias, const Eigen::Ve
   // Options the navigator refuses leave the model in charge.
   navigator_.reset();
   if (o_.use_navigator) {
-    if (auto n = nav::Navigator::create(o_.navigator, nullptr)) navigator_ = std::move(*n);
+    if (auto n = nav::Navigator::create(o_.navigator, o_.magnetic_model.get())) navigator_ = std::move(*n);
   }
+  startup_gyro_bias_ = startup_gyro_bias;
+  startup_accel_bias_ = startup_accel_bias;
   nav_time_ = 0.0;
   nav_position_sigma_.setZero();
   nav_velocity_sigma_ = 0.0;
@@ -101,21 +104,19 @@ void OnboardNav::step(const NavInput& in, double dt, protocol::binary::BinaryOut
     nav::ImuSample s;
     s.time = nav_time_;
     s.dt = imu.dt > 0.0 ? imu.dt : dt;
-    s.delta_theta = imu.dt > 0.0 ? imu.delta_theta : Eigen::Vector3d(imu.nav_gyro * dt);
-    s.delta_v = imu.dt > 0.0 ? imu.delta_v : Eigen::Vector3d(imu.nav_accel * dt);
+    // Register 74 is the filter's starting bias estimate: the navigator sees the
+    // increments with it removed and estimates what is left.
+    s.delta_theta = (imu.dt > 0.0 ? imu.delta_theta : Eigen::Vector3d(imu.nav_gyro * dt)) - startup_gyro_bias_ * s.dt;
+    s.delta_v = (imu.dt > 0.0 ? imu.delta_v : Eigen::Vector3d(imu.nav_accel * dt)) - startup_accel_bias_ * s.dt;
+    // The compensated field the Mag output carries (register 23, and the
+    // hard/soft iron estimate where register 44 applies it).
+    s.has_mag = in.has_mag;
+    s.mag = in.hsi.output == 3 ? hsi_.apply(imu.nav_mag) : imu.nav_mag;
+    navigator_->setKnownMagneticDisturbance(in.known_mag_disturbance);
+    navigator_->setKnownAccelerationDisturbance(in.known_accel_disturbance);
     if (in.gnss != nullptr && in.gnss->fix >= GnssFixType::k2D) {
-      nav::GnssSample g;
-      g.time = in.gnss->time;
-      g.fix = static_cast<int>(in.gnss->fix);
-      g.num_sats = in.gnss->num_sats;
-      g.latitude = in.gnss->latitude;
-      g.longitude = in.gnss->longitude;
-      g.height = in.gnss->height;
-      g.position_sigma = in.gnss->position_sigma_ned;
-      g.has_velocity = true;
-      g.velocity_ned = in.gnss->velocity_ned;
-      g.velocity_sigma = std::max(in.gnss->speed_sigma, 0.01);
-      navigator_->addGnss(g);
+      // The receiver's 3-D speed sigma taken per axis as it is (conservative), floored at 1 cm/s.
+      navigator_->addGnss(gnssSampleFromFix(*in.gnss, std::max(in.gnss->speed_sigma, 0.01)));
     }
     navigator_->addImu(s);
     sol = &navigator_->solution();
@@ -213,8 +214,8 @@ void OnboardNav::step(const NavInput& in, double dt, protocol::binary::BinaryOut
     initialised_ = sol->valid;
     mode_ = static_cast<InsMode>(static_cast<int>(sol->mode));
     ypr_sigma_ = sol->attitude_sigma / kDeg;
-    gyro_bias_ = sol->gyro_bias;
-    accel_bias_ = sol->accel_bias;
+    gyro_bias_ = startup_gyro_bias_ + sol->gyro_bias;
+    accel_bias_ = startup_accel_bias_ + sol->accel_bias;
     nav_position_sigma_ = sol->position_sigma;
     nav_velocity_sigma_ = sol->velocity_sigma.maxCoeff();
   }

@@ -44,6 +44,7 @@
 #include <random>
 
 #include "vn/nav/navigator.h"
+#include "vn/nav/wmm.h"
 #include "vn/protocol/binary_output.h"
 #include "vn/sim/gauss_markov.h"
 #include "vn/sim/gnss_model.h"
@@ -78,12 +79,16 @@ struct OnboardNavOptions {
   std::uint64_t seed = 1;
   // Attitude, position, velocity, their uncertainties, the filter biases and
   // the INS mode from vn::nav::Navigator (the host's INS EKF) run on the
-  // device's own compensated increments and GNSS fixes, instead of truth plus
-  // the modelled errors above (which then only drive heave and the hard/soft
-  // iron).  Default false (the model) until every sim/driver test has been run
-  // with it; no magnetometer heading aiding (the navigator gets no WMM here).
+  // device's own compensated increments, magnetometer and GNSS fixes, instead
+  // of truth plus the modelled errors above (which then only drive heave and
+  // the hard/soft iron).  The filter starts from register 74's biases (its
+  // inputs have them removed; the bias outputs add them back).
   bool use_navigator = false;
   nav::NavigatorOptions navigator;        // used with use_navigator
+  // The device's World Magnetic Model for the navigator's magnetometer heading
+  // (manual 9: the VN-200 carries one, register 83 UseMagModel); null: no
+  // magnetometer aiding, and a static unit then never leaves Aligning.
+  std::shared_ptr<const nav::MagneticModel> magnetic_model;
 };
 
 // VPE status bits (see above).
@@ -178,6 +183,8 @@ class OnboardNav {
   Eigen::Vector3d nav_position_sigma_ = Eigen::Vector3d::Zero();
   double nav_velocity_sigma_ = 0.0;
   double nav_time_ = 0.0;
+  // Register 74 at the last reset: the navigator's starting bias estimate.
+  Eigen::Vector3d startup_gyro_bias_ = Eigen::Vector3d::Zero(), startup_accel_bias_ = Eigen::Vector3d::Zero();
 };
 
 // The GNSS group (4) of the last delivered fix: `fix` null gives No fix and zeros.

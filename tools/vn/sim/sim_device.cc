@@ -28,7 +28,9 @@ Result<std::unique_ptr<SimDevice>> SimDevice::create(const SimConfig& config, co
     auto loaded = device->registers_.load(options.nvm_path);
     if (!loaded) return Status::Error("non-volatile memory: " + loaded.message());
   }
-  device->model_ = std::make_unique<DeviceModel>(DeviceModelOptions::fromConfig(config), device->registers_);
+  auto model_options = DeviceModelOptions::fromConfig(config, options.data_dir);
+  if (!model_options) return model_options.status();
+  device->model_ = std::make_unique<DeviceModel>(*model_options, device->registers_);
   for (SerialPort p : {SerialPort::kOne, SerialPort::kTwo}) {
     Port& port = device->port(p);
     port.path = p == SerialPort::kOne ? options.port_path : options.port2_path;
