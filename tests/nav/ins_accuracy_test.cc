@@ -133,7 +133,13 @@ TEST(InsAccuracy, DISABLED_DriveWithAnAlignedAccelerometerMeetsTheTiltTarget) {
 // runs with every simulated IMU error set to zero.  Measured: drive (seed 1)
 // pitch 0.0171, roll 0.0176 deg; positions only (seed 4, the filter told the
 // IMU is nearly perfect) horizontal 0.51 m, velocity 0.073 m/s, heading
-// 0.156 deg -- the positions-only shortfall is not the IMU's.
+// 0.156 deg.  Session 4: that run is not a steady state -- it keeps
+// converging (0.67 m in 60-90 s, 0.38 m in 180-210 s, 0.25 m after 450 s of
+// a 600 s drive): with a perfect IMU the errors left are the initial
+// uncertainties of heading, turn-on biases and gyro scale/misalignment, which
+// positions alone teach slowly (0.37 m / 0.027 m/s when those start known).
+// With the VN-200's real noise the steady state is the gyro-driven tilt bound
+// of positions_only_bound_test.cc (0.51 m), not an IMU-independent limit.
 constexpr const char* kPerfectImu =
     "imu: {gyro: {noise_density: 0, bias_instability: 0, turn_on_bias_sigma: 0, scale_factor_sigma: 0, "
     "misalignment_sigma: 0, temperature_sigma: 0, g_sensitivity_sigma: 0}, accel: {noise_density: 0, "
@@ -199,15 +205,25 @@ TEST(InsAccuracy, DISABLED_ThirtySecondOutagesStayWithinFiveMetresAndReconvergeI
 }
 
 // DISABLED until met: horizontal 0.62 m, vertical 0.35 m, velocity 0.116 m/s,
-// pitch 0.061, roll 0.041, heading 0.42 deg RMS against 0.35/0.35/0.04/0.02/0.02/0.15.
-// Session 3: the error stays at this level for the whole run (not a slow
-// start-up).  With a perfect simulated IMU, and the filter told so (noise and
-// bias instability 1/30 of the VN-200's), it is still 0.51 m / 0.073 m/s /
-// heading 0.16 deg, against 0.19 m / 0.014 m/s / 0.04 deg when GNSS velocity is
-// given too: heading (and with it the velocity) is observed only through the
-// accelerations of the route when only positions come in.  Not a time offset
-// (the position error does not follow the velocity), not the 200 Hz
-// decimation (800 Hz gives the same); the gate never matters (x2 changes nothing).
+// pitch 0.061, roll 0.041, heading 0.42 deg RMS against 0.35/0.35/0.04/0.02/0.02/0.15
+// (re-measured in session 4, unchanged; 600 s: 0.53 m / 0.099 m/s / 0.31 deg).
+// Session 4, the error budget (positions_only_bound_test.cc has the table):
+// the targets are below what any forward filter can do with positions only
+// on a VN-200-class gyro.  Gravity turns the gyro's drift into a horizontal
+// acceleration error (g x tilt), so the position is a 4-fold integral of the
+// gyro bias drive; the steady state of one horizontal axis (p, v, tilt, bias)
+// with 1.5 m fixes at 5 Hz is 0.51 m / 0.092 m/s horizontal, tilt 0.044 deg
+// (accelerometer noise alone: 0.24 m; gyro white noise without drift: 0.41 m),
+// and the navigator, which must also learn heading and the constants, is at
+// 1.20 x / 1.25 x that.  Checked, not the cause: Q (the sim's densities and
+// bias drive, scaled by the elapsed time; covariance_interval 5 ms: no
+// change), R (the 1.5/3 m vn-sim draws, white), the gate (x60: no change),
+// the lever arm (0 here), adaptive R (none for GNSS), the fix timing (a fitted
+// time offset of 2.8 ms explains 1.6 % of the squared error), and no single
+// simulated IMU error (each set to zero: 0.54-0.63 m; the gyro in-run bias,
+// with the filter told, is the only one that helps).  With GNSS velocity the
+// drive gives 0.15 m; the RTS smoother 0.40 m on the i2Nav path; positions
+// only, even a gyro of 0.001 deg/s/sqrt(Hz) and 1 deg/h has a 0.39 m bound.
 TEST(InsAccuracy, DISABLED_PositionsOnlyAt200HzSelfAlignsAndMeetsTheTargets) {
   const auto c = config(driveYaml(240.0, 4));
   HarnessOptions h;

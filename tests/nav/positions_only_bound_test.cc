@@ -17,7 +17,8 @@
 // integral of the bias drive: 0.36 m per axis, 0.51 m horizontal, 0.092 m/s.
 // Even the gyro's white noise alone (no bias drift) leaves 0.41 m horizontal.  The issue's
 // 0.35 m / 0.04 m/s are below the bound of a forward filter on a VN-200-class
-// gyro with positions only (GNSS velocity or a smoother is needed).
+// gyro with positions only; even 0.001 deg/s/sqrt(Hz) and 1 deg/h leave
+// 0.39 m / 0.041 m/s (the same computation).
 #include <gtest/gtest.h>
 
 #include <cmath>
