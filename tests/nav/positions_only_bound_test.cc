@@ -148,5 +148,61 @@ TEST(InsAccuracy, ErrorBudgetPositionsOnlyIsTheGyroDrivenTiltBound) {
   EXPECT_LE(h_vel, 1.5 * bound_v);
 }
 
+// vn-sim's default GNSS error is not white: a Gauss-Markov position error per
+// axis (1.5 m horizontal, 2.5 m vertical, 60 s), which the filter's white R
+// averages down as if it were noise.  DISABLED until the GNSS model is made
+// consistent with it (issue 5, second part; needs a position-error state per
+// axis or an equivalent, which the 25-state layout does not have yet).
+// Measured (session 4, `--gtest_also_run_disabled_tests`): GNSS pos+vel, mag,
+// baro, 800 Hz, seed 2: horizontal 1.63 m, position NEES inside its 95 %
+// interval 0.00 of the run (velocity 0.95, attitude 0.96: the velocity aiding
+// keeps them right); positions only, 200 Hz, seed 4: 2.20 m, velocity
+// 0.29 m/s, pitch/roll 0.16/0.18 deg, NEES inside 0.13 / 0.20 / 0.47 (the
+// wandering error is taken for motion).  Inflating R by the correlation time
+// alone ((1 + phi) / (1 - phi), 37 m per fix) would not do it either: by a
+// back-of-envelope steady state, with velocity aiding the filter's position
+// sigma would settle near 0.4 m while the error is the GNSS's own 1.5 m.
+TEST(InsAccuracy, DISABLED_FilterIsConsistentWithGaussMarkovGnssErrors) {
+  constexpr double kChi3Low = 0.2158, kChi3High = 9.348;  // two-sided 95 % of chi-square, 3 dof
+  const std::string gm =
+      "seed: SEED\nscenario: {name: drive, duration: 240}\ngnss: {horizontal_sigma: 1.5, vertical_sigma: 2.5, "
+      "position_correlation_time: 60, velocity_noise: 0.05}\n";
+  for (bool velocity : {true, false}) {
+    std::string yaml = gm;
+    yaml.replace(yaml.find("SEED"), 4, velocity ? "2" : "4");
+    auto c = vn::sim::simConfigFromYamlText(yaml);
+    ASSERT_TRUE(c.ok()) << c.message();
+    NavigatorOptions o;
+    o.decimal_year = c->scenario_options.decimal_year;
+    o.antenna_offset = c->gnss.antenna_offset;
+    HarnessOptions h;
+    if (!velocity) {
+      h.imu_decimation = 4;
+      h.gnss_velocity = false;
+      h.use_mag = false;
+      h.use_baro = false;
+    }
+    const RunResult run = runNavigator(*c, o, h);
+    int n = 0, in_pos = 0, in_vel = 0, in_att = 0;
+    std::vector<double> hp;
+    for (const Epoch& e : run.epochs) {
+      if (e.time < 60.0 || !e.valid || e.ahrs) continue;
+      ++n;
+      hp.push_back(e.pos_err.head<2>().norm());
+      in_pos += e.nees_pos > kChi3Low && e.nees_pos < kChi3High;
+      in_vel += e.nees_vel > kChi3Low && e.nees_vel < kChi3High;
+      in_att += e.nees_att > kChi3Low && e.nees_att < kChi3High;
+    }
+    ASSERT_GT(n, 1000);
+    const double fn = n;
+    std::printf("%s, Gauss-Markov GNSS (60 s): horizontal %.2f m; NEES inside 95 %%: pos %.2f vel %.2f att %.2f\n",
+                velocity ? "pos+vel+mag+baro, seed 2" : "positions only, seed 4", rms(hp), in_pos / fn,
+                in_vel / fn, in_att / fn);
+    EXPECT_GE(in_pos / fn, 0.9) << "target: position NEES inside its 95 % interval >= 90 % of the run";
+    EXPECT_GE(in_vel / fn, 0.9);
+    EXPECT_GE(in_att / fn, 0.9);
+  }
+}
+
 }  // namespace
 }  // namespace vn::nav::testing
