@@ -73,8 +73,12 @@ Result<std::vector<I2navNavRecord>> runEstimator(const std::string& dir, const s
 // DISABLED until met (issue 5): horizontal 0.52 m, vertical 0.33 m, velocity
 // 0.110 m/s, roll 0.074, pitch 0.087, heading 0.34 deg RMS against
 // 0.35/0.35/0.04/0.02/0.02/0.15.  Run with --gtest_also_run_disabled_tests.
-// Re-measured in session 3 with the same figures; why positions only fall
-// short (even with a perfect IMU): tests/nav/ins_accuracy_test.cc.
+// Re-measured in sessions 3 and 4 with the same figures (session 4: 0.524 m,
+// 0.328 m, 0.1095 m/s, 0.074 / 0.087 / 0.339 deg).  Why positions only fall
+// short: tests/nav/positions_only_bound_test.cc -- with 1.5 m fixes at 5 Hz a
+// forward filter on a VN-200-class gyro cannot do better than about 0.51 m /
+// 0.092 m/s horizontal (gravity turns the gyro drift into horizontal
+// acceleration); this run is at 1.02 x / 1.19 x that bound.
 TEST(I2navAccuracy, DISABLED_DriveFromIncrementsAndPositionsOnlyMeetsTheIssueTargets) {
   const std::string dir = vn::driver::testing::uniquePath("est_i2nav_drive");
   std::filesystem::create_directories(dir);
