@@ -104,6 +104,62 @@ TEST(I2navAccuracy, DISABLED_DriveFromIncrementsAndPositionsOnlyMeetsTheIssueTar
   std::filesystem::remove_all(dir);
 }
 
+// The same data through the offline mode's RTS smoother (`--smooth`), which
+// the forward-filter bound (tests/nav/positions_only_bound_test.cc) does not
+// limit.  Measured (session 4): horizontal 0.203 m, vertical 0.158 m,
+// horizontal velocity 0.0193 m/s, roll 0.052, pitch 0.0095, heading
+// 0.140 deg: every target but roll.  Roll is the accelerometer-misalignment
+// offset of the drive (ins_accuracy_test.cc), which smoothing cannot remove.
+// The test below asserts the five met; this one all six (DISABLED until roll is met).
+struct SmoothedRun {
+  Score score;
+  bool ok = false;
+};
+
+SmoothedRun smoothedDrive() {
+  SmoothedRun run;
+  const std::string dir = vn::driver::testing::uniquePath("est_i2nav_smooth");
+  std::filesystem::create_directories(dir);
+  const double duration = 360.0;
+  auto data = testing::exportI2nav(testing::issueConfig("drive", duration, 11), VN_DATA_DIR, 4);
+  EXPECT_TRUE(data) << data.message();
+  if (!data || !writeI2navData(*data, dir)) return run;
+  auto result = runEstimator(dir, {"--smooth"});
+  EXPECT_TRUE(result) << result.message();
+  if (!result) return run;
+  run.score = score(*result, data->truth, testing::kTowAtStart + 60.0);
+  const Score& s = run.score;
+  std::printf("i2Nav drive %.0f s, --smooth, scored after 60 s: %zu of %zu epochs; RMS horizontal %.3f m, vertical "
+              "%.3f m, horizontal velocity %.4f m/s, roll %.4f deg, pitch %.4f deg, heading %.4f deg\n",
+              duration, s.scored, s.expected, s.horizontal, s.vertical, s.velocity, s.roll, s.pitch, s.heading);
+  EXPECT_GE(s.scored, s.expected * 95 / 100) << "a solution at >= 95% of the epochs after 60 s";
+  run.ok = s.scored >= s.expected * 95 / 100;
+  std::filesystem::remove_all(dir);
+  return run;
+}
+
+TEST(I2navAccuracy, SmoothedDriveFromIncrementsAndPositionsOnlyMeetsThePositionVelocityPitchAndHeadingTargets) {
+  const SmoothedRun run = smoothedDrive();
+  ASSERT_TRUE(run.ok);
+  const Score& s = run.score;
+  EXPECT_LE(s.horizontal, 0.35) << "horizontal position RMS [m]";
+  EXPECT_LE(s.vertical, 0.35) << "vertical position RMS [m]";
+  EXPECT_LE(s.velocity, 0.04) << "horizontal velocity RMS [m/s]";
+  EXPECT_LE(s.pitch, 0.02) << "pitch RMS [deg]";
+  EXPECT_LE(s.heading, 0.15) << "heading RMS [deg]";
+}
+
+TEST(I2navAccuracy, DISABLED_SmoothedDriveFromIncrementsAndPositionsOnlyMeetsTheIssueTargets) {
+  const SmoothedRun run = smoothedDrive();
+  ASSERT_TRUE(run.ok);
+  EXPECT_LE(run.score.horizontal, 0.35);
+  EXPECT_LE(run.score.vertical, 0.35);
+  EXPECT_LE(run.score.velocity, 0.04);
+  EXPECT_LE(run.score.roll, 0.02) << "roll RMS [deg]";
+  EXPECT_LE(run.score.pitch, 0.02);
+  EXPECT_LE(run.score.heading, 0.15);
+}
+
 // The export's data rates: 200 Hz increments of 5 ms each, 5 Hz positions.
 TEST(I2navExport, CombinedIncrementsKeepTheDataRates) {
   auto config = testing::issueConfig("drive", 10.0, 2);
