@@ -222,7 +222,8 @@ TEST(InsAccuracy, DISABLED_ThirtySecondOutagesStayWithinFiveMetresAndReconvergeI
 // time offset of 2.8 ms explains 1.6 % of the squared error), and no single
 // simulated IMU error (each set to zero: 0.54-0.63 m; the gyro in-run bias,
 // with the filter told, is the only one that helps).  With GNSS velocity the
-// drive gives 0.15 m; the RTS smoother 0.40 m (i2Nav path, 150 s with an outage); positions
+// drive gives 0.15 m; the RTS smoother (--smooth) 0.20 m / 0.019 m/s / heading
+// 0.14 deg on the i2Nav drive (I2navAccuracy.Smoothed*, roll 0.052 deg); positions
 // only, even a gyro of 0.001 deg/s/sqrt(Hz) and 1 deg/h has a 0.39 m bound.
 TEST(InsAccuracy, DISABLED_PositionsOnlyAt200HzSelfAlignsAndMeetsTheTargets) {
   const auto c = config(driveYaml(240.0, 4));

@@ -18,7 +18,9 @@
 // Even the gyro's white noise alone (no bias drift) leaves 0.41 m horizontal.  The issue's
 // 0.35 m / 0.04 m/s are below the bound of a forward filter on a VN-200-class
 // gyro with positions only; even 0.001 deg/s/sqrt(Hz) and 1 deg/h leave
-// 0.39 m / 0.041 m/s (the same computation).
+// 0.39 m / 0.041 m/s (the same computation).  The offline smoother is not
+// bound by it: `vn-estimator --smooth` meets the position, velocity, pitch
+// and heading targets on the i2Nav drive (I2navAccuracy.Smoothed*).
 #include <gtest/gtest.h>
 
 #include <cmath>
