@@ -16,7 +16,7 @@ file(GLOB VN_ESTIMATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vn/
 if(VN_ESTIMATOR_SOURCES)
   add_library(vn_estimator STATIC ${VN_ESTIMATOR_SOURCES})
   target_include_directories(vn_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vn_estimator PUBLIC vn_nav vn_lcmtypes PkgConfig::LCM yaml-cpp)
+  target_link_libraries(vn_estimator PUBLIC vn_nav vn_lcmtypes vn_lcm_log PkgConfig::LCM yaml-cpp)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vn-estimator/main.cc)
   add_executable(vn-estimator vn-estimator/main.cc)

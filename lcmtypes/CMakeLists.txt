@@ -53,3 +53,10 @@ add_custom_command(
   DEPENDS ${VN_LCM_FILES}
   COMMENT "lcm-gen --java and build/lcmtypes.jar")
 add_custom_target(vn_lcmtypes_jar ALL DEPENDS ${jar})
+
+# The one LCM log reader/writer (vn/lcm_log_io.h), for vn-estimator --log and
+# vn-report: buffered, where lcm::LogFile reads byte by byte (issue 5).
+add_library(vn_lcm_log STATIC ${CMAKE_CURRENT_SOURCE_DIR}/vn/lcm_log_io.cc)
+target_include_directories(vn_lcm_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# vn_protocol: Status/Result (vn/protocol/status.h) in the public header.
+target_link_libraries(vn_lcm_log PUBLIC vn_protocol)

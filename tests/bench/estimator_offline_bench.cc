@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "../support/estimator_inputs.h"
-#include "vn/estimator/lcm_log_io.h"
+#include "vn/lcm_log_io.h"
 #include "vn/estimator/log_processing.h"
 
 namespace {
@@ -170,9 +170,9 @@ void readDecodeBuffered(benchmark::State& state) {
   vn::imu_t imu;
   vn::gnss_t gnss;
   for (auto _ : state) {
-    auto log = vn::estimator::LcmLogReader::open(in.log_path);
+    auto log = vn::lcmlog::LcmLogReader::open(in.log_path);
     std::size_t n = 0;
-    while (const vn::estimator::LcmLogEvent* e = (*log)->next()) {
+    while (const vn::lcmlog::LcmLogEvent* e = (*log)->next()) {
       if (e->channel == "VN200_IMU") n += imu.decode(e->data, 0, e->datalen) > 0;
       else if (e->channel == "VN200_GNSS") n += gnss.decode(e->data, 0, e->datalen) > 0;
     }

@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "vn/estimator/lcm_log_io.h"
+#include "vn/lcm_log_io.h"
 
 namespace {
 
@@ -70,10 +70,10 @@ std::vector<Ev> readWithLcm(const std::string& path) {
 
 std::vector<Ev> readWithReader(const std::string& path, std::size_t buffer) {
   std::vector<Ev> evs;
-  auto reader = vn::estimator::LcmLogReader::open(path, buffer);
+  auto reader = vn::lcmlog::LcmLogReader::open(path, buffer);
   EXPECT_TRUE(reader.ok()) << reader.message();
   if (!reader.ok()) return evs;
-  while (const vn::estimator::LcmLogEvent* e = (*reader)->next()) {
+  while (const vn::lcmlog::LcmLogEvent* e = (*reader)->next()) {
     evs.push_back(Ev{std::string(e->channel), e->timestamp, std::vector<std::uint8_t>(e->data, e->data + e->datalen)});
   }
   EXPECT_FALSE((*reader)->failed());
@@ -110,7 +110,7 @@ TEST(LcmLogIo, WritesTheBytesLcmWrites) {
   const std::string by_lcm = tempPath("lcm"), by_writer = tempPath("writer");
   writeWithLcm(by_lcm, evs);
   {
-    auto w = vn::estimator::LcmLogWriter::create(by_writer, 8192);
+    auto w = vn::lcmlog::LcmLogWriter::create(by_writer, 8192);
     ASSERT_TRUE(w.ok()) << w.message();
     for (const Ev& e : evs) {
       ASSERT_TRUE((*w)->write(e.channel, e.timestamp, e.data.data(), static_cast<std::int32_t>(e.data.size())));
@@ -159,13 +159,13 @@ TEST(LcmLogIo, GarbageAndTruncationEndTheLogWhereLcmEndsIt) {
 }
 
 TEST(LcmLogIo, MissingFileAndBadChannelAreErrors) {
-  auto r = vn::estimator::LcmLogReader::open("/nonexistent/dir/x.lcm");
+  auto r = vn::lcmlog::LcmLogReader::open("/nonexistent/dir/x.lcm");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message().find("/nonexistent/dir/x.lcm"), std::string::npos) << r.message();
-  auto w = vn::estimator::LcmLogWriter::create("/nonexistent/dir/y.lcm");
+  auto w = vn::lcmlog::LcmLogWriter::create("/nonexistent/dir/y.lcm");
   EXPECT_FALSE(w.ok());
   const std::string path = tempPath("bad");
-  auto ok = vn::estimator::LcmLogWriter::create(path);
+  auto ok = vn::lcmlog::LcmLogWriter::create(path);
   ASSERT_TRUE(ok.ok());
   EXPECT_FALSE((*ok)->write("", 0, nullptr, 0)) << "LCM's reader refuses an empty channel";
   EXPECT_FALSE((*ok)->write(std::string(1000, 'x'), 0, nullptr, 0)) << "and one of 1000 characters";

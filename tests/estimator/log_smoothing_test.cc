@@ -10,13 +10,14 @@
 #include <unistd.h>
 
 #include "../support/estimator_inputs.h"
-#include "vn/estimator/lcm_log_io.h"
+#include "vn/lcm_log_io.h"
 #include "vn/estimator/log_processing.h"
 #include "vn/nav/gnss_update.h"
 
 namespace {
 
 using namespace vn::estimator;
+using namespace vn::lcmlog;
 
 struct Truth {
   double lat = 0, lon = 0, h = 0, yaw = 0;

@@ -2,21 +2,25 @@
 
 #include <cmath>
 
-#include "vn/estimator/lcm_log_io.h"
+#include "vn/lcm_log_io.h"
 
 #include "vn/reg_request_t.hpp"
 
 namespace vn::estimator {
 namespace {
 
-// Encodes `msg` into `buffer` (kept between calls) and writes it as one event.
+using lcmlog::LcmLogEvent;
+using lcmlog::LcmLogReader;
+using lcmlog::LcmLogWriter;
+
+// Encodes `msg` straight into the writer's buffer as one event.
 template <typename Msg>
-bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp, const Msg& msg,
-                  std::vector<std::uint8_t>& buffer) {
+bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp, const Msg& msg) {
   const int size = msg.getEncodedSize();
-  if (buffer.size() < static_cast<std::size_t>(size)) buffer.resize(static_cast<std::size_t>(size));
-  if (msg.encode(buffer.data(), 0, size) != size) return false;
-  return log.write(channel, timestamp, buffer.data(), size);
+  std::uint8_t* data = log.reserve(channel, timestamp, size);
+  if (data == nullptr || msg.encode(data, 0, size) != size) return false;
+  log.commit();
+  return true;
 }
 
 }  // namespace
@@ -71,7 +75,6 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
   vn::gnss_t gnss;
   vn::reg_request_t request;
   vn::ins_state_t smoothed{};
-  std::vector<std::uint8_t> buffer(4096);
   auto write_failed = [&] { return Status::Error(out_path + ": writing the output log failed (disk full?)"); };
 
   while (const LcmLogEvent* event = (*in)->next()) {
@@ -88,12 +91,12 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
       const auto result = pipeline.addImu(imu, event->timestamp);
       if (out && result.ins_state) {
         if (!writeMessage(*out, channels.ins_state, event->timestamp,
-                          outputState(pipeline, smoother, smoothed, smoothing), buffer))
+                          outputState(pipeline, smoother, smoothed, smoothing)))
           return write_failed();
         ++stats.ins_state_written;
       }
       if (out && result.heave) {
-        if (!writeMessage(*out, channels.heave, event->timestamp, pipeline.heave(), buffer)) return write_failed();
+        if (!writeMessage(*out, channels.heave, event->timestamp, pipeline.heave())) return write_failed();
         ++stats.heave_written;
       }
     } else if (ch == channels.gnss) {

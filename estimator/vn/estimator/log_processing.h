@@ -1,4 +1,4 @@
-// Offline front ends of the pipeline: an LCM log (lcm::LogFile), read as fast
+// Offline front ends of the pipeline: an LCM log (vn/lcm_log_io.h), read as fast
 // as the CPU allows, and the i2Nav text formats.  Both go through
 // EstimatorPipeline exactly as the live process does, so the same inputs give
 // the same INS_STATE bit for bit.

@@ -167,6 +167,16 @@ class InsNavigator final : public Navigator {
     }
     return sol_;
   }
+  // The lines of fillSolution that give linear_accel_ned, in the same order
+  // (the same bits).
+  bool linearAccelerationDown(double& down) const override {
+    if (!sol_dirty_) return Navigator::linearAccelerationDown(down);
+    if (!running_ && !ahrs_.initialized()) return false;
+    const Eigen::Quaterniond q_nb = (blend_q_ * (running_ ? x_.q_nb : ahrs_.attitude())).normalized();
+    const Eigen::Vector3d accel_ned = q_nb * f_b_;
+    down = (accel_ned + gravity_).z();
+    return true;
+  }
   Eigen::MatrixXd covariance() const override {
     if (!running_) return Eigen::MatrixXd();
     return kf_.covariance();

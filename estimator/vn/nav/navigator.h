@@ -115,6 +115,14 @@ class Navigator {
   virtual void reset() = 0;
 
   virtual const NavSolution& solution() const = 0;
+  // solution().linear_accel_ned.z() bit for bit when solution().valid (else
+  // false), without assembling the rest of the solution: the heave filter's
+  // input at the IMU rate while the output is decimated.
+  virtual bool linearAccelerationDown(double& down) const {
+    if (!solution().valid) return false;
+    down = solution().linear_accel_ned.z();
+    return true;
+  }
 
   // The full error covariance (25 x 25, order of ins_state.h), for
   // consistency checks and smoothers.  Empty before the filter runs.

@@ -1,12 +1,10 @@
 #include "vn/report/log_data.h"
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 
+#include "vn/lcm_log_io.h"
 #include "vn/nav/rotations.h"
 #include "vn/calibration_t.hpp"
 #include "vn/heave_t.hpp"
@@ -186,14 +184,14 @@ void addMessage(LogData& data, const void* bytes, int size) {
 }
 
 Result<LogData> readLog(const std::string& path) {
-  // lcm::LogFile does not say why it failed; check the file first.
-  if (!std::ifstream(path, std::ios::binary))
-    return Status::Error("cannot open the LCM log '" + path + "': no such readable file");
-  lcm::LogFile log(path, "r");
-  if (!log.good()) return Status::Error("'" + path + "' is not an LCM log (lcm-logger writes one)");
+  // The project's one log reader (vn/lcm_log_io.h), which reads what
+  // lcm::LogFile reads and says why a file cannot be opened.
+  auto log = vn::lcmlog::LcmLogReader::open(path);
+  if (!log) return Status::Error("cannot open the LCM log '" + path + "': " + log.message());
   LogData data;
-  while (const lcm::LogEvent* event = log.readNextEvent())
+  while (const vn::lcmlog::LcmLogEvent* event = (*log)->next())
     addMessage(data, event->data, event->datalen);
+  if ((*log)->failed()) return Status::Error("'" + path + "': reading the LCM log failed");
   if (data.events == 0)
     return Status::Error("'" + path + "' holds no LCM events; record with lcm-logger while the stack runs");
   return data;

@@ -1,9 +1,12 @@
-// A buffered reader and writer of the LCM log format, for `vn-estimator --log`.
+// A buffered reader and writer of the LCM log format: the one log reader of
+// vnstack (vn-estimator --log, vn-report).
 //
 // lcm::LogFile reads every event with single-byte fgetc calls for the sync
 // word, three callocs and a copy of the channel into a std::string; at 800 Hz
 // IMU that alone cost more than the navigator (issue 5).  These read and
-// write the same bytes in large blocks and keep one buffer for the whole log.
+// write the same bytes in blocks and keep one buffer for the whole log.  The
+// default blocks (128 KiB) stay in the L2 cache between the kernel's copy and
+// the decoding / encoding (1 MiB blocks did not: --log --out was 3 % slower).
 //
 // The format (lcm-logger's, LCM's eventlog.c): per event, big-endian
 //   uint32 sync 0xEDA1DA01, int64 event number, int64 timestamp [us],
@@ -22,12 +25,14 @@
 #include <string_view>
 #include <vector>
 
-#include "vn/nav/status.h"
+#include "vn/protocol/status.h"
 
-namespace vn::estimator {
+namespace vn::lcmlog {
 
-using vn::nav::Result;
-using vn::nav::Status;
+using vn::protocol::Result;
+using vn::protocol::Status;
+
+inline constexpr std::size_t kDefaultBufferBytes = 128 * 1024;
 
 struct LcmLogEvent {
   std::int64_t eventnum = 0;
@@ -40,7 +45,7 @@ struct LcmLogEvent {
 class LcmLogReader {
  public:
   // Errors: the file cannot be opened.
-  static Result<std::unique_ptr<LcmLogReader>> open(const std::string& path, std::size_t buffer_bytes = 1 << 20);
+  static Result<std::unique_ptr<LcmLogReader>> open(const std::string& path, std::size_t buffer_bytes = kDefaultBufferBytes);
   ~LcmLogReader();
   LcmLogReader(const LcmLogReader&) = delete;
   LcmLogReader& operator=(const LcmLogReader&) = delete;
@@ -66,7 +71,7 @@ class LcmLogReader {
 class LcmLogWriter {
  public:
   // Creates or truncates `path`.  Errors: it cannot be opened for writing.
-  static Result<std::unique_ptr<LcmLogWriter>> create(const std::string& path, std::size_t buffer_bytes = 1 << 20);
+  static Result<std::unique_ptr<LcmLogWriter>> create(const std::string& path, std::size_t buffer_bytes = kDefaultBufferBytes);
   ~LcmLogWriter();  // flushes (a failure then is lost: call close() to see it)
   LcmLogWriter(const LcmLogWriter&) = delete;
   LcmLogWriter& operator=(const LcmLogWriter&) = delete;
@@ -74,6 +79,12 @@ class LcmLogWriter {
   // Appends one event (event number: the count written so far).  False when
   // the channel length is outside 1..999 or a write failed.
   bool write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen);
+  // The same without a copy: room for `datalen` bytes of data right after the
+  // event's header in the buffer (encode the message there), or nullptr when
+  // write() would fail.  Nothing is written until commit(); another reserve()
+  // or write() drops an uncommitted event.
+  std::uint8_t* reserve(std::string_view channel, std::int64_t timestamp, std::int32_t datalen);
+  void commit();
   // Writes what is buffered and closes; false when any write failed.
   bool close();
 
@@ -84,8 +95,9 @@ class LcmLogWriter {
   int fd_ = -1;
   std::vector<std::uint8_t> buffer_;
   std::size_t used_ = 0;
+  std::size_t reserved_ = 0;  // bytes of the reserved, uncommitted event (0: none)
   std::int64_t count_ = 0;
   bool failed_ = false;
 };
 
-}  // namespace vn::estimator
+}  // namespace vn::lcmlog

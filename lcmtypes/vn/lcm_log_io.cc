@@ -1,4 +1,4 @@
-#include "vn/estimator/lcm_log_io.h"
+#include "vn/lcm_log_io.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -6,7 +6,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace vn::estimator {
+namespace vn::lcmlog {
 namespace {
 
 constexpr std::uint32_t kSync = 0xEDA1DA01u;
@@ -129,12 +129,13 @@ bool LcmLogWriter::flush() {
   return !failed_;
 }
 
-bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen) {
-  if (fd_ < 0 || failed_) return false;
-  if (channel.empty() || channel.size() > static_cast<std::size_t>(kMaxChannelLength) || datalen < 0) return false;
+std::uint8_t* LcmLogWriter::reserve(std::string_view channel, std::int64_t timestamp, std::int32_t datalen) {
+  reserved_ = 0;
+  if (fd_ < 0 || failed_) return nullptr;
+  if (channel.empty() || channel.size() > static_cast<std::size_t>(kMaxChannelLength) || datalen < 0) return nullptr;
   const std::size_t total = kHeaderBytes + channel.size() + static_cast<std::size_t>(datalen);
   if (buffer_.size() - used_ < total) {
-    if (!flush()) return false;
+    if (!flush()) return nullptr;
     if (buffer_.size() < total) buffer_.resize(total);
   }
   std::uint8_t* p = buffer_.data() + used_;
@@ -144,10 +145,22 @@ bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const
   p = putU32(p, static_cast<std::uint32_t>(channel.size()));
   p = putU32(p, static_cast<std::uint32_t>(datalen));
   std::memcpy(p, channel.data(), channel.size());
-  p += channel.size();
-  if (datalen > 0) std::memcpy(p, data, static_cast<std::size_t>(datalen));
-  used_ += total;
+  reserved_ = total;
+  return p + channel.size();
+}
+
+void LcmLogWriter::commit() {
+  if (reserved_ == 0) return;
+  used_ += reserved_;
+  reserved_ = 0;
   ++count_;
+}
+
+bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen) {
+  std::uint8_t* p = reserve(channel, timestamp, datalen);
+  if (p == nullptr) return false;
+  if (datalen > 0) std::memcpy(p, data, static_cast<std::size_t>(datalen));
+  commit();
   return true;
 }
 
@@ -159,4 +172,4 @@ bool LcmLogWriter::close() {
   return !failed_;
 }
 
-}  // namespace vn::estimator
+}  // namespace vn::lcmlog
