@@ -5,8 +5,9 @@
 // word, three callocs and a copy of the channel into a std::string; at 800 Hz
 // IMU that alone cost more than the navigator (issue 5).  These read and
 // write the same bytes in blocks and keep one buffer for the whole log.  The
-// default blocks (128 KiB) stay in the L2 cache between the kernel's copy and
-// the decoding / encoding (1 MiB blocks did not: --log --out was 3 % slower).
+// default block (128 KiB) is meant to stay in the L2 cache between the
+// kernel's copy and the decoding / encoding (1 MiB did not fit); the
+// difference was below what the loaded test machine could resolve.
 //
 // The format (lcm-logger's, LCM's eventlog.c): per event, big-endian
 //   uint32 sync 0xEDA1DA01, int64 event number, int64 timestamp [us],

@@ -201,6 +201,28 @@ void logFileWithOutput(benchmark::State& state) {
 }
 BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
 
+// `--log IN --out OUT` with output_divisor 8 (INS_STATE and HEAVE at 100 Hz,
+// the heave filter still at 800 Hz): the solution is assembled only for the
+// published samples.
+void logFileWithOutputDivisor8(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = in.log_path + ".out8";
+  vn::estimator::EstimatorConfig config;
+  config.output_divisor = 8;
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size() || stats->ins_state_written > in.imu.size() / 8 + 1)
+      state.SkipWithError("processLog failed");
+  }
+  std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(logFileWithOutputDivisor8)->Unit(benchmark::kMillisecond);
+
 // `--log IN --out OUT --smooth`: two forward runs, the RTS backward pass, the output.
 void logFileSmoothed(benchmark::State& state) {
   const Inputs& in = inputs();

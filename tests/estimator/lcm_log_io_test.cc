@@ -6,9 +6,13 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdio>
+#include <fcntl.h>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <string>
+#include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -156,6 +160,124 @@ TEST(LcmLogIo, GarbageAndTruncationEndTheLogWhereLcmEndsIt) {
   EXPECT_EQ(lcm_middle.size(), 0u);
   expectSame(readWithReader(middle, 4096), lcm_middle);
   for (const auto& p : {clean, front, middle}) std::remove(p.c_str());
+}
+
+// A record damaged as a full disk or a killed writer damages it -- a stdio
+// block (4 KiB) lost, the file cut anywhere, bytes changed, a span missing --
+// read by both readers with reader buffers from 4 KiB to 100 KiB: the same
+// events every time.  (Searching the disagreement seen once in
+// EstimatorProcess.LiveBehindDriver...: none of these finds one.)
+TEST(LcmLogIo, DamagedRecordsEndWhereLcmEndsThem) {
+  std::mt19937 rng(7);
+  std::vector<Ev> evs;
+  for (int i = 0; i < 1500; ++i) {
+    Ev e;
+    e.channel = i % 2 ? "INS_STATE" : "VN200_IMU";  // the record's two sizes
+    e.timestamp = i;
+    e.data.resize(i % 2 ? 606 : 180 + static_cast<std::size_t>(i % 3));
+    for (auto& x : e.data) x = static_cast<std::uint8_t>(rng());
+    evs.push_back(std::move(e));
+  }
+  const std::string clean = tempPath("damage_clean"), bad = tempPath("damage");
+  writeWithLcm(clean, evs);
+  const auto b = bytes(clean);
+  int compared = 0, shorter = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<char> d = b;
+    switch (trial % 4) {
+      case 0: {  // a lost 4 KiB stdio block
+        const std::size_t at = (rng() % (d.size() / 4096)) * 4096;
+        d.erase(d.begin() + static_cast<std::ptrdiff_t>(at),
+                d.begin() + static_cast<std::ptrdiff_t>(std::min(d.size(), at + 4096)));
+        break;
+      }
+      case 1:  // cut anywhere
+        d.resize(rng() % d.size());
+        break;
+      case 2:  // three bytes changed
+        for (int k = 0; k < 3; ++k) d[rng() % d.size()] = static_cast<char>(rng());
+        break;
+      default: {  // a span of up to 5000 bytes missing
+        const std::size_t at = rng() % d.size(), len = rng() % 5000;
+        d.erase(d.begin() + static_cast<std::ptrdiff_t>(at),
+                d.begin() + static_cast<std::ptrdiff_t>(std::min(d.size(), at + len)));
+      }
+    }
+    writeBytes(bad, d);
+    const auto by_lcm = readWithLcm(bad);
+    shorter += by_lcm.size() < evs.size();
+    expectSame(readWithReader(bad, 4096 + rng() % 100000), by_lcm);
+    if (HasFatalFailure()) {
+      ADD_FAILURE() << "trial " << trial;
+      break;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 400);
+  EXPECT_GT(shorter, 250) << "the damage must end most logs early, or the comparison shows little";
+  std::remove(clean.c_str());
+  std::remove(bad.c_str());
+}
+
+// A log that arrives in pieces (a pipe: every read() returns what is there,
+// 1-7 bytes at a time here): a short read is not the end; the end is the
+// writer closing.  Every event arrives intact.
+TEST(LcmLogIo, ShortReadsAreNotTheEndOfTheLog) {
+  auto evs = sampleEvents();
+  evs.resize(200);
+  const std::string clean = tempPath("pieces_clean"), fifo = tempPath("pieces_fifo");
+  writeWithLcm(clean, evs);
+  const auto b = bytes(clean);
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] {
+    const int fd = ::open(fifo.c_str(), O_WRONLY);
+    if (fd < 0) return;
+    std::mt19937 rng(3);
+    std::size_t done = 0;
+    int pieces = 0;
+    while (done < b.size()) {
+      const std::size_t n = std::min<std::size_t>(b.size() - done, 1 + rng() % 7);
+      const ssize_t w = ::write(fd, b.data() + done, n);
+      if (w <= 0) break;
+      done += static_cast<std::size_t>(w);
+      // Let the reader drain the pipe now and then, so it sees it empty.
+      if (++pieces % 5000 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ::close(fd);
+  });
+  const auto got = readWithReader(fifo, 4096);
+  writer.join();
+  expectSame(got, evs);
+  std::remove(clean.c_str());
+  ::unlink(fifo.c_str());
+}
+
+TEST(LcmLogIo, ReserveAndCommitWriteWhatWriteWrites) {
+  const auto evs = sampleEvents();
+  const std::string by_write = tempPath("by_write"), by_reserve = tempPath("by_reserve");
+  {
+    auto w = vn::lcmlog::LcmLogWriter::create(by_write, 8192);
+    auto r = vn::lcmlog::LcmLogWriter::create(by_reserve, 8192);
+    ASSERT_TRUE(w.ok() && r.ok());
+    for (const Ev& e : evs) {
+      const auto n = static_cast<std::int32_t>(e.data.size());
+      ASSERT_TRUE((*w)->write(e.channel, e.timestamp, e.data.data(), n));
+      // An event reserved and not committed is dropped by the next one.
+      ASSERT_NE((*r)->reserve(e.channel, e.timestamp + 1, 3), nullptr);
+      std::uint8_t* p = (*r)->reserve(e.channel, e.timestamp, n);
+      ASSERT_NE(p, nullptr);
+      std::copy(e.data.begin(), e.data.end(), p);
+      (*r)->commit();
+    }
+    ASSERT_NE((*r)->reserve("TAIL", 0, 10), nullptr);  // never committed: not written
+    EXPECT_TRUE((*w)->close());
+    EXPECT_TRUE((*r)->close());
+  }
+  EXPECT_TRUE(bytes(by_write) == bytes(by_reserve));
+  expectSame(readWithLcm(by_reserve), evs);
+  std::remove(by_write.c_str());
+  std::remove(by_reserve.c_str());
 }
 
 TEST(LcmLogIo, MissingFileAndBadChannelAreErrors) {

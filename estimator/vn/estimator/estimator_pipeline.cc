@@ -198,9 +198,12 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
   }
   if (!navigator_->addImu(*sample)) ++stats_.imu_refused;
 
+  const bool publishing = output_counter_ + 1 >= static_cast<std::uint64_t>(config_.output_divisor);
   if (config_.heave_enabled) {
     // Only the down acceleration: the full solution is assembled only for
-    // the samples that are published (output_divisor).
+    // the samples that are published (output_divisor); on those the heave
+    // input is taken from it.
+    if (publishing) (void)navigator_->solution();
     double down = 0.0;
     if (navigator_->linearAccelerationDown(down) && std::isfinite(down)) {
       heave_.update(sample->time, sample->dt, down);
@@ -211,7 +214,8 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
   }
 
   Output out;
-  if (++output_counter_ < static_cast<std::uint64_t>(config_.output_divisor)) return out;
+  ++output_counter_;
+  if (!publishing) return out;
   output_counter_ = 0;
   const nav::NavSolution& solution = navigator_->solution();
   if (solution.valid || config_.publish_invalid) {
