@@ -47,7 +47,8 @@ TEST(HeaveInput, LinearAccelerationDownIsTheSolutionsValueBitForBit) {
         differ += std::memcmp(&again, &expected, sizeof again) != 0;
       }
     }
-    // No GNSS for the first 20 s: an AHRS phase, then the INS.
+    // No GNSS for the first 20 s; the AHRS solution shows while the INS aligns
+    // on the first fixes (~560 samples), then the INS.
     if (s.gnss && s.truth.truth.time > 20.0) {
       vn::gnss_t g;
       vn::estimator::testing::toGnssMessage(s, *s.gnss, g);
@@ -57,7 +58,7 @@ TEST(HeaveInput, LinearAccelerationDownIsTheSolutionsValueBitForBit) {
     }
   }
   std::printf("samples: %zu AHRS, %zu INS, %zu without a solution\n", ahrs, ins, invalid);
-  EXPECT_GT(ahrs, 4000u) << "the AHRS phase must be compared too";
+  EXPECT_GT(ahrs, 300u) << "the AHRS branch must be compared too";
   EXPECT_GT(ins, 40000u);
   EXPECT_EQ(differ, 0u);
 }

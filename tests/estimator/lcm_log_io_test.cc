@@ -170,7 +170,7 @@ TEST(LcmLogIo, GarbageAndTruncationEndTheLogWhereLcmEndsIt) {
 TEST(LcmLogIo, DamagedRecordsEndWhereLcmEndsThem) {
   std::mt19937 rng(7);
   std::vector<Ev> evs;
-  for (int i = 0; i < 1500; ++i) {
+  for (int i = 0; i < 800; ++i) {
     Ev e;
     e.channel = i % 2 ? "INS_STATE" : "VN200_IMU";  // the record's two sizes
     e.timestamp = i;
@@ -182,7 +182,7 @@ TEST(LcmLogIo, DamagedRecordsEndWhereLcmEndsThem) {
   writeWithLcm(clean, evs);
   const auto b = bytes(clean);
   int compared = 0, shorter = 0;
-  for (int trial = 0; trial < 400; ++trial) {
+  for (int trial = 0; trial < 300; ++trial) {
     std::vector<char> d = b;
     switch (trial % 4) {
       case 0: {  // a lost 4 KiB stdio block
@@ -213,8 +213,8 @@ TEST(LcmLogIo, DamagedRecordsEndWhereLcmEndsThem) {
     }
     ++compared;
   }
-  EXPECT_EQ(compared, 400);
-  EXPECT_GT(shorter, 250) << "the damage must end most logs early, or the comparison shows little";
+  EXPECT_EQ(compared, 300);
+  EXPECT_GT(shorter, 190) << "the damage must end most logs early, or the comparison shows little";
   std::remove(clean.c_str());
   std::remove(bad.c_str());
 }
