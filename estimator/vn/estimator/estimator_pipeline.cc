@@ -8,27 +8,22 @@
 namespace vn::estimator {
 namespace {
 
-// Every value finite, without a branch per value: x * 0 is 0 for every
-// finite x and NaN for an infinity or a NaN, and a sum of zeros stays 0 --
-// exactly std::isfinite over all of them (an INS_STATE has 62 doubles, at the
-// IMU rate).
 template <std::size_t N>
-double zeroIfFinite(const double (&v)[N]) {
-  double sum = 0.0;
-  for (double x : v) sum += x * 0.0;
-  return sum;
+bool finite(const double (&v)[N]) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
 }
 
 bool allFinite(const vn::ins_state_t& m) {
-  double sum = m.lat_deg * 0.0 + m.lon_deg * 0.0 + m.alt_m * 0.0 + m.baro_bias_m * 0.0;
-  for (const auto& row : m.dcm_ned_to_body) sum += zeroIfFinite(row);
-  sum += zeroIfFinite(m.quat_xyzw) + zeroIfFinite(m.ypr_deg) + zeroIfFinite(m.pos_ecef_m) +
-         zeroIfFinite(m.vel_ned_mps) + zeroIfFinite(m.vel_body_mps) + zeroIfFinite(m.vel_ecef_mps) +
-         zeroIfFinite(m.accel_body_mps2) + zeroIfFinite(m.accel_ned_mps2) + zeroIfFinite(m.linear_accel_body_mps2) +
-         zeroIfFinite(m.linear_accel_ned_mps2) + zeroIfFinite(m.angular_rate_radps) +
-         zeroIfFinite(m.gyro_bias_radps) + zeroIfFinite(m.accel_bias_mps2) + zeroIfFinite(m.att_sigma_deg) +
-         zeroIfFinite(m.pos_sigma_ned_m) + zeroIfFinite(m.vel_sigma_ned_mps);
-  return sum == 0.0;
+  for (const auto& row : m.dcm_ned_to_body)
+    if (!finite(row)) return false;
+  return finite(m.quat_xyzw) && finite(m.ypr_deg) && std::isfinite(m.lat_deg) && std::isfinite(m.lon_deg) &&
+         std::isfinite(m.alt_m) && finite(m.pos_ecef_m) && finite(m.vel_ned_mps) && finite(m.vel_body_mps) &&
+         finite(m.vel_ecef_mps) && finite(m.accel_body_mps2) && finite(m.accel_ned_mps2) &&
+         finite(m.linear_accel_body_mps2) && finite(m.linear_accel_ned_mps2) && finite(m.angular_rate_radps) &&
+         finite(m.gyro_bias_radps) && finite(m.accel_bias_mps2) && std::isfinite(m.baro_bias_m) &&
+         finite(m.att_sigma_deg) && finite(m.pos_sigma_ned_m) && finite(m.vel_sigma_ned_mps);
 }
 
 bool allFinite(const vn::heave_t& m) {
