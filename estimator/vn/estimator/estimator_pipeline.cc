@@ -193,10 +193,15 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
   }
   if (!navigator_->addImu(*sample)) ++stats_.imu_refused;
 
-  const nav::NavSolution& solution = navigator_->solution();
+  const bool publishing = output_counter_ + 1 >= static_cast<std::uint64_t>(config_.output_divisor);
   if (config_.heave_enabled) {
-    if (solution.valid && std::isfinite(solution.linear_accel_ned.z())) {
-      heave_.update(sample->time, sample->dt, solution.linear_accel_ned.z());
+    // Only the down acceleration: the full solution is assembled only for
+    // the samples that are published (output_divisor); on those the heave
+    // input is taken from it.
+    if (publishing) (void)navigator_->solution();
+    double down = 0.0;
+    if (navigator_->linearAccelerationDown(down) && std::isfinite(down)) {
+      heave_.update(sample->time, sample->dt, down);
       heave_fed_ = true;
     } else if (heave_fed_) {
       resetHeave();  // the attitude it was resolved with is gone
@@ -204,8 +209,10 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
   }
 
   Output out;
-  if (++output_counter_ < static_cast<std::uint64_t>(config_.output_divisor)) return out;
+  ++output_counter_;
+  if (!publishing) return out;
   output_counter_ = 0;
+  const nav::NavSolution& solution = navigator_->solution();
   if (solution.valid || config_.publish_invalid) {
     toMessage(solution, utime, stamp, ins_state_);
     if (allFinite(ins_state_)) {
