@@ -44,8 +44,19 @@ using Clock = std::chrono::steady_clock;
 inline std::string uniquePath(const std::string& tag) {
   return "/tmp/vn_drv_test_" + tag + "_" + std::to_string(::getpid());
 }
+// Each test program gets a block of kLcmPortsPerProgram ports chosen by its
+// pid, and `offset` picks one inside it, so one program's URLs never collide
+// and two programs running at once (ctest -j: pids close together) collide
+// only when their pids differ by a multiple of kLcmPortBlocks.  Below 32768,
+// clear of the kernel's ephemeral ports.  Offsets 350-399 belong to
+// tests/sim/vn_sim_process_test.cc.
+inline constexpr int kLcmPortBase = 10000, kLcmPortsPerProgram = 400, kLcmPortBlocks = 56;
+inline int uniqueLcmPort(int offset) {
+  return kLcmPortBase + (static_cast<int>(::getpid()) % kLcmPortBlocks) * kLcmPortsPerProgram +
+         offset % kLcmPortsPerProgram;
+}
 inline std::string uniqueLcm(int offset) {
-  return "udpm://239.255.76.67:" + std::to_string(7300 + (::getpid() * 7 + offset) % 300) + "?ttl=0";
+  return "udpm://239.255.76.67:" + std::to_string(uniqueLcmPort(offset)) + "?ttl=0";
 }
 
 namespace detail {

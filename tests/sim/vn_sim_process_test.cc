@@ -26,8 +26,11 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 std::string uniquePath(const std::string& tag) { return "/tmp/vn_sim_test_" + tag + "_" + std::to_string(::getpid()); }
+// The port scheme of tests/driver/sim_process.h (uniqueLcmPort), inside the
+// offsets 350-399 it leaves to this file, so that the two never collide.
 std::string uniqueLcm(int offset) {
-  return "udpm://239.255.76.67:" + std::to_string(7700 + (::getpid() + offset) % 200) + "?ttl=0";
+  const int port = 10000 + (static_cast<int>(::getpid()) % 56) * 400 + 350 + offset % 50;
+  return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0";
 }
 
 class SimProcess {
