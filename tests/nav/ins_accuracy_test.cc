@@ -164,6 +164,126 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetPositionsOnlyWithAPerfectImu) {
   expectTargets(s);
 }
 
+// Error budget by source, run by hand (DISABLED_: 3 seeds x 7 runs): each
+// simulated IMU error set to zero on its own, with the mean (body-fixed part)
+// of the pitch/roll error next to the RMS, and the accelerometer
+// misalignment's z row, which a level drive cannot tell from a tilt: the
+// z reading picks up S_a(2,0) f_x + S_a(2,1) f_y, exactly what a pitch error of
+// +S_a(2,0) or a roll error of -S_a(2,1) gives (the y/x rows' g terms go into
+// the bias states).  Figures in README (Host INS).
+struct BudgetCase {
+  const char* name;
+  const char* yaml;
+};
+constexpr BudgetCase kBudgetCases[] = {
+    {"all errors", ""},
+    {"gyro misalignment 0", "imu: {gyro: {misalignment_sigma: 0}}\n"},
+    {"accel misalignment 0", "imu: {accel: {misalignment_sigma: 0}}\n"},
+    {"scale factors 0", "imu: {gyro: {scale_factor_sigma: 0}, accel: {scale_factor_sigma: 0}}\n"},
+    {"biases 0", "imu: {gyro: {bias_instability: 0, turn_on_bias_sigma: 0, temperature_sigma: 0, "
+                 "g_sensitivity_sigma: 0}, accel: {bias_instability: 0, turn_on_bias_sigma: 0, temperature_sigma: 0}}\n"},
+    {"turn-on biases 0", "imu: {gyro: {turn_on_bias_sigma: 0}, accel: {turn_on_bias_sigma: 0}}\n"},
+    {"in-run biases 0", "imu: {gyro: {bias_instability: 0}, accel: {bias_instability: 0}}\n"},
+    {"temperature 0", "imu: {gyro: {temperature_sigma: 0}, accel: {temperature_sigma: 0}}\n"},
+    {"gyro g-sensitivity 0", "imu: {gyro: {g_sensitivity_sigma: 0}}\n"},
+    {"noise 0", "imu: {gyro: {noise_density: 0}, accel: {noise_density: 0}}\n"},
+    {"perfect IMU", kPerfectImu},
+};
+
+struct TiltMeans {
+  double pitch = 0, roll = 0;  // deg, mean error after `after`
+};
+
+TiltMeans tiltMeans(const RunResult& r, double after) {
+  TiltMeans m;
+  int n = 0;
+  for (const Epoch& e : r.epochs) {
+    if (e.time < after || !e.valid || e.ahrs || e.in_outage) continue;
+    m.pitch += e.att_err.y() / kDeg;
+    m.roll += e.att_err.z() / kDeg;
+    ++n;
+  }
+  if (n > 0) {
+    m.pitch /= n;
+    m.roll /= n;
+  }
+  return m;
+}
+
+TEST(InsAccuracy, DISABLED_ErrorBudgetDriveBySource) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const auto base = config(driveYaml(240.0, seed));
+    auto imu = vn::sim::ImuErrorModel::create(base.imu, seed);
+    ASSERT_TRUE(imu.ok());
+    const Eigen::Matrix3d Sa = imu->state().accel_scale_misalignment;
+    std::printf("seed %d: accel S_a(2,0) %+.4f deg (pitch-like), -S_a(2,1) %+.4f deg (roll-like)\n",
+                static_cast<int>(seed), Sa(2, 0) / kDeg, -Sa(2, 1) / kDeg);
+    for (const BudgetCase& b : kBudgetCases) {
+      const auto c = config(driveYaml(240.0, seed) + b.yaml);
+      const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+      const Scores s = score(r, 60.0);
+      const TiltMeans m = tiltMeans(r, 60.0);
+      std::printf("  %-22s pitch %.4f (mean %+.4f)  roll %.4f (mean %+.4f)  heading %.4f deg  h %.3f m  NEES att %.2f\n",
+                  b.name, s.pitch, m.pitch, s.roll, m.roll, s.heading, s.h_pos, s.nees_att);
+      std::fflush(stdout);
+    }
+  }
+}
+
+// The same by source for the outage drive (seed 3, outages at 90 s and 170 s).
+TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySource) {
+  for (const BudgetCase& b : kBudgetCases) {
+    const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]") + b.yaml);
+    const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+    double worst[2] = {0, 0}, tilt_end[2] = {0, 0};
+    for (const Epoch& e : r.epochs) {
+      if (!e.in_outage) continue;
+      const int k = e.time < 150.0 ? 0 : 1;
+      worst[k] = std::max(worst[k], e.pos_err.head<2>().norm());
+      tilt_end[k] = std::max({tilt_end[k], std::abs(e.att_err.y()) / kDeg, std::abs(e.att_err.z()) / kDeg});
+    }
+    std::printf("  %-22s outage 1: worst %.2f m, largest tilt %.4f deg;  outage 2: worst %.2f m, largest tilt %.4f deg\n",
+                b.name, worst[0], tilt_end[0], worst[1], tilt_end[1]);
+    std::fflush(stdout);
+  }
+}
+
+// Scratch: filter priors against the drive (seeds 1-3) and the outage drive.
+TEST(InsAccuracy, DISABLED_TuningSweep) {
+  struct Tuning {
+    const char* name;
+    double mis, accel_bias, gyro_bias;
+  };
+  for (const Tuning& t : {Tuning{"default", 0.1, 1.5, 0.03}, Tuning{"mis 0.05", 0.05, 1.5, 0.03},
+                          Tuning{"bias 1.0/0.02", 0.1, 1.0, 0.02}, Tuning{"mis 0.05 bias 1.0/0.02", 0.05, 1.0, 0.02},
+                          Tuning{"mis 0.02", 0.02, 1.5, 0.03}}) {
+    auto opts = [&](const vn::sim::SimConfig& c) {
+      NavigatorOptions o = navOptions(c);
+      o.initial_gyro_misalignment_sigma = t.mis;
+      o.initial_accel_bias_sigma = t.accel_bias;
+      o.initial_gyro_bias_sigma = t.gyro_bias;
+      return o;
+    };
+    std::printf("%s\n", t.name);
+    for (std::uint64_t seed : {1, 2, 3}) {
+      const auto c = config(driveYaml(240.0, seed));
+      const Scores s = score(runNavigator(c, opts(c), HarnessOptions{}), 60.0);
+      std::printf("  seed %d pitch %.4f roll %.4f heading %.4f h %.3f v %.3f vel %.4f NEES %.2f %.2f %.2f\n",
+                  static_cast<int>(seed), s.pitch, s.roll, s.heading, s.h_pos, s.v_pos, s.h_vel, s.nees_pos,
+                  s.nees_vel, s.nees_att);
+      std::fflush(stdout);
+    }
+    const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
+    const RunResult r = runNavigator(c, opts(c), HarnessOptions{});
+    double worst = 0.0;
+    for (const Epoch& e : r.epochs) {
+      if (e.in_outage) worst = std::max(worst, e.pos_err.head<2>().norm());
+    }
+    std::printf("  outages worst %.2f m\n", worst);
+    std::fflush(stdout);
+  }
+}
+
 TEST(InsAccuracy, DriveFilterIsConsistent) {
   const auto c = config(driveYaml(240.0, 2));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
