@@ -20,6 +20,7 @@
 #include "vn/nav/kalman_filter.h"
 #include "vn/nav/mag_heading_update.h"
 #include "vn/nav/rotations.h"
+#include "vn/nav/vehicle_constraint_update.h"
 #include "vn/nav/wgs84.h"
 
 namespace vn::nav {
@@ -139,6 +140,7 @@ class InsNavigator final : public Navigator {
     baro_sum_ = 0.0;
     baro_n_ = 0;
     baro_t_ = 0.0;
+    vehicle_t_ = 0.0;
     baro_initialized_ = false;
     ref_valid_ = false;
     ref_time_ = -1e300;
@@ -274,6 +276,8 @@ class InsNavigator final : public Navigator {
     if (mag_t_ >= o_.mag_interval) magUpdate();
     baro_t_ += imu.dt;
     if (baro_t_ >= o_.baro_interval) baroUpdate();
+    vehicle_t_ += imu.dt;
+    if (vehicle_t_ >= o_.land_vehicle_interval) landVehicleUpdate();
 
     updateMode();
     sol_dirty_ = true;
@@ -797,6 +801,20 @@ class InsNavigator final : public Navigator {
     applyUpdate(m);
   }
 
+  // The land-vehicle constraint (vehicle_constraint_update.h), once the
+  // filter tracks; with land_vehicle_without_gnss only while no fix came for
+  // land_vehicle_after_fix_gap s.
+  void landVehicleUpdate() {
+    vehicle_t_ = 0.0;
+    if (!o_.land_vehicle || mode_ == InsMode::kAligning || mode_ == InsMode::kNotTracking) return;
+    if (o_.land_vehicle_without_gnss && ever_fix_ && last_imu_time_ - last_fix_imu_time_ < o_.land_vehicle_after_fix_gap) return;
+    propagateCovariance();
+    const Measurement<2> m = landVehicleMeasurement(x_, o_.land_vehicle_lateral_sigma, o_.land_vehicle_vertical_sigma);
+    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+    if (d2 < 0.0 || d2 > 13.82) return;  // chi-square, 2 dof, 99.9 %
+    applyUpdate(m);
+  }
+
   // ---------------------------------------------------------------- modes and outputs
   void updateMode() {
     if (!running_) {
@@ -946,6 +964,7 @@ class InsNavigator final : public Navigator {
   int baro_n_ = 0;
   double baro_t_ = 0.0;
   bool baro_initialized_ = false;
+  double vehicle_t_ = 0.0;
 
   bool kmd_ = false, kad_ = false;
   bool imu_error_ = false, mag_error_ = false, gnss_error_ = false;
@@ -996,6 +1015,12 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"baro_sigma", positive(o.baro_sigma)},
       {"baro_interval", positive(o.baro_interval)},
       {"baro_bias_drift", nonneg(o.baro_bias_drift)},
+      {"land_vehicle", boolean(o.land_vehicle)},
+      {"land_vehicle_lateral_sigma", positive(o.land_vehicle_lateral_sigma)},
+      {"land_vehicle_vertical_sigma", positive(o.land_vehicle_vertical_sigma)},
+      {"land_vehicle_interval", positive(o.land_vehicle_interval)},
+      {"land_vehicle_without_gnss", boolean(o.land_vehicle_without_gnss)},
+      {"land_vehicle_after_fix_gap", positive(o.land_vehicle_after_fix_gap)},
       {"use_mag", boolean(o.use_mag)},
       {"mag_heading_sigma", positive(o.mag_heading_sigma)},
       {"mag_interval", positive(o.mag_interval)},

@@ -60,6 +60,17 @@ struct NavigatorOptions {
   double baro_interval = 0.1;               // s of pressure averaged per update
   double baro_bias_drift = 0.02;            // m/sqrt(s), random walk of weather and sensor offset
 
+  // Land-vehicle motion constraint (vehicle_constraint_update.h): zero lateral
+  // and vertical body velocity as a pseudo-measurement every interval.  Off by
+  // default: valid only with the body axes along the vehicle's (a car, not a
+  // boat or aircraft).  Bounds the cross-track drift in GNSS outages.
+  bool land_vehicle = false;
+  double land_vehicle_lateral_sigma = 0.1;   // m/s, side slip and the axle lever arm in turns
+  double land_vehicle_vertical_sigma = 0.3;  // m/s, suspension and the pitch of braking at speed
+  double land_vehicle_interval = 0.1;        // s between constraint updates
+  bool land_vehicle_without_gnss = true;     // only while GNSS is out (no fix for land_vehicle_after_fix_gap)
+  double land_vehicle_after_fix_gap = 0.5;   // s
+
   // Magnetometer heading (when samples carry mag and the WMM is given).
   bool use_mag = true;
   double mag_heading_sigma = 2.0;           // deg, nominal; adapts upwards to the innovation statistics

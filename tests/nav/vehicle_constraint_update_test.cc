@@ -1,0 +1,61 @@
+// The land-vehicle constraint's measurement model against a direct
+// computation: the body velocity of a perturbed "true" state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "vn/nav/rotations.h"
+#include "vn/nav/vehicle_constraint_update.h"
+
+namespace vn::nav {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+InsState drivingState() {
+  InsState s;
+  s.latitude = 45.0 * kDeg;
+  s.longitude = 7.5 * kDeg;
+  s.height = 300.0;
+  s.q_nb = quaternionFromYpr(Eigen::Vector3d(30.0 * kDeg, 2.0 * kDeg, -1.0 * kDeg));
+  s.v_n = Eigen::Vector3d(12.0, 7.0, -0.4);
+  return s;
+}
+
+TEST(LandVehicleConstraint, InnovationIsTheLateralAndVerticalBodyVelocity) {
+  const InsState s = drivingState();
+  const Measurement<2> m = landVehicleMeasurement(s, 0.1, 0.3);
+  const Eigen::Vector3d v_b = s.q_nb.conjugate() * s.v_n;
+  EXPECT_NEAR(m.dz(0), v_b.y(), 1e-12);
+  EXPECT_NEAR(m.dz(1), v_b.z(), 1e-12);
+  EXPECT_DOUBLE_EQ(m.R(0, 0), 0.01);
+  EXPECT_DOUBLE_EQ(m.R(1, 1), 0.09);
+  EXPECT_DOUBLE_EQ(m.R(0, 1), 0.0);
+}
+
+TEST(LandVehicleConstraint, JacobianPredictsTheBodyVelocityOfAPerturbedState) {
+  const InsState est = drivingState();
+  // Errors in the conventions of ins_state.h: dv = computed - true,
+  // C_nb,true = (I + [phi x]) C_nb,computed.
+  const Eigen::Vector3d dv(0.05, -0.03, 0.02);
+  const Eigen::Vector3d phi(0.3 * kDeg, -0.2 * kDeg, 0.5 * kDeg);
+  InsState truth = est;
+  truth.v_n = est.v_n - dv;
+  truth.q_nb = (quaternionFromRotationVector(phi) * est.q_nb).normalized();
+  const Eigen::Vector3d v_b_est = est.q_nb.conjugate() * est.v_n;
+  const Eigen::Vector3d v_b_true = truth.q_nb.conjugate() * truth.v_n;
+  const Measurement<2> m = landVehicleMeasurement(est, 0.1, 0.3);
+  ErrorVector dx = ErrorVector::Zero();
+  dx.segment<3>(ekf::kVel) = dv;
+  dx.segment<3>(ekf::kAtt) = phi;
+  const Eigen::Vector2d predicted = m.H * dx;
+  const Eigen::Vector2d direct = (v_b_est - v_b_true).tail<2>();
+  // Second-order terms: |phi|^2 |v| ~ 2e-5 m/s.
+  EXPECT_NEAR(predicted(0), direct(0), 5e-5);
+  EXPECT_NEAR(predicted(1), direct(1), 5e-5);
+  EXPECT_GT(direct.norm(), 0.05);  // the perturbation is visible at all
+}
+
+}  // namespace
+}  // namespace vn::nav
