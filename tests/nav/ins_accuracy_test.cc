@@ -90,19 +90,22 @@ NavigatorOptions navOptions(const vn::sim::SimConfig& c) {
 }
 
 // DISABLED in the suite until the target is met (issue 5 stays open): measured
-// pitch 0.022 deg and roll 0.053 deg RMS against 0.02 deg (seed 1); position,
-// velocity and heading meet theirs.  Run with --gtest_also_run_disabled_tests.
-// Diagnosis (session 3): the roll error is a body-fixed offset of -0.046 deg
-// that the filter's accelerometer-y bias absorbs (estimate off by 0.85 mg =
-// 0.049 deg x g).  It follows the simulated accelerometer misalignment (vn-sim
-// draws 0.05 deg 1 sigma per element): its z-axis row picks up the lateral
-// acceleration of the turns (S_a(2,1) = 0.083 deg for seed 1), which the
-// vertical channel sees exactly as a roll error would; body-fixed roll and the
-// y bias cannot be told apart on a drive.  With the misalignment set to zero
-// (test below) roll drops to 0.029 deg; gyro g-sensitivity, gyro
-// misalignment and temperature drift set to zero change it by < 0.001 deg.
-// With a perfect IMU the filter reaches 0.017 / 0.018 deg, so 0.02 deg is near
-// the floor of GNSS velocity aiding at 0.05 m/s.
+// pitch 0.022 deg and roll 0.053 deg RMS against 0.02 deg (seed 1; seed 2
+// 0.026/0.026, seed 3 0.041/0.037); position, velocity and heading meet theirs.
+// Run with --gtest_also_run_disabled_tests.  Diagnosis (session 4, error
+// budget DISABLED_ErrorBudgetDriveBySource): the tilt error is mostly a
+// body-fixed offset.  On a level drive a body-fixed tilt, a matching
+// accelerometer bias (g x tilt) and a matching gyro cross-axis term (yaw rate
+// into tilt rate) are one unobservable direction but for the vertical channel
+// in turns (tilt x lateral acceleration), and the accelerometer
+// misalignment's z row S_a(2,0), S_a(2,1) looks exactly like a pitch / roll
+// error there (seed 1: -S_a(2,1) = -0.083 deg, roll offset -0.046 deg; with
+// the accelerometer misalignment 0 roll is 0.029).  Gyro misalignment is
+// not it (0 changes tilt by < 0.002 deg: its states work); the truth
+// comparison is not (perfect IMU + GNSS: 0.0008 deg, test
+// PerfectImuAndGnssLeaveNoAttitudeError).  A perfect IMU with the issue's
+// GNSS noise gives 0.017-0.028 deg on seeds 1-3: the target is at the floor
+// of what 0.05 m/s GNSS velocity observes of a body-fixed tilt on this drive.
 TEST(InsAccuracy, DISABLED_DriveWithGnssMagAndBaroMeetsTheTargets) {
   const auto c = config(driveYaml(240.0, 1));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
@@ -230,10 +233,11 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetDriveBySource) {
   }
 }
 
-// The same by source for the outage drive (seed 3, outages at 90 s and 170 s).
+// The same by source for the outage drive (seeds 3, 1 and 6, outages at 90 s and 170 s).
 TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySource) {
+  for (std::uint64_t seed : {3, 1, 6})
   for (const BudgetCase& b : kBudgetCases) {
-    const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]") + b.yaml);
+    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]") + b.yaml);
     const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
     double worst[2] = {0, 0}, tilt_end[2] = {0, 0};
     for (const Epoch& e : r.epochs) {
@@ -242,45 +246,78 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySource) {
       worst[k] = std::max(worst[k], e.pos_err.head<2>().norm());
       tilt_end[k] = std::max({tilt_end[k], std::abs(e.att_err.y()) / kDeg, std::abs(e.att_err.z()) / kDeg});
     }
-    std::printf("  %-22s outage 1: worst %.2f m, largest tilt %.4f deg;  outage 2: worst %.2f m, largest tilt %.4f deg\n",
-                b.name, worst[0], tilt_end[0], worst[1], tilt_end[1]);
+    std::printf("  seed %d %-22s outage 1: worst %.2f m, largest tilt %.4f deg;  outage 2: worst %.2f m, largest tilt %.4f deg\n",
+                static_cast<int>(seed), b.name, worst[0], tilt_end[0], worst[1], tilt_end[1]);
     std::fflush(stdout);
   }
 }
 
-// Scratch: filter priors against the drive (seeds 1-3) and the outage drive.
-TEST(InsAccuracy, DISABLED_TuningSweep) {
-  struct Tuning {
-    const char* name;
-    double mis, accel_bias, gyro_bias;
-  };
-  for (const Tuning& t : {Tuning{"default", 0.1, 1.5, 0.03}, Tuning{"mis 0.05", 0.05, 1.5, 0.03},
-                          Tuning{"bias 1.0/0.02", 0.1, 1.0, 0.02}, Tuning{"mis 0.05 bias 1.0/0.02", 0.05, 1.0, 0.02},
-                          Tuning{"mis 0.02", 0.02, 1.5, 0.03}}) {
-    auto opts = [&](const vn::sim::SimConfig& c) {
-      NavigatorOptions o = navOptions(c);
-      o.initial_gyro_misalignment_sigma = t.mis;
-      o.initial_accel_bias_sigma = t.accel_bias;
-      o.initial_gyro_bias_sigma = t.gyro_bias;
-      return o;
-    };
-    std::printf("%s\n", t.name);
-    for (std::uint64_t seed : {1, 2, 3}) {
-      const auto c = config(driveYaml(240.0, seed));
-      const Scores s = score(runNavigator(c, opts(c), HarnessOptions{}), 60.0);
-      std::printf("  seed %d pitch %.4f roll %.4f heading %.4f h %.3f v %.3f vel %.4f NEES %.2f %.2f %.2f\n",
-                  static_cast<int>(seed), s.pitch, s.roll, s.heading, s.h_pos, s.v_pos, s.h_vel, s.nees_pos,
-                  s.nees_vel, s.nees_att);
+// The truth comparison itself (same frame -- the body frame -- and the same
+// sample time): with a perfect IMU and nearly perfect GNSS (1 cm, 1 mm/s;
+// the filter floors them at 0.1 m / 0.01 m/s) nothing is left to err.
+// Measured 0.0008 deg pitch and roll, 0.0035 deg heading (seed 1).  A
+// one-sample offset would show as 0.025 deg of heading in the 20 deg/s turns.
+TEST(InsAccuracy, PerfectImuAndGnssLeaveNoAttitudeError) {
+  const std::string yaml = "seed: 1\nscenario: {name: drive, duration: 240}\ngnss: {horizontal_sigma: 0.01, "
+                           "vertical_sigma: 0.01, position_correlation_time: 0.001, velocity_noise: 0.001}\n" +
+                           std::string(kPerfectImu);
+  const auto c = config(yaml);
+  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+  const Scores s = score(r, 60.0);
+  print("drive, perfect IMU and GNSS (truth comparison)", s);
+  EXPECT_EQ(s.invalid, 0);
+  EXPECT_LE(s.pitch, 0.002);
+  EXPECT_LE(s.roll, 0.002);
+  EXPECT_LE(s.heading, 0.01);
+  EXPECT_LE(s.h_pos, 0.01);
+}
+
+// The outage drive on other seeds and with the in-run bias of one sensor at a
+// time set to zero (run by hand): the worst horizontal error in the 30 s
+// outages and the tilt error the outages end with.
+TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
+  for (const BudgetCase& b : {BudgetCase{"all errors", ""}, BudgetCase{"gyro in-run bias 0", "imu: {gyro: {bias_instability: 0}}\n"},
+                              BudgetCase{"accel in-run bias 0", "imu: {accel: {bias_instability: 0}}\n"}}) {
+    for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+      const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]") + b.yaml);
+      const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+      double worst[2] = {0, 0}, tilt[2] = {0, 0};
+      for (const Epoch& e : r.epochs) {
+        if (!e.in_outage) continue;
+        const int k = e.time < 150.0 ? 0 : 1;
+        worst[k] = std::max(worst[k], e.pos_err.head<2>().norm());
+        tilt[k] = std::max({tilt[k], std::abs(e.att_err.y()) / kDeg, std::abs(e.att_err.z()) / kDeg});
+      }
+      std::printf("  %-20s seed %d: outage 1 worst %.2f m (tilt %.4f deg), outage 2 worst %.2f m (tilt %.4f deg)\n", b.name,
+                  static_cast<int>(seed), worst[0], tilt[0], worst[1], tilt[1]);
       std::fflush(stdout);
     }
-    const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
-    const RunResult r = runNavigator(c, opts(c), HarnessOptions{});
-    double worst = 0.0;
+  }
+}
+
+// The outage test below on six seeds, with the land-vehicle constraint.
+// DISABLED (not met on every seed): worst horizontal error 1.57, 2.21, 3.21,
+// 1.99, 3.53, 6.89 m for seeds 1-6 (without the constraint 8.84, 2.84, 5.64,
+// 3.67, 3.34, 7.27 m).  Seed 6's second outage ends with a 0.23 deg pitch
+// error, an along-track drift no velocity constraint bounds (that needs an
+// odometer); with the simulated gyro in-run bias (Gauss-Markov, 16 deg/h
+// sigma, 100 s) set to zero it is 5.07 m without the constraint.
+TEST(InsAccuracy, DISABLED_ThirtySecondOutagesOnSixSeedsWithTheLandVehicleConstraint) {
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+    NavigatorOptions o = navOptions(c);
+    o.land_vehicle = true;
+    const RunResult r = runNavigator(c, o, HarnessOptions{});
+    double worst = 0.0, after = 0.0;
     for (const Epoch& e : r.epochs) {
       if (e.in_outage) worst = std::max(worst, e.pos_err.head<2>().norm());
+      if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) after = std::max(after, e.pos_err.head<2>().norm());
     }
-    std::printf("  outages worst %.2f m\n", worst);
+    std::printf("outages, land vehicle, seed %d: worst %.2f m in the outages, %.2f m from 10 s after\n",
+                static_cast<int>(seed), worst, after);
     std::fflush(stdout);
+    EXPECT_LE(worst, 5.0) << "seed " << seed;
+    EXPECT_LE(after, 1.05) << "seed " << seed;
   }
 }
 
@@ -294,16 +331,19 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
   EXPECT_GE(s.nees_att, 0.9) << "target: attitude NEES inside its 95 % interval >= 90 % of the run";
 }
 
-// DISABLED until met: worst horizontal error 5.6 m against 5 m (re-converged
-// to 0.38 m within 10 s, which is met).  Session 3: the worst is the second
-// outage (170-200 s); the tilt error grows there from 0.02-0.04 to 0.07 deg
-// (pitch -0.07, roll +0.06), and 0.07 deg x g over 30 s is 5.4 m.  Tuning the
-// bias instability / correlation time / initial accelerometer bias sigma
-// moved it between 5.6 and 6.2 m; no single simulated error source
-// (accelerometer misalignment, g-sensitivity, temperature) explains it.
-TEST(InsAccuracy, DISABLED_ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
+// 30 s outages during the drive's manoeuvres with the land-vehicle
+// constraint on (navigator option land_vehicle, vehicle_constraint_update.h:
+// a car's body velocity has no lateral or vertical part, used while GNSS is
+// out).  Measured (seed 3): worst 3.21 m in the outages, 0.37 m from 10 s
+// after the return.  Without the constraint it is 5.64 m, not met: the
+// error budget (DISABLED_ErrorBudgetOutagesBySource) puts it on the
+// simulated gyro in-run bias (with it zero: 2.70 m), which no forward filter
+// predicts over 30 s.  Other seeds: the DISABLED six-seed test above.
+TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
   const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
-  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+  NavigatorOptions o = navOptions(c);
+  o.land_vehicle = true;
+  const RunResult r = runNavigator(c, o, HarnessOptions{});
   double worst_outage = 0.0, worst_after = 0.0;
   for (const Epoch& e : r.epochs) {
     const double h = e.pos_err.head<2>().norm();

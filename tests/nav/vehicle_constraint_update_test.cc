@@ -36,25 +36,28 @@ TEST(LandVehicleConstraint, InnovationIsTheLateralAndVerticalBodyVelocity) {
 
 TEST(LandVehicleConstraint, JacobianPredictsTheBodyVelocityOfAPerturbedState) {
   const InsState est = drivingState();
-  // Errors in the conventions of ins_state.h: dv = computed - true,
-  // C_nb,true = (I + [phi x]) C_nb,computed.
-  const Eigen::Vector3d dv(0.05, -0.03, 0.02);
-  const Eigen::Vector3d phi(0.3 * kDeg, -0.2 * kDeg, 0.5 * kDeg);
-  InsState truth = est;
-  truth.v_n = est.v_n - dv;
-  truth.q_nb = (quaternionFromRotationVector(phi) * est.q_nb).normalized();
-  const Eigen::Vector3d v_b_est = est.q_nb.conjugate() * est.v_n;
-  const Eigen::Vector3d v_b_true = truth.q_nb.conjugate() * truth.v_n;
   const Measurement<2> m = landVehicleMeasurement(est, 0.1, 0.3);
-  ErrorVector dx = ErrorVector::Zero();
-  dx.segment<3>(ekf::kVel) = dv;
-  dx.segment<3>(ekf::kAtt) = phi;
-  const Eigen::Vector2d predicted = m.H * dx;
-  const Eigen::Vector2d direct = (v_b_est - v_b_true).tail<2>();
-  // Second-order terms: |phi|^2 |v| ~ 2e-5 m/s.
-  EXPECT_NEAR(predicted(0), direct(0), 5e-5);
-  EXPECT_NEAR(predicted(1), direct(1), 5e-5);
-  EXPECT_GT(direct.norm(), 0.05);  // the perturbation is visible at all
+  const Eigen::Vector3d v_b_est = est.q_nb.conjugate() * est.v_n;
+  // Errors in the conventions of ins_state.h: dv = computed - true,
+  // C_nb,true = (I + [phi x]) C_nb,computed.  The linear model leaves the
+  // second-order terms, at most |phi| |dv| + |phi|^2 |v| / 2 (+ margin for
+  // the rotation vector's own higher terms: bound x 1.5).
+  for (double k : {1.0, 0.1}) {
+    const Eigen::Vector3d dv = k * Eigen::Vector3d(0.05, -0.03, 0.02);
+    const Eigen::Vector3d phi = k * Eigen::Vector3d(0.3 * kDeg, -0.2 * kDeg, 0.5 * kDeg);
+    InsState truth = est;
+    truth.v_n = est.v_n - dv;
+    truth.q_nb = (quaternionFromRotationVector(phi) * est.q_nb).normalized();
+    const Eigen::Vector3d v_b_true = truth.q_nb.conjugate() * truth.v_n;
+    ErrorVector dx = ErrorVector::Zero();
+    dx.segment<3>(ekf::kVel) = dv;
+    dx.segment<3>(ekf::kAtt) = phi;
+    const Eigen::Vector2d predicted = m.H * dx;
+    const Eigen::Vector2d direct = (v_b_est - v_b_true).tail<2>();
+    const double second_order = 1.5 * (phi.norm() * dv.norm() + 0.5 * phi.squaredNorm() * est.v_n.norm());
+    EXPECT_LE((predicted - direct).norm(), second_order) << "scale " << k;
+    EXPECT_GT(direct.norm(), 20.0 * second_order) << "the first-order part dominates at scale " << k;
+  }
 }
 
 }  // namespace
