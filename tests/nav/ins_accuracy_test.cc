@@ -337,8 +337,8 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
 // out).  Measured (seed 3): worst 3.21 m in the outages, 0.37 m from 10 s
 // after the return.  Without the constraint it is 5.64 m, not met: the
 // error budget (DISABLED_ErrorBudgetOutagesBySource) puts it on the
-// simulated gyro in-run bias (with it zero: 2.70 m), which no forward filter
-// predicts over 30 s.  Other seeds: the DISABLED six-seed test above.
+// simulated in-run biases (with them zero the second outage gives 2.70 m,
+// the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.  Other seeds: the DISABLED six-seed test above.
 TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
   const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
   NavigatorOptions o = navOptions(c);
