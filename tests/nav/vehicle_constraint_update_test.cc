@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <yaml-cpp/yaml.h>
+
+#include "vn/nav/navigator.h"
 #include "vn/nav/rotations.h"
 #include "vn/nav/vehicle_constraint_update.h"
 
@@ -58,6 +61,24 @@ TEST(LandVehicleConstraint, JacobianPredictsTheBodyVelocityOfAPerturbedState) {
     EXPECT_LE((predicted - direct).norm(), second_order) << "scale " << k;
     EXPECT_GT(direct.norm(), 20.0 * second_order) << "the first-order part dominates at scale " << k;
   }
+}
+
+TEST(LandVehicleConstraint, OffByDefaultAndReadFromYaml) {
+  const NavigatorOptions d;
+  EXPECT_FALSE(d.land_vehicle) << "a generic INS must not assume a car";
+  auto o = navigatorOptionsFromYaml(YAML::Load(
+      "{land_vehicle: true, land_vehicle_lateral_sigma: 0.05, land_vehicle_vertical_sigma: 0.2, "
+      "land_vehicle_interval: 0.2, land_vehicle_without_gnss: false, land_vehicle_after_fix_gap: 1.5}"));
+  ASSERT_TRUE(o.ok()) << o.message();
+  EXPECT_TRUE(o->land_vehicle);
+  EXPECT_EQ(o->land_vehicle_lateral_sigma, 0.05);
+  EXPECT_EQ(o->land_vehicle_vertical_sigma, 0.2);
+  EXPECT_EQ(o->land_vehicle_interval, 0.2);
+  EXPECT_FALSE(o->land_vehicle_without_gnss);
+  EXPECT_EQ(o->land_vehicle_after_fix_gap, 1.5);
+  auto bad = navigatorOptionsFromYaml(YAML::Load("{land_vehicle_lateral_sigma: 0}"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("land_vehicle_lateral_sigma"), std::string::npos) << bad.message();
 }
 
 }  // namespace
