@@ -167,7 +167,7 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetPositionsOnlyWithAPerfectImu) {
   expectTargets(s);
 }
 
-// Error budget by source, run by hand (DISABLED_: 3 seeds x 7 runs): each
+// Error budget by source, run by hand (DISABLED_: 3 seeds x 11 runs): each
 // simulated IMU error set to zero on its own, with the mean (body-fixed part)
 // of the pitch/roll error next to the RMS, and the accelerometer
 // misalignment's z row, which a level drive cannot tell from a tilt: the
