@@ -18,6 +18,7 @@
 #include "vn/driver/register_service.h"
 #include "vn/driver/serial_port.h"
 #include "vn/driver/startup.h"
+#include "vn/driver/stream_health.h"
 #include "vn/protocol/binary_output.h"
 #include "vn/protocol/error_code.h"
 #include "vn/protocol/stream_parser.h"
@@ -41,14 +42,6 @@ namespace {
 
 constexpr std::array<const char*, 6> kDataChannels = {"IMU", "GNSS", "GNSS_SATINFO", "GNSS_RAW", "INS", "TIME"};
 
-void addStats(protocol::StreamStats& total, const protocol::StreamStats& s) {
-  total.bytes_received += s.bytes_received;
-  total.bytes_discarded += s.bytes_discarded;
-  total.binary_crc_failures += s.binary_crc_failures;
-  total.ascii_checksum_failures += s.ascii_checksum_failures;
-  total.resyncs += s.resyncs;
-}
-
 }  // namespace
 
 struct DriverRuntime::State {
@@ -61,7 +54,7 @@ struct DriverRuntime::State {
   int packets_rate = -1;
   RegisterService service;
   MessageBuilder builder;
-  PlausibilityCheck plausibility;
+  PacketGate gate;
   ChannelRates rates;
   ClockOffset clock;
   vn::status_t status{};
@@ -121,7 +114,7 @@ struct DriverRuntime::State {
   }
   void serve(DeviceSession* session) {
     while (auto reply = service.serveOne(session)) {
-      if (const int polled = service.takeSentBinaryPoll()) plausibility.expectPolled(polled - 1);
+      if (const int polled = service.takeSentBinaryPoll()) gate.plausibility().expectPolled(polled - 1);
       publishReply(*reply);
     }
   }
@@ -129,26 +122,9 @@ struct DriverRuntime::State {
   void onBinary(const protocol::Message& m, std::int64_t now) {
     ++status.packets_binary;
     rates.count(packets_rate, now);
-    if (!protocol::binary::decodePacket(m.bytes, decoded).ok()) return;
-    // Only the selections of registers 75-77 as the driver configured them
-    // (or a tool changed them through it) are published: a sync byte inside
-    // corrupted bytes passes the CRC-16 by chance once in 65536 candidates,
-    // and such a packet would also have to carry one of these headers.
-    const auto match = std::find_if(outputs.begin(), outputs.end(), [this](const OutputRequest& o) {
-      return o.config.selection == decoded.present;
-    });
-    if (match == outputs.end()) {
-      ++status.packets_unexpected;
-      return;
-    }
-    // Values out of the sensors' ranges or a time stamp off the output's grid:
-    // a corrupted packet whose CRC matched by chance (message_builder.h).
-    // A polled output ($VNBOM, async mode 0) has no time grid.
-    const std::int64_t period_ns = match->config.rate_divisor == 0 || match->config.async_mode == 0
-                                       ? 0
-                                       : std::int64_t{match->config.rate_divisor} * 1'000'000'000 / protocol::binary::kImuRateHz;
-    if (!plausibility.check(decoded, match->register_id - 75, period_ns)) {
-      ++status.packets_implausible;
+    const PacketVerdict verdict = gate.admit(m.bytes, outputs, decoded);
+    if (verdict != PacketVerdict::kPublish) {
+      countVerdict(verdict, status);
       return;
     }
     std::optional<std::int64_t> device_host;
@@ -195,12 +171,7 @@ struct DriverRuntime::State {
     else if (m.kind == protocol::MessageKind::kAsciiVn) onAscii(m);
   }
   void fillCounters(const DeviceSession& session) {
-    const auto& s = session.parser().stats();
-    status.bytes_received = static_cast<std::int64_t>(totals.bytes_received + s.bytes_received);
-    status.bytes_discarded = static_cast<std::int64_t>(totals.bytes_discarded + s.bytes_discarded);
-    status.crc_failures = static_cast<std::int64_t>(totals.binary_crc_failures + s.binary_crc_failures);
-    status.checksum_failures = static_cast<std::int64_t>(totals.ascii_checksum_failures + s.ascii_checksum_failures);
-    status.resyncs = static_cast<std::int64_t>(totals.resyncs + s.resyncs);
+    fillStreamCounters(totals, session.parser().stats(), status);
   }
   // Waits `d`, still answering requests (as not connected) and stopping on request.
   void idle(milliseconds d) {
@@ -326,7 +297,7 @@ struct DriverRuntime::State {
           continue;
         }
         backoff.reset();
-        plausibility.reset();  // a new configuration starts new time lines
+        gate.plausibility().reset();  // a new configuration starts new time lines
         status.model = identity->model;
         status.hardware_revision = identity->hardware_revision;
         status.serial_number = identity->serial_number;
@@ -337,7 +308,7 @@ struct DriverRuntime::State {
         lost = stream(session);
         fillCounters(session);
       }
-      addStats(totals, session.parser().stats());
+      addStreamStats(totals, session.parser().stats());
       if (options.raw_log != nullptr) options.raw_log->flush();
       if (!stopping()) idle(backoff.next());
     }
