@@ -145,6 +145,10 @@ TEST(DriverProcess, StartsWithTheDeviceAtAWrongBaudAndVerifiesTheConfiguration) 
   EXPECT_NEAR(rate["VN200_GNSS"], 5, 1.5);
   EXPECT_NEAR(rate["VN200_INS"], 50, 6);
   EXPECT_EQ(later->crc_failures, 0);
+  // The new stream counters travel in VN200_STATUS; a clean stream has none.
+  EXPECT_EQ(later->packets_unframed, 0);
+  EXPECT_EQ(later->packets_undecodable, 0);
+  EXPECT_EQ(later->packets_unexpected, 0);
 
   // Read back over LCM: what the driver wrote is what the default config asks for.
   auto expected = outputRequests(DriverConfig{});

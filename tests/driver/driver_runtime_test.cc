@@ -601,11 +601,14 @@ void soak(const std::string& tag, int offset, double speed, double corrupt, doub
               static_cast<long long>(last.bytes_discarded), static_cast<long long>(last.bytes_received));
   std::printf("%s: vn-sim sent %.0f bytes, %.0f never reached the driver in %.0f overruns of its %.0f-byte host "
               "buffer (peak use %.0f), of them %lld bytes in %lld overruns while streaming (<= %lld IMU packets); "
-              "driver: %lld implausible packets dropped\n",
+              "driver: %lld implausible, %lld unframed, %lld undecodable packets dropped\n",
               tag.c_str(), sim_stats["bytes_sent"], sim_stats["bytes_undelivered"], sim_stats["overruns"],
               sim_stats["host_buffer"], sim_stats["host_buffer_peak"], static_cast<long long>(undelivered),
               static_cast<long long>(overruns), static_cast<long long>(undeliverable),
-              static_cast<long long>(last.packets_implausible));
+              static_cast<long long>(last.packets_implausible), static_cast<long long>(last.packets_unframed),
+              static_cast<long long>(last.packets_undecodable));
+  // The parser frames packets by their header: an intact one always decodes.
+  EXPECT_EQ(last.packets_undecodable, 0);
   EXPECT_GE(covered(all), device_s) << "the driver did not keep up";
   EXPECT_EQ(grid.off_grid, 0) << "a sample off the 2.5 ms grid: a bad packet was published";
   EXPECT_EQ(grid.device_resets, 0);

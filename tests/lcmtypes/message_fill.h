@@ -109,7 +109,8 @@ template <class V> void visit(vn::status_t& m, V& v) {
   F(bytes_discarded); F(packets_binary); F(packets_ascii); F(crc_failures); F(checksum_failures); F(resyncs);
   F(reconnects); F(publish_failures); F(device_errors); F(last_device_error_code); F(last_device_error_name);
   F(requests_handled); F(requests_failed); F(n_rates); S(rate_names, n_rates); S(rates_hz, n_rates);
-  F(last_error); F(last_error_utime); F(packets_unexpected); F(packets_implausible);
+  F(last_error); F(last_error_utime); F(packets_unexpected); F(packets_implausible); F(packets_unframed);
+  F(packets_undecodable);
 }
 template <class V> void visit(vn::reg_request_t& m, V& v) {
   F(utime); F(request_id); F(client); F(op); F(register_id); F(n_values); S(values, n_values); F(raw_command);
