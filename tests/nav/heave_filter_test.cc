@@ -72,11 +72,19 @@ TEST_P(HeaveSine, RealTimeHeaveWithinOneCentimetre) {
   EXPECT_LT(s.realtime_rms, 0.01);
 }
 
-// NOT MET at 15 s (measured, defaults, RMS 200-400 s): real time 3.7 cm (the
-// cut-off clamps at min_cutoff_freq = 0.06 rad/s, 14 % of w0, and the tracked
-// period is still 0.8 % short), delayed 8.6 mm (window 100 s = 6.7 periods;
-// the taper's leakage grows with period / window).  Kept with the bounds,
-// disabled so the suite stays green: --gtest_also_run_disabled_tests.
+// The real-time bound at 15 s, met since the adaptive cut-off follows the
+// tracked period slowly (measured, defaults, RMS 200-400 s: 9.5 mm; before,
+// with the cut-off moving at every crossing and clamped at 0.06 rad/s: 3.7 cm).
+class HeaveSineLong : public HeaveSine {};
+TEST_P(HeaveSineLong, RealTimeHeaveWithinOneCentimetre) {
+  const SineScore s = sineRun(GetParam());
+  EXPECT_LT(s.realtime_rms, 0.01);
+}
+INSTANTIATE_TEST_SUITE_P(LongPeriod, HeaveSineLong, ::testing::Values(15.0));
+// NOT MET at 15 s: the delayed heave, 8.6 mm against 5 mm (window 100 s = 6.7
+// periods; the taper's leakage grows with period / window); the tracked period
+// 14.94 s is within its 2 %.  Kept with the bounds, disabled so the suite stays
+// green: --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSine, ::testing::Values(4.0, 8.0));
 INSTANTIATE_TEST_SUITE_P(DISABLED_LongPeriod, HeaveSine, ::testing::Values(15.0));
 
@@ -112,6 +120,9 @@ TEST(HeaveOptions, Register116FieldsFromYamlAndRefusals) {
   auto neg = heaveOptionsFromYaml(YAML::Load("{heave_rate_cutoff_freq: -1}"));
   ASSERT_FALSE(neg.ok());
   EXPECT_NE(neg.message().find("heave.heave_rate_cutoff_freq"), std::string::npos) << neg.message();
+  auto fit = heaveOptionsFromYaml(YAML::Load("{fit_time_constant: 10}"));  // 0 (off) or >= 30 s
+  ASSERT_FALSE(fit.ok());
+  EXPECT_NE(fit.message().find("heave.fit_time_constant"), std::string::npos) << fit.message();
 }
 
 TEST(HeaveFilter, InitialWavePeriodZeroTurnsHeaveOff) {

@@ -23,6 +23,10 @@ struct Score {
   double delayed_rms = 0.0, delayed_max = 0.0;
   double tracked_period = 0.0;
   int delayed_count = 0;
+  // Attribution: the same filter fed the noise-free true down acceleration
+  // (what is left is the filter's own distortion), and the measured input's
+  // error against that truth after its mean is removed.
+  double noise_free_rms = 0.0, input_error_rms = 0.0;
 };
 
 Score runShip(double hs, double tp, int seed, double duration = 500.0, double score_from = 200.0) {
@@ -36,7 +40,8 @@ Score runShip(double hs, double tp, int seed, double duration = 500.0, double sc
   auto sim = vn::sim::PhysicsSimulation::create(*config, VN_DATA_DIR);
   EXPECT_TRUE(sim.ok()) << sim.message();
   if (!sim.ok()) return sc;
-  HeaveFilter heave(HeaveOptions{});
+  HeaveFilter heave(HeaveOptions{}), noise_free(HeaveOptions{});
+  double sn = 0.0, si = 0.0, si2 = 0.0;
   std::vector<double> truth_time, truth_heave;
   truth_time.reserve(static_cast<std::size_t>(duration * 800 + 10));
   truth_heave.reserve(truth_time.capacity());
@@ -51,8 +56,12 @@ Score runShip(double hs, double tp, int seed, double duration = 500.0, double sc
     if (s.imu.dt <= 0.0) continue;
     const double a_down = (t.q_nb * s.imu.accel).z() + t.gravity_ned.z();
     heave.update(t.time, s.imu.dt, a_down);
+    noise_free.update(t.time, s.imu.dt, t.acceleration_ned.z());
     const HeaveOutput& o = heave.output();
     if (t.time < score_from) continue;
+    sn += (noise_free.output().heave - t.heave) * (noise_free.output().heave - t.heave);
+    si += a_down - t.acceleration_ned.z();
+    si2 += (a_down - t.acceleration_ned.z()) * (a_down - t.acceleration_ned.z());
     EXPECT_TRUE(o.valid);
     const double e = o.heave - t.heave;
     se += e * e;
@@ -77,6 +86,9 @@ Score runShip(double hs, double tp, int seed, double duration = 500.0, double sc
   EXPECT_GT(n, 0);
   sc.realtime_rms = std::sqrt(se / std::max(n, 1));
   sc.rate_rms = std::sqrt(sr / std::max(n, 1));
+  sc.noise_free_rms = std::sqrt(sn / std::max(n, 1));
+  const double mean_input_error = si / std::max(n, 1);
+  sc.input_error_rms = std::sqrt(std::max(0.0, si2 / std::max(n, 1) - mean_input_error * mean_input_error));
   sc.delayed_rms = std::sqrt(sd / std::max(sc.delayed_count, 1));
   sc.tracked_period = heave.output().wave_period;
   return sc;
@@ -94,9 +106,11 @@ class HeaveShip : public ::testing::TestWithParam<Case> {};
 void print(const Case& c, const Score& s) {
   const double amplitude = c.hs / 2.0;
   std::printf("[ HEAVE ] Hs %.1f m Tp %4.1f s: real-time RMS %.4f m (max %.4f, limit %.4f), rate RMS %.4f m/s, "
-              "delayed RMS %.4f m (max %.4f, limit %.4f, %d samples), tracked period %.2f s\n",
+              "delayed RMS %.4f m (max %.4f, limit %.4f, %d samples), tracked period %.2f s; noise-free input: "
+              "real-time RMS %.4f m; input error (mean removed) RMS %.4f m/s^2\n",
               c.hs, c.tp, s.realtime_rms, s.realtime_max, std::max(0.04, 0.04 * amplitude), s.rate_rms,
-              s.delayed_rms, s.delayed_max, std::max(0.015, 0.015 * amplitude), s.delayed_count, s.tracked_period);
+              s.delayed_rms, s.delayed_max, std::max(0.015, 0.015 * amplitude), s.delayed_count, s.tracked_period,
+              s.noise_free_rms, s.input_error_rms);
 }
 
 TEST_P(HeaveShip, DelayedHeaveWithinTheTarget) {
@@ -120,17 +134,24 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
   EXPECT_LE(s.realtime_rms, std::max(0.04, 0.04 * c.hs / 2.0));
 }
 
-// Measured (fourth-order chain, window bias), RMS 200-500 s: Hs 0.5 m Tp 4 s
-// 1.68 cm, Hs 2 m Tp 4 s 2.95 cm, Hs 1 m Tp 6 s 3.89 cm (limit 4 cm).
+// Measured (fifth-order chain, cut-off following the tracked period with a
+// 60 s lag), RMS 200-500 s, real time (noise-free input in brackets: the
+// filter's own distortion; the rest is accelerometer noise and bias):
+// Hs 0.5 m Tp 4 s 1.26 cm (0.36), Hs 2 m Tp 4 s 2.21 cm (1.93), Hs 1 m Tp 6 s
+// 2.29 cm (0.79), all limit 4 cm; Hs 5 m Tp 10 s 9.16 cm (5.33), limit 10.
 INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
-                         ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13}));
-// NOT MET, measured: Hs 2 m Tp 8 s 8.5 cm (limit 4), Hs 5 m Tp 10 s 13.3 cm (10),
-// Hs 3 m Tp 14 s 18.8 cm (6), Hs 5 m Tp 20 s 20.6 cm (10), Hs 0.5 m Tp 20 s
-// 11.4 cm (4): long periods are noise-limited at the 0.06 rad/s cut-off floor,
-// and the zero-crossing period of an irregular sea keeps retuning w0.
+                         ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
+                                           Case{5.0, 10.0, 15}));
+// NOT MET, measured (noise-free in brackets): Hs 2 m Tp 8 s 5.22 cm (1.67,
+// limit 4), Hs 3 m Tp 14 s 17.3 cm (5.50, limit 6), Hs 5 m Tp 20 s 21.4 cm
+// (12.4, limit 10), Hs 0.5 m Tp 20 s 10.7 cm (1.49, limit 4).  Long periods
+// are noise-limited: white accelerometer noise alone (0.14 mg/sqrt(Hz), no
+// bias) gives ~10 cm at Tp 14-20 s; the zero-crossing period tracks 0.65-0.9
+// Tp, so the wave model is exact above the spectral peak, and the cut-off
+// (0.18 of the tracked frequency) is lower than a small sea's noise wants.
 INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime,
-                         ::testing::Values(Case{2.0, 8.0, 14}, Case{5.0, 10.0, 15}, Case{3.0, 14.0, 16},
-                                           Case{5.0, 20.0, 17}, Case{0.5, 20.0, 18}));
+                         ::testing::Values(Case{2.0, 8.0, 14}, Case{3.0, 14.0, 16}, Case{5.0, 20.0, 17},
+                                           Case{0.5, 20.0, 18}));
 
 INSTANTIATE_TEST_SUITE_P(WavePeriodsAndHeights, HeaveShip,
                          ::testing::Values(Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},

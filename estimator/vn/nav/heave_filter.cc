@@ -14,6 +14,10 @@ constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDecimatedStep = 0.05;  // s: 20 Hz for the delayed heave (waves are below 1 Hz)
 constexpr double kShortestPeriod = 1.0;  // s, the tracker's lower bound
 constexpr double kMaxGap = 1.0;          // s without samples restarts the filter
+constexpr double kMinFitTime = 30.0;     // s of delayed heave before the fit replaces the blend
+constexpr double kMinRidge = 0.01;       // share of the fit's diagonal pulling it to the blend
+constexpr double kPriorTime = 3.0;       // s of data the blend prior weighs at first
+constexpr double kCutoffTimeConstant = 60.0;  // s, of the adaptive cut-off following the tracked period
 
 std::size_t windowFor(const HeaveOptions& o) {
   return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
@@ -34,7 +38,8 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"delay", &o.delay, 0.0, 1000.0},
                                 {"adaptive_cutoff_ratio", &o.adaptive_cutoff_ratio, 0.0, 10.0},
                                 {"min_cutoff_freq", &o.min_cutoff_freq, 0.0, 100.0},
-                                {"bias_time_constant", &o.bias_time_constant, 0.0, 1e6}});
+                                {"bias_time_constant", &o.bias_time_constant, 0.0, 1e6},
+                                {"fit_time_constant", &o.fit_time_constant, 0.0, 1e6}});
       !s.ok())
     return s;
   if (Status s = validate(o); !s.ok()) return s;
@@ -67,6 +72,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.min_cutoff_freq must be >= 0 rad/s");
   if (!finite(o.bias_time_constant) || o.bias_time_constant < 10.0)
     return Status::Error("heave.bias_time_constant must be >= 10 s");
+  if (!finite(o.fit_time_constant) || (o.fit_time_constant != 0.0 && o.fit_time_constant < 30.0))
+    return Status::Error("heave.fit_time_constant must be 0 (no fit) or >= 30 s");
   return Status::Ok();
 }
 
@@ -76,6 +83,9 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   const std::size_t window = windowFor(options_);
   ring_.assign(window, Block{});
   work_.assign(window, 0.0);
+  // The delayed heave refers to the window's centre block, (window - 1) / 2
+  // blocks before the newest: a snapshot must live that long.
+  snapshots_.assign((window - 1) / 2 + 2, Snapshot{});
   reset();
 }
 
@@ -85,6 +95,7 @@ void HeaveFilter::reset() {
   last_time_ = elapsed_ = bias_ = 0.0;
   heave_chain_ = rate_chain_ = Chain{};
   omega0_ = enabled_ ? kTwoPi / options_.initial_wave_period : 0.0;
+  adaptive_cutoff_ = enabled_ ? targetCutoff() : 0.0;
   last_crossing_ = -1.0;
   peak_ = 0.0;
   was_positive_ = false;
@@ -92,11 +103,34 @@ void HeaveFilter::reset() {
   ring_head_ = ring_count_ = 0;
   window_bias_ = 0.0;
   have_window_bias_ = false;
+  blocks_ = 0;
+  snapshot_taken_ = false;
+  for (auto& row : fit_m_) row[0] = row[1] = row[2] = 0.0;
+  fit_b_[0] = fit_b_[1] = fit_b_[2] = 0.0;
+  fit_time_ = 0.0;
+  fitted_ = false;
+  frozen_cutoff_ = 0.0;
+  freeze_block_ = 0;
+  if (enabled_) blendCoefficients(cutoff(options_.heave_cutoff_freq), g_);
+}
+
+void HeaveFilter::blendCoefficients(double w, double g[3]) const {
+  // N(s) = s^3 + 5w s^2 + 10w^2 s - (10w^3 s^2 + 5w^4 s + w^5) / w0^2, on the
+  // normalised states: g_k = c_k / w^(3 - k), r2 = (w / w0)^2.
+  const double r2 = (w * w) / (omega0_ * omega0_);
+  g[0] = -r2;
+  g[1] = 10.0 - 5.0 * r2;
+  g[2] = 5.0 - 10.0 * r2;
+}
+
+double HeaveFilter::targetCutoff() const {
+  return std::max(options_.min_cutoff_freq, options_.adaptive_cutoff_ratio * omega0_);
 }
 
 double HeaveFilter::cutoff(double fixed) const {
   if (fixed > 0.0) return fixed;
-  return std::max(options_.min_cutoff_freq, options_.adaptive_cutoff_ratio * omega0_);
+  if (frozen_cutoff_ > 0.0) return frozen_cutoff_;
+  return adaptive_cutoff_;
 }
 
 void HeaveFilter::update(double time, double dt, double accel_down) {
@@ -127,27 +161,40 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   // with the waves.
   const double raw = accel_down - (have_window_bias_ ? window_bias_ : bias_);
   const auto step = [raw, dt](Chain& c, double w) {
-    const double w2 = w * w;
-    const double x4 = raw - 4.0 * w * c.x3 - 6.0 * w2 * c.x2 - 4.0 * w2 * w * c.x1 - w2 * w2 * c.x;
-    c.x3 += dt * x4;
-    c.x2 += dt * c.x3;
-    c.x1 += dt * c.x2;
-    c.x += dt * c.x1;
+    double* x = c.x;
+    const double w2 = w * w, w3 = w2 * w;
+    const double x5 = raw - 5.0 * w * x[4] - 10.0 * w2 * x[3] - 10.0 * w3 * x[2] - 5.0 * w2 * w2 * x[1] -
+                      w3 * w2 * x[0];
+    x[4] += dt * x5;
+    x[3] += dt * x[4];
+    x[2] += dt * x[3];
+    x[1] += dt * x[2];
+    x[0] += dt * x[1];
   };
+  // The adaptive cut-off follows the tracked period slowly: every change of
+  // w_c is a transient through the slow (s + w_c)^5 chain (a cut-off that
+  // moved with each zero crossing of an irregular sea kept the chain ringing:
+  // 27 cm RMS against 6 cm with it fixed, Hs 5 m Tp 10 s, noise-free input).
+  adaptive_cutoff_ += dt / kCutoffTimeConstant * (targetCutoff() - adaptive_cutoff_);
   const double wh = cutoff(options_.heave_cutoff_freq);
   const double wr = cutoff(options_.heave_rate_cutoff_freq);
   step(heave_chain_, wh);
-  step(rate_chain_, wr);
-  const double inv_w02 = 1.0 / (omega0_ * omega0_);
-  const Chain& h = heave_chain_;
-  const Chain& r = rate_chain_;
-  // X = a / (s + w)^4.  Double integration: s (s + 4w) X = X'' + 4w X'.
-  // Wave model: (1 - F1) a = (6w^2 s^2 + 4w^3 s + w^4) X, times -1 / w0^2.
-  const double wh2 = wh * wh, wr2 = wr * wr;
-  output_.heave = h.x2 + 4.0 * wh * h.x1 - (6.0 * wh2 * h.x2 + 4.0 * wh2 * wh * h.x1 + wh2 * wh2 * h.x) * inv_w02;
-  // The rate is s times the same blend, on its own chain.
-  output_.heave_rate =
-      r.x3 + 4.0 * wr * r.x2 - (6.0 * wr2 * r.x3 + 4.0 * wr2 * wr * r.x2 + wr2 * wr2 * r.x1) * inv_w02;
+  if (!fitted_) blendCoefficients(wh, g_);
+  const double* h = heave_chain_.x;
+  const double c0 = g_[0] * wh * wh * wh, c1 = g_[1] * wh * wh, c2 = g_[2] * wh;
+  output_.heave = h[3] + c2 * h[2] + c1 * h[1] + c0 * h[0];
+  if (wr == wh) {
+    // The rate is s times the heave filter: the same coefficients one
+    // derivative up the same chain.
+    output_.heave_rate = h[4] + c2 * h[3] + c1 * h[2] + c0 * h[1];
+  } else {
+    // A rate cut-off of its own (register 116): the blend on its own chain.
+    step(rate_chain_, wr);
+    double gr[3];
+    blendCoefficients(wr, gr);
+    const double* r = rate_chain_.x;
+    output_.heave_rate = r[4] + gr[2] * wr * r[3] + gr[1] * wr * wr * r[2] + gr[0] * wr * wr * wr * r[1];
+  }
   output_.time = time;
   // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
   output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
@@ -157,6 +204,15 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   block_sum_ += a * dt;
   block_bias_ += bias_ * dt;
   block_time_ += dt;
+  // The block's centre (its delayed heave's time) is the sample half way in.
+  if (!snapshot_taken_ && block_time_ + 0.5 * dt >= 0.5 * kDecimatedStep) {
+    Snapshot& snap = snapshots_[blocks_ % snapshots_.size()];
+    snap.q[0] = h[0] * wh * wh * wh;
+    snap.q[1] = h[1] * wh * wh;
+    snap.q[2] = h[2] * wh;
+    snap.q[3] = h[3];
+    snapshot_taken_ = true;
+  }
   // A block closes at the sample nearest to kDecimatedStep: dt arrives as a
   // float (0.00125f is 0.0012499999721 s), so "block_time >= step" would wait
   // for a 41st sample at 800 Hz and stretch every block by 2.5 %.  Each block
@@ -165,6 +221,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_, block_bias_ / block_time_);
     block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
+    snapshot_taken_ = false;
   }
 }
 
@@ -188,6 +245,7 @@ void HeaveFilter::trackPeriod(double time) {
 }
 
 void HeaveFilter::pushDelayed(double time, double accel, double bias) {
+  ++blocks_;
   ring_[ring_head_] = Block{time, accel, bias};
   ring_head_ = (ring_head_ + 1) % ring_.size();
   ring_count_ = std::min(ring_count_ + 1, ring_.size());
@@ -249,6 +307,61 @@ void HeaveFilter::computeDelayed() {
   have_window_bias_ = true;
   output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
+  fitToDelayed(output_.delayed_heave);
+}
+
+void HeaveFilter::fitToDelayed(double delayed_heave) {
+  if (options_.fit_time_constant <= 0.0 || !output_.valid) return;
+  // The fit needs the states to mean the same thing for its whole memory:
+  // the adaptive cut-off stops moving at the first delayed heave, and only
+  // blocks after that are paired.
+  if (frozen_cutoff_ <= 0.0) {
+    frozen_cutoff_ = cutoff(0.0);
+    freeze_block_ = blocks_;
+  }
+  // The centre block, (n - 1) / 2, closed this many blocks before the newest.
+  const std::size_t back = (ring_.size() - 1) - (ring_.size() - 1) / 2;
+  if (blocks_ < back + 1) return;
+  if (blocks_ - 1 - back < freeze_block_) return;
+  const Snapshot& snap = snapshots_[(blocks_ - 1 - back) % snapshots_.size()];
+  const double decay = std::exp(-kDecimatedStep / options_.fit_time_constant);
+  const double y = delayed_heave - snap.q[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) fit_m_[i][j] = decay * fit_m_[i][j] + snap.q[i] * snap.q[j];
+    fit_b_[i] = decay * fit_b_[i] + snap.q[i] * y;
+  }
+  fit_time_ += kDecimatedStep;
+  if (fit_time_ < kMinFitTime) return;
+  // Ridge towards the blend: strong while few waves have been seen, then a
+  // small fixed share of each diagonal (it keeps the 3 x 3 system regular
+  // when the states are nearly collinear).
+  double prior[3];
+  blendCoefficients(cutoff(options_.heave_cutoff_freq), prior);
+  const double ridge = std::max(kMinRidge, kPriorTime / fit_time_);
+  double m[3][3], b[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) m[i][j] = fit_m_[i][j];
+    m[i][i] += ridge * fit_m_[i][i];
+    b[i] = fit_b_[i] + ridge * fit_m_[i][i] * prior[i];
+  }
+  const auto det3 = [](const double a[3][3]) {
+    return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+           a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  };
+  const double d = det3(m);
+  if (!(std::abs(d) > 0.0) || !std::isfinite(d)) return;
+  double g[3];
+  for (int k = 0; k < 3; ++k) {
+    double mk[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) mk[i][j] = j == k ? b[i] : m[i][j];
+    g[k] = det3(mk) / d;
+  }
+  if (!std::isfinite(g[0]) || !std::isfinite(g[1]) || !std::isfinite(g[2])) return;
+  g_[0] = g[0];
+  g_[1] = g[1];
+  g_[2] = g[2];
+  fitted_ = true;
 }
 
 }  // namespace vn::nav

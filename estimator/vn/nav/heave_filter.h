@@ -5,19 +5,26 @@
 // estimate that is more accurate, each with the device time it refers to.
 // Parameters are those of the Heave Configuration register (116).
 //
-// Real time: the bias-removed acceleration drives one fourth-order chain
-// X = a / (s + w_c)^4 that yields two heave sources blended complementarily:
-//   double integration, high-passed:  F1 a / s^2,  F1 = s^3 (s + 4 w_c) / (s + w_c)^4
-//   the wave model a = -w0^2 z:       (1 - F1) * (-a / w0^2)
-// The first is exact at high frequency but drifts with noise and bias below
-// w_c; the second is exact at the dominant wave frequency w0 and bounded.
-// 1 - F1 falls as 6 (w_c / w)^2, so away from w0 the blend errs by
-// 6 (w_c / w)^2 |w^2 / w0^2 - 1| (a third-order s^3 / (s + w_c)^3 errs by
-// 3 w_c / w |...|).  The bias is removed before the chain: a running mean
-// at first, then the bias the delayed window's detrend finds (it does not
-// wander with the waves; a bias left in the chain would ring through the
-// slow (s + w_c)^4 transient at every retune of w_c).  w0 tracks the
-// zero-crossing period of the estimate; the cut-off follows w0 unless
+// Real time: the bias-removed acceleration drives one fifth-order chain
+// X = a / (s + w_c)^5; the heave is a fixed-pole filter on it,
+//   heave = N(s) X,  N(s) = s^3 + c2 s^2 + c1 s + c0,
+// exact double integration above the wave band (the s^3 term) and bounded
+// below it.  Until the delayed heave exists, N is the complementary blend of
+// the double integration, high-passed by F = s^3 (s^2 + 5 w_c s + 10 w_c^2) /
+// (s + w_c)^5, with the wave model a = -w0^2 z through 1 - F, which is exact
+// at w0 and errs by (1 - F)(w^2 / w0^2 - 1) ~ 10 (w_c / w)^3 |...| elsewhere
+// (the fourth-order chain before it: 6 (w_c / w)^2, 7 % at w_c = 0.11 w0).
+// Once the delayed heave (the same sea, 50 s later, far more accurate) is
+// available, c0..c2 are fitted by least squares to it: the real-time state
+// stored per 20 Hz block is paired with the delayed heave of that block, so
+// the coefficients minimise the real-time error the filter actually makes on
+// this sea — wave-model mismatch of an irregular spectrum, noise and the
+// residual bias together — instead of relying on a tracked period being the
+// right one.  The blend is the fit's prior (ridge), so it starts smoothly.
+// The bias is removed before the chain: a running mean at first, then the
+// bias the delayed window's detrend finds (a bias left in the chain would
+// ring through the slow (s + w_c)^5 transient at every retune of w_c).  w0
+// tracks the zero-crossing period of the estimate; w_c follows it unless
 // register 116 fixes it.
 // Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
 // twice over a window of 2 x delay seconds and detrended by a Hann-tapered
@@ -52,9 +59,12 @@ struct HeaveOptions {
   double delay = 50.0;                    // s, of the delayed heave
   // Adaptive cut-off = adaptive_cutoff_ratio * w0, never below min_cutoff_freq
   // (below it accelerometer noise, double integrated, dominates).
-  double adaptive_cutoff_ratio = 0.11;
+  double adaptive_cutoff_ratio = 0.18;
   double min_cutoff_freq = 0.06;          // rad/s
   double bias_time_constant = 200.0;      // s, of the acceleration mean removed as bias
+  // s, memory of the least-squares fit of the real-time filter to the delayed
+  // heave; 0 keeps the blend at the tracked period.
+  double fit_time_constant = 0.0;
 };
 
 // Reads the `heave` mapping (unknown keys are an error naming the key).
@@ -84,14 +94,22 @@ class HeaveFilter {
   const HeaveOutput& output() const { return output_; }
 
  private:
-  // One fourth-order chain X = a / (s + w)^4: X and its first three derivatives.
+  // One fifth-order chain X = a / (s + w)^5: X and its first four derivatives.
   struct Chain {
-    double x = 0.0, x1 = 0.0, x2 = 0.0, x3 = 0.0;
+    double x[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  };
+  // The real-time filter's state at a block centre, normalised to metres
+  // (q_k = x_k w_c^(3 - k)), kept until the delayed heave of that block exists.
+  struct Snapshot {
+    double q[4] = {0.0, 0.0, 0.0, 0.0};
   };
   double cutoff(double fixed) const;
+  double targetCutoff() const;
   void trackPeriod(double time);
   void pushDelayed(double time, double accel, double bias);
   void computeDelayed();
+  void fitToDelayed(double delayed_heave);
+  void blendCoefficients(double w, double g[3]) const;
 
   HeaveOptions options_;
   HeaveOutput output_;
@@ -102,6 +120,7 @@ class HeaveFilter {
   double bias_ = 0.0;           // m/s^2, running mean of the input
   Chain heave_chain_, rate_chain_;
   double omega0_ = 0.0;         // rad/s, tracked wave frequency
+  double adaptive_cutoff_ = 0.0;  // rad/s, following adaptive_cutoff_ratio * omega0_
   // Zero-crossing tracker (downward crossings of the real-time heave).
   double last_crossing_ = -1.0;
   double peak_ = 0.0;           // m, largest |heave| since the last crossing
@@ -118,6 +137,17 @@ class HeaveFilter {
   std::vector<Block> ring_;     // decimated mean-removed acceleration
   std::size_t ring_head_ = 0, ring_count_ = 0;
   std::vector<double> work_;
+  // Fit of the real-time coefficients g (normalised c) to the delayed heave.
+  std::vector<Snapshot> snapshots_;  // by block number modulo its size
+  std::size_t blocks_ = 0;           // blocks closed since (re)start
+  bool snapshot_taken_ = false;      // for the block being accumulated
+  double fit_m_[3][3] = {};          // exponentially weighted sum of q q^T
+  double fit_b_[3] = {};             // ... of q (delayed heave - q3)
+  double fit_time_ = 0.0;            // s of pairs accumulated
+  double g_[3] = {0.0, 0.0, 0.0};    // coefficients in use (on q0, q1, q2)
+  bool fitted_ = false;
+  double frozen_cutoff_ = 0.0;       // rad/s, adaptive cut-off held for the fit; 0: moving
+  std::size_t freeze_block_ = 0;     // first block whose snapshot used it
 };
 
 }  // namespace vn::nav
