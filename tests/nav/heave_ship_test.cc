@@ -134,21 +134,22 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
   EXPECT_LE(s.realtime_rms, std::max(0.04, 0.04 * c.hs / 2.0));
 }
 
-// Measured (fifth-order chain, cut-off following the tracked period with a
-// 60 s lag), RMS 200-500 s, real time (noise-free input in brackets: the
-// filter's own distortion; the rest is accelerometer noise and bias):
-// Hs 0.5 m Tp 4 s 1.26 cm (0.36), Hs 2 m Tp 4 s 2.21 cm (1.93), Hs 1 m Tp 6 s
-// 2.29 cm (0.79), all limit 4 cm; Hs 5 m Tp 10 s 9.16 cm (5.33), limit 10.
+// Measured (fifth-order chain; cut-off ratio scaled by (A^2 w0^3)^(-1/9) and
+// following the tracked period with a 60 s lag), RMS 200-500 s, real time
+// (noise-free input in brackets: the filter's own distortion; the rest is
+// accelerometer noise and bias): Hs 0.5 m Tp 4 s 1.05 cm (0.73), Hs 2 m Tp 4 s
+// 2.06 cm (1.68), Hs 1 m Tp 6 s 1.91 cm (1.41), limit 4 cm; Hs 5 m Tp 10 s
+// 9.09 cm (5.99), limit 10.
 INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
                          ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
                                            Case{5.0, 10.0, 15}));
-// NOT MET, measured (noise-free in brackets): Hs 2 m Tp 8 s 5.22 cm (1.67,
-// limit 4), Hs 3 m Tp 14 s 17.3 cm (5.50, limit 6), Hs 5 m Tp 20 s 21.4 cm
-// (12.4, limit 10), Hs 0.5 m Tp 20 s 10.7 cm (1.49, limit 4).  Long periods
-// are noise-limited: white accelerometer noise alone (0.14 mg/sqrt(Hz), no
-// bias) gives ~10 cm at Tp 14-20 s; the zero-crossing period tracks 0.65-0.9
-// Tp, so the wave model is exact above the spectral peak, and the cut-off
-// (0.18 of the tracked frequency) is lower than a small sea's noise wants.
+// NOT MET, measured (noise-free in brackets): Hs 2 m Tp 8 s 4.17 cm (2.87,
+// limit 4), Hs 3 m Tp 14 s 13.9 cm (9.30, limit 6), Hs 5 m Tp 20 s 20.8 cm
+// (16.2, limit 10), Hs 0.5 m Tp 20 s 6.42 cm (5.19, limit 4).  At long
+// periods both parts are large: white accelerometer noise alone (0.14
+// mg/sqrt(Hz), no bias, a synthetic sea) gives 6-11 cm at Tp 14-20 s, and the
+// zero-crossing period the wave model is exact at tracks 0.7-0.9 Tp, above
+// the spectral peak where the energy is.
 INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime,
                          ::testing::Values(Case{2.0, 8.0, 14}, Case{3.0, 14.0, 16}, Case{5.0, 20.0, 17},
                                            Case{0.5, 20.0, 18}));

@@ -95,6 +95,7 @@ void HeaveFilter::reset() {
   last_time_ = elapsed_ = bias_ = 0.0;
   heave_chain_ = rate_chain_ = Chain{};
   omega0_ = enabled_ ? kTwoPi / options_.initial_wave_period : 0.0;
+  heave_ms_ = options_.initial_wave_amplitude * options_.initial_wave_amplitude;
   adaptive_cutoff_ = enabled_ ? targetCutoff() : 0.0;
   last_crossing_ = -1.0;
   peak_ = 0.0;
@@ -124,7 +125,12 @@ void HeaveFilter::blendCoefficients(double w, double g[3]) const {
 }
 
 double HeaveFilter::targetCutoff() const {
-  return std::max(options_.min_cutoff_freq, options_.adaptive_cutoff_ratio * omega0_);
+  // Distortion grows as A r^3 (r = w_c / w0), noise as w_c^-1.5 whatever the
+  // sea: their sum is least at r^9 ~ 1 / (A^2 w0^3), so small and long
+  // waves want a higher cut-off than large short ones (A: the RMS heave).
+  const double a2w3 = std::max(heave_ms_, 1e-6) * omega0_ * omega0_ * omega0_;
+  const double r = std::clamp(options_.adaptive_cutoff_ratio * std::pow(a2w3, -1.0 / 9.0), 0.1, 0.5);
+  return std::max(options_.min_cutoff_freq, r * omega0_);
 }
 
 double HeaveFilter::cutoff(double fixed) const {
@@ -175,6 +181,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   // w_c is a transient through the slow (s + w_c)^5 chain (a cut-off that
   // moved with each zero crossing of an irregular sea kept the chain ringing:
   // 27 cm RMS against 6 cm with it fixed, Hs 5 m Tp 10 s, noise-free input).
+  if (output_.valid) heave_ms_ += dt / kCutoffTimeConstant * (output_.heave * output_.heave - heave_ms_);
   adaptive_cutoff_ += dt / kCutoffTimeConstant * (targetCutoff() - adaptive_cutoff_);
   const double wh = cutoff(options_.heave_cutoff_freq);
   const double wr = cutoff(options_.heave_rate_cutoff_freq);

@@ -57,9 +57,10 @@ struct HeaveOptions {
   double heave_rate_cutoff_freq = 0.0;    // rad/s, fixed cut-off for the rate; 0: adaptive
   // Not in register 116: the manual's "50 seconds old".
   double delay = 50.0;                    // s, of the delayed heave
-  // Adaptive cut-off = adaptive_cutoff_ratio * w0, never below min_cutoff_freq
+  // Adaptive cut-off = ratio * w0 with ratio = adaptive_cutoff_ratio (A^2 w0^3)^(-1/9)
+  // (A the RMS heave in m, w0 in rad/s; within [0.1, 0.5]), never below min_cutoff_freq
   // (below it accelerometer noise, double integrated, dominates).
-  double adaptive_cutoff_ratio = 0.18;
+  double adaptive_cutoff_ratio = 0.18;  // at 1 m RMS heave and w0 = 1 rad/s; scaled by (A^2 w0^3)^(-1/9)
   double min_cutoff_freq = 0.06;          // rad/s
   double bias_time_constant = 200.0;      // s, of the acceleration mean removed as bias
   // s, memory of the least-squares fit of the real-time filter to the delayed
@@ -120,7 +121,8 @@ class HeaveFilter {
   double bias_ = 0.0;           // m/s^2, running mean of the input
   Chain heave_chain_, rate_chain_;
   double omega0_ = 0.0;         // rad/s, tracked wave frequency
-  double adaptive_cutoff_ = 0.0;  // rad/s, following adaptive_cutoff_ratio * omega0_
+  double adaptive_cutoff_ = 0.0;  // rad/s, following targetCutoff()
+  double heave_ms_ = 0.0;         // m^2, mean square of the real-time heave
   // Zero-crossing tracker (downward crossings of the real-time heave).
   double last_crossing_ = -1.0;
   double peak_ = 0.0;           // m, largest |heave| since the last crossing
