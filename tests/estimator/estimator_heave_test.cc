@@ -16,16 +16,13 @@
 namespace vn::estimator {
 namespace {
 
-// DISABLED until met (issue 5), Hs 2 m, Tp 8 s, seed 4, RMS 150-300 s:
-// real-time 0.106 m against 0.04 m (0.057 m with the third-order filter of
-// 59f3962), delayed 0.0186 m against 0.015 m.  The same heave filter on the
-// noise-free true acceleration: real-time 0.088 m, so the attitude costs
-// little; the shortfall is the heave filter's own (heave_ship_test: 8.5 cm
-// at Hs 2 m Tp 8 s, a case the fourth-order chain does worse than the
-// third-order one).  The 0.39 / 0.45 m measured before were two bugs: this
-// test read the truth one sample past its end, and the filter stamped the
-// delayed heave 1.25 s off with imu_t's float dt.
-TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTargets) {
+struct PipelineHeaveScore {
+  double realtime = NAN, delayed = NAN, amplitude = 0.0;
+};
+
+// Runs the ship through the pipeline and scores HEAVE; every assertion that
+// holds whichever target is met is made here.
+void runShipThroughThePipeline(PipelineHeaveScore& score) {
   auto wmm = nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   ASSERT_TRUE(wmm);
   auto created = EstimatorPipeline::create({}, &*wmm);
@@ -108,9 +105,36 @@ TEST(EstimatorHeave, DISABLED_ShipHeaveFromTheEstimatedAttitudeMeetsTheIssueTarg
               accel_n ? std::sqrt(accel_diff_sq / static_cast<double>(accel_n)) : NAN);
   EXPECT_GT(heave_msgs, 200000u) << "HEAVE with every INS_STATE";
   ASSERT_GT(n_rt, 100000u) << "a valid heave after 150 s (needs the real HeaveFilter and Navigator)";
-  EXPECT_LE(rt, std::max(0.04, 0.04 * amplitude)) << "real-time heave RMS error [m]";
   ASSERT_GT(n_delayed, 50000u) << "delayed heave after 150 s";
-  EXPECT_LE(delayed, std::max(0.015, 0.015 * amplitude)) << "delayed heave RMS error [m]";
+  score.realtime = rt;
+  score.delayed = delayed;
+  score.amplitude = amplitude;
+}
+
+// Hs 2 m, Tp 8 s, seed 4, RMS 150-300 s, measured: real-time 0.0361 m
+// (limit 0.04); the same filter on the noise-free true acceleration 0.0245 m.
+// The 0.106 m of last session (0.057 m with the third-order filter) was the
+// heave filter, not its input: on the true acceleration it gave 0.088 m too —
+// its adaptive cut-off, retuned at every zero crossing, kept the slow chain
+// ringing (now it follows the tracked period with a 60 s lag, on a
+// fifth-order chain).  Input, bias removal and time stamps were not the cause
+// (the navigator's down acceleration: mean 0.0002, RMS 0.039 m/s^2, the
+// accelerometer's white noise).
+TEST(EstimatorHeave, ShipRealTimeHeaveFromTheEstimatedAttitudeMeetsTheIssueTarget) {
+  PipelineHeaveScore score;
+  runShipThroughThePipeline(score);
+  if (HasFatalFailure()) return;
+  EXPECT_LE(score.realtime, std::max(0.04, 0.04 * score.amplitude)) << "real-time heave RMS error [m]";
+}
+
+// NOT MET, measured: delayed 0.0186 m against 0.015 m (Hs 2 m Tp 8 s, seed 4,
+// RMS 150-300 s; heave_ship_test's Hs 2 m Tp 8 s case with the true attitude
+// gives 1.14 cm on its own sea).  Disabled with the bound unchanged.
+TEST(EstimatorHeave, DISABLED_ShipDelayedHeaveFromTheEstimatedAttitudeMeetsTheIssueTarget) {
+  PipelineHeaveScore score;
+  runShipThroughThePipeline(score);
+  if (HasFatalFailure()) return;
+  EXPECT_LE(score.delayed, std::max(0.015, 0.015 * score.amplitude)) << "delayed heave RMS error [m]";
 }
 
 }  // namespace
