@@ -9,23 +9,23 @@
 // X = a / (s + w_c)^5; the heave is a fixed-pole filter on it,
 //   heave = N(s) X,  N(s) = s^3 + c2 s^2 + c1 s + c0,
 // exact double integration above the wave band (the s^3 term) and bounded
-// below it.  Until the delayed heave exists, N is the complementary blend of
-// the double integration, high-passed by F = s^3 (s^2 + 5 w_c s + 10 w_c^2) /
-// (s + w_c)^5, with the wave model a = -w0^2 z through 1 - F, which is exact
-// at w0 and errs by (1 - F)(w^2 / w0^2 - 1) ~ 10 (w_c / w)^3 |...| elsewhere
-// (the fourth-order chain before it: 6 (w_c / w)^2, 7 % at w_c = 0.11 w0).
-// Once the delayed heave (the same sea, 50 s later, far more accurate) is
-// available, c0..c2 are fitted by least squares to it: the real-time state
-// stored per 20 Hz block is paired with the delayed heave of that block, so
-// the coefficients minimise the real-time error the filter actually makes on
-// this sea — wave-model mismatch of an irregular spectrum, noise and the
-// residual bias together — instead of relying on a tracked period being the
-// right one.  The blend is the fit's prior (ridge), so it starts smoothly.
+// below it.  By default N is the complementary blend of the double
+// integration, high-passed by F = s^3 (s^2 + 5 w_c s + 10 w_c^2) / (s + w_c)^5,
+// with the wave model a = -w0^2 z through 1 - F, which is exact at w0 and
+// errs by (1 - F)(w^2 / w0^2 - 1) ~ 10 (w_c / w)^3 |...| elsewhere (the
+// fourth-order chain before it: 6 (w_c / w)^2, 7 % at w_c = 0.11 w0).
+// w0 tracks the zero-crossing period of the estimate.  The adaptive w_c is
+// a ratio of w0 that grows for small and long seas (distortion ~ A r^3
+// against noise ~ w_c^-1.5, least at r^9 ~ 1 / (A^2 w0^3)); it follows that
+// target with a 60 s lag, since every change of w_c is a transient through
+// the slow chain (register 116's fixed cut-offs override it).
+// Optionally (fit_time_constant > 0; off by default, measured worse on the
+// ship seas: it copies the delayed heave's own errors and the chain's
+// transients) c0..c2 are fitted by least squares to the delayed heave of the
+// same 20 Hz blocks, with the blend as the fit's prior (ridge).
 // The bias is removed before the chain: a running mean at first, then the
 // bias the delayed window's detrend finds (a bias left in the chain would
-// ring through the slow (s + w_c)^5 transient at every retune of w_c).  w0
-// tracks the zero-crossing period of the estimate; w_c follows it unless
-// register 116 fixes it.
+// ring through the slow (s + w_c)^5 transient at every retune of w_c).
 // Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
 // twice over a window of 2 x delay seconds and detrended by a Hann-tapered
 // least-squares quadratic (the unknown initial heave, rate and residual
