@@ -158,13 +158,10 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   bias_ += dt / tau * (accel_down - bias_);
   const double a = accel_down - bias_;
 
-  // The chains see the raw input: their high-pass branch removes a constant
-  // bias by itself, and feeding them a bias estimate that still drifts would
-  // amplify its rate.  Only the wave-model branch passes the bias (as
-  // -bias / w0^2), so the estimate is subtracted there.
-  // Before the first delayed window the running mean is the bias estimate;
-  // after it, the window's own (see computeDelayed), which does not wander
-  // with the waves.
+  // The chain sees the input with the bias estimate removed (a bias left in
+  // it rests as b / w_c^5 and rings at every change of w_c): before the first
+  // delayed window the running mean, after it the window's own (see
+  // computeDelayed), which does not wander with the waves.
   const double raw = accel_down - (have_window_bias_ ? window_bias_ : bias_);
   const auto step = [raw, dt](Chain& c, double w) {
     double* x = c.x;
