@@ -72,11 +72,13 @@ TEST_P(HeaveSine, RealTimeHeaveWithinOneCentimetre) {
   EXPECT_LT(s.realtime_rms, 0.01);
 }
 
-// NOT MET at 15 s (measured, defaults, RMS 200-400 s): real time 3.7 cm (the
-// cut-off clamps at min_cutoff_freq = 0.06 rad/s, 14 % of w0, and the tracked
-// period is still 0.8 % short), delayed 8.6 mm (window 100 s = 6.7 periods;
-// the taper's leakage grows with period / window).  Kept with the bounds,
-// disabled so the suite stays green: --gtest_also_run_disabled_tests.
+// NOT MET at 15 s (measured, defaults, RMS 200-400 s): real time 1.19 cm
+// (0.95 cm with a fixed cut-off ratio of 0.18, which in turn loses on the
+// ship cases; 3.7 cm with the cut-off clamped at 0.06 rad/s and moving at
+// every crossing), delayed 8.6 mm (window 100 s = 6.7 periods; the taper's
+// leakage grows with period / window); the tracked period 14.96 s is within
+// its 2 %.  Kept with the bounds, disabled so the suite stays green:
+// --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSine, ::testing::Values(4.0, 8.0));
 INSTANTIATE_TEST_SUITE_P(DISABLED_LongPeriod, HeaveSine, ::testing::Values(15.0));
 
@@ -112,6 +114,9 @@ TEST(HeaveOptions, Register116FieldsFromYamlAndRefusals) {
   auto neg = heaveOptionsFromYaml(YAML::Load("{heave_rate_cutoff_freq: -1}"));
   ASSERT_FALSE(neg.ok());
   EXPECT_NE(neg.message().find("heave.heave_rate_cutoff_freq"), std::string::npos) << neg.message();
+  auto fit = heaveOptionsFromYaml(YAML::Load("{fit_time_constant: 10}"));  // 0 (off) or >= 30 s
+  ASSERT_FALSE(fit.ok());
+  EXPECT_NE(fit.message().find("heave.fit_time_constant"), std::string::npos) << fit.message();
 }
 
 TEST(HeaveFilter, InitialWavePeriodZeroTurnsHeaveOff) {
