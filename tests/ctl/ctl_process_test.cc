@@ -121,6 +121,10 @@ TEST(VnctlProcess, ThroughTheDriverReadsInfoMonitorAndIsRefusedWrites) {
   EXPECT_NE(monitor.out.find("STREAMING"), std::string::npos) << monitor.out;
   EXPECT_NE(monitor.out.find("VN200_IMU"), std::string::npos) << monitor.out;
   EXPECT_NE(monitor.out.find("accel ["), std::string::npos) << monitor.out;
+  // A clean stream: every intact packet published.
+  EXPECT_NE(monitor.out.find("not published: unexpected 0  implausible 0  unframed 0  undecodable 0"),
+            std::string::npos)
+      << monitor.out;
   EXPECT_NE(monitor.out.find("VN200_GNSS"), std::string::npos);
   EXPECT_EQ(monitor.out.find("\x1b["), std::string::npos) << "--once prints plain text";
 }

@@ -117,6 +117,10 @@ std::string Monitor::frame(std::int64_t now) const {
                 static_cast<long long>(st.packets_binary), static_cast<long long>(st.packets_ascii),
                 static_cast<long long>(st.crc_failures), static_cast<long long>(st.checksum_failures),
                 static_cast<long long>(st.resyncs), static_cast<long long>(st.reconnects));
+    // Intact packets the driver did not publish, by reason (docs/channels.md).
+    s += format("not published: unexpected %lld  implausible %lld  unframed %lld  undecodable %lld\n",
+                static_cast<long long>(st.packets_unexpected), static_cast<long long>(st.packets_implausible),
+                static_cast<long long>(st.packets_unframed), static_cast<long long>(st.packets_undecodable));
     s += format("device errors %lld (last: %s)  requests %lld handled, %lld failed  publish failures %lld\n",
                 static_cast<long long>(st.device_errors),
                 st.last_device_error_code == 0 ? "none" : format("0x%02X %s", static_cast<unsigned>(st.last_device_error_code), st.last_device_error_name.c_str()).c_str(),
