@@ -66,6 +66,6 @@ gnss:
   num_sats: 12
   outages: []                    # e.g. ["120:30", "400:10"] = start:duration in s
   antenna_offset: [0, 0, 0]      # m, body frame (GNSS Antenna A Offset, register 57)
-# The device INS outputs: "model" (truth plus modelled errors, onboard_nav.h) or "navigator"
-# (vn::nav::Navigator on the device's own increments and GNSS fixes).
-onboard_filter: model
+# The device INS outputs: "navigator" (vn::nav::Navigator on the device's own increments,
+# magnetometer and GNSS fixes; the default) or "model" (truth plus modelled errors, onboard_nav.h).
+onboard_filter: navigator

@@ -22,6 +22,7 @@ SimConfig config(double duration) {
   c.scenario_options.duration = duration;
   c.scenario_options.seed = 7;
   c.gnss.outages = {{100.0, 60.0}};
+  c.onboard_navigator = false;  // these tests check the modelled INS (onboard_nav.h)
   return c;
 }
 

@@ -135,12 +135,15 @@ namespace vn::sim {
 namespace {
 
 TEST(OnboardNavigator, ChosenInTheSimulatorYaml) {
-  auto c = simConfigFromYamlText("onboard_filter: navigator\n");
+  auto c = simConfigFromYamlText("onboard_filter: model\n");
   ASSERT_TRUE(c.ok()) << c.message();
-  EXPECT_TRUE(DeviceModelOptions::fromConfig(*c).nav.use_navigator);
+  EXPECT_FALSE(DeviceModelOptions::fromConfig(*c).nav.use_navigator);
   auto d = simConfigFromYamlText("{}");
   ASSERT_TRUE(d.ok());
-  EXPECT_FALSE(DeviceModelOptions::fromConfig(*d).nav.use_navigator) << "the model stays the default";
+  EXPECT_TRUE(DeviceModelOptions::fromConfig(*d).nav.use_navigator) << "the navigator is the default";
+  auto e = simConfigFromYamlText("onboard_filter: navigator\n");
+  ASSERT_TRUE(e.ok()) << e.message();
+  EXPECT_TRUE(DeviceModelOptions::fromConfig(*e).nav.use_navigator);
   auto bad = simConfigFromYamlText("onboard_filter: kalman\n");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.message().find("expected model or navigator"), std::string::npos) << bad.message();

@@ -53,9 +53,10 @@ struct SimConfig {
   MagOptions mag;
   BaroOptions baro;
   GnssOptions gnss;
-  // onboard_filter: the device INS outputs from vn::nav::Navigator ("navigator") or from the truth plus
-  // modelled errors ("model", the default; onboard_nav.h).
-  bool onboard_navigator = false;
+  // onboard_filter: the device INS outputs from vn::nav::Navigator ("navigator", the default: a real
+  // filter on the device's own sensors, as the NavFilter is) or from the truth plus modelled errors
+  // ("model"; onboard_nav.h).
+  bool onboard_navigator = true;
 };
 
 Result<SimConfig> simConfigFromYaml(const YAML::Node& document);
