@@ -180,6 +180,33 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
   }
 }
 
+// The covariance step skips the rows of F from ekf::kDynamic on (discretize,
+// predictConstantTail): they must be zero for any state, and the shortcut
+// must give the dense I + F T + (F T)^2 / 2.
+TEST(InsErrorModel, OnlyThePositionVelocityAndAttitudeRowsOfFAreNonZero) {
+  const Eigen::Matrix3d C = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  const ErrorMatrix F = errorDynamics(0.6, 320.0, Eigen::Vector3d(14.0, -9.0, 0.4), C,
+                                      Eigen::Vector3d(1.2, -0.8, -9.9), 9.80, Eigen::Vector3d(0.3, -0.1, 0.5));
+  EXPECT_GT(F.topRows<ekf::kDynamic>().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(F.bottomRows<ekf::kStates - ekf::kDynamic>().cwiseAbs().maxCoeff(), 0.0);
+
+  ErrorVector q = ErrorVector::Constant(1e-6);
+  const double T = 0.02;
+  ErrorMatrix Phi, Qd;
+  discretize(F, q, T, Phi, Qd);
+  const ErrorMatrix FT = F * T;
+  const ErrorMatrix dense = ErrorMatrix::Identity() + FT + 0.5 * FT * FT;
+  EXPECT_LT((Phi - dense).cwiseAbs().maxCoeff(), 1e-15);
+  constexpr int kRest = ekf::kStates - ekf::kDynamic;
+  const Eigen::Matrix<double, kRest, kRest> tail = Phi.bottomRightCorner<kRest, kRest>();
+  EXPECT_TRUE(tail.isIdentity(0.0));
+  const Eigen::Matrix<double, kRest, ekf::kDynamic> below = Phi.bottomLeftCorner<kRest, ekf::kDynamic>();
+  EXPECT_EQ(below.cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(InsErrorModel, DiscretizationMatchesTheMatrixExponentialToSecondOrder) {
   ErrorMatrix F = ErrorMatrix::Zero();
   F.block<3, 3>(ekf::kPos, ekf::kVel).setIdentity();

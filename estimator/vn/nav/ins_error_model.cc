@@ -82,9 +82,13 @@ ErrorVector processNoiseDiagonal(const ProcessNoise& n) {
 }
 
 void discretize(const ErrorMatrix& F, const ErrorVector& qc, double T, ErrorMatrix& Phi, ErrorMatrix& Qd) {
+  using ekf::kDynamic;
   const ErrorMatrix FT = F * T;
-  Phi.noalias() = FT * FT * 0.5;
-  Phi += FT;
+  // Only the first kDynamic rows of F T are non-zero, so (F T)^2 has only
+  // those rows, and in them only F T's first kDynamic columns meet a non-zero
+  // row: 9 x 9 x 25 products instead of 25^3.
+  Phi = FT;
+  Phi.topRows<kDynamic>().noalias() += 0.5 * FT.topLeftCorner<kDynamic, kDynamic>() * FT.topRows<kDynamic>();
   Phi.diagonal().array() += 1.0;
   // F Qc scales the columns of F by qc; Qc F^T is its transpose.
   const ErrorMatrix FQ = F * qc.asDiagonal();

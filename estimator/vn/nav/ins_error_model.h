@@ -31,7 +31,8 @@ ErrorMatrix errorDynamics(double latitude, double height, const Eigen::Vector3d&
 ErrorVector processNoiseDiagonal(const ProcessNoise& noise);
 
 // Discretisation over T (s): Phi = I + F T + (F T)^2 / 2, and
-// Qd = Qc T + (F Qc + Qc F^T) T^2 / 2 (Qc diagonal).
+// Qd = Qc T + (F Qc + Qc F^T) T^2 / 2 (Qc diagonal).  F's rows from
+// ekf::kDynamic on must be zero, as errorDynamics makes them.
 void discretize(const ErrorMatrix& F, const ErrorVector& qc_diagonal, double T, ErrorMatrix& Phi, ErrorMatrix& Qd);
 
 }  // namespace vn::nav

@@ -39,6 +39,11 @@ inline constexpr int kAccelBias = 12;
 inline constexpr int kBaroBias = 15;
 inline constexpr int kGyroScale = 16;
 inline constexpr int kStates = 25;
+// The states with deterministic dynamics (position, velocity, attitude) come
+// first: every later one is a random walk or a constant, so its row of F is
+// zero and its row of Phi the identity, which the covariance step exploits
+// (discretize, KalmanFilter::predictConstantTail).
+inline constexpr int kDynamic = 9;
 }  // namespace ekf
 
 using ErrorVector = Eigen::Matrix<double, ekf::kStates, 1>;

@@ -651,9 +651,10 @@ class InsNavigator final : public Navigator {
     const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm(), w_b);
     ErrorMatrix Phi, Qd;
     discretize(F, qc_, acc_T_, Phi, Qd);
-    // The gyro scale states are constants: their rows of Phi are the identity.
-    kf_.predictConstantTail<ekf::kGyroScale>(Phi.topLeftCorner<ekf::kGyroScale, ekf::kGyroScale>(),
-                                             Phi.topRightCorner<ekf::kGyroScale, ekf::kStates - ekf::kGyroScale>(), Qd);
+    // The states after the attitude are random walks and constants: their
+    // rows of Phi are the identity.
+    kf_.predictConstantTail<ekf::kDynamic>(Phi.topLeftCorner<ekf::kDynamic, ekf::kDynamic>(),
+                                           Phi.topRightCorner<ekf::kDynamic, ekf::kStates - ekf::kDynamic>(), Qd);
     if (observer_ != nullptr) observer_->onPredict(x_.time, Phi, kf_.covariance());
     resetAccumulators();
   }
