@@ -79,6 +79,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -233,6 +234,29 @@ struct Proxy {
     ::cfsetospeed(&ta, s);
     ::tcsetattr(a, TCSANOW, &ta);
   }
+  // One wait of at most `timeout_ms`: forwards what either pty has to the
+  // other (the driver's writes to vn-sim, vn-sim's bytes to the driver, time
+  // stamped) and handles what LCM received.
+  void pump(lcm::LCM& lcm, int timeout_ms) {
+    pollfd fds[3] = {{a, POLLIN, 0}, {b_master, POLLIN, 0}, {lcm.getFileno(), POLLIN, 0}};
+    if (::poll(fds, 3, timeout_ms) <= 0) return;
+    if (fds[1].revents & POLLIN) {
+      ssize_t n = ::read(b_master, pump_buf.data(), pump_buf.size());
+      if (n > 0) {
+        mirrorBaud();
+        [[maybe_unused]] ssize_t w = ::write(a, pump_buf.data(), static_cast<std::size_t>(n));
+      }
+    }
+    if (fds[0].revents & POLLIN) {
+      mirrorBaud();
+      ssize_t n = ::read(a, pump_buf.data(), pump_buf.size());
+      if (n > 0) forwardToDriver(pump_buf.data(), static_cast<std::size_t>(n));
+    }
+    if (fds[2].revents & POLLIN) lcm.handle();
+    mirrorBaud();
+  }
+  std::array<std::uint8_t, 65536> pump_buf{};
+
   void forwardToDriver(const std::uint8_t* data, std::size_t n) {
     // Stamped before write(): a proxy preempted between write() and the
     // clock read (by the driver it just woke) would otherwise shorten the
@@ -351,25 +375,7 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
     }
     Process driver(driver_exe, driver_args, std::getenv("VN_LATENCY_VERBOSE") == nullptr);
 
-    std::array<std::uint8_t, 65536> buf{};
-    auto step = [&](int timeout_ms) {
-      pollfd fds[3] = {{proxy.a, POLLIN, 0}, {proxy.b_master, POLLIN, 0}, {lcm.getFileno(), POLLIN, 0}};
-      if (::poll(fds, 3, timeout_ms) <= 0) return;
-      if (fds[1].revents & POLLIN) {
-        ssize_t n = ::read(proxy.b_master, buf.data(), buf.size());
-        if (n > 0) {
-          proxy.mirrorBaud();
-          [[maybe_unused]] ssize_t w = ::write(proxy.a, buf.data(), static_cast<std::size_t>(n));
-        }
-      }
-      if (fds[0].revents & POLLIN) {
-        proxy.mirrorBaud();
-        ssize_t n = ::read(proxy.a, buf.data(), buf.size());
-        if (n > 0) proxy.forwardToDriver(buf.data(), static_cast<std::size_t>(n));
-      }
-      if (fds[2].revents & POLLIN) lcm.handle();
-      proxy.mirrorBaud();
-    };
+    auto step = [&](int timeout_ms) { proxy.pump(lcm, timeout_ms); };
     // Until the IMU flows, then a settling second.
     auto until = vn::driver::testing::Clock::now() + (callgrind ? 120s : 30s);
     while (proxy.imu_seen < 800 && vn::driver::testing::Clock::now() < until) step(5);
@@ -605,25 +611,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
     lcm.subscribe("VN200_IMU", &Proxy::onImu, &proxy);
     lcm.subscribe(kFloorChannel, &Proxy::onFloor, &proxy);
 
-    std::array<std::uint8_t, 65536> buf{};
-    auto step = [&](int timeout_ms) {
-      pollfd fds[3] = {{proxy.a, POLLIN, 0}, {proxy.b_master, POLLIN, 0}, {lcm.getFileno(), POLLIN, 0}};
-      if (::poll(fds, 3, timeout_ms) <= 0) return;
-      if (fds[1].revents & POLLIN) {
-        ssize_t n = ::read(proxy.b_master, buf.data(), buf.size());
-        if (n > 0) {
-          proxy.mirrorBaud();
-          [[maybe_unused]] ssize_t w = ::write(proxy.a, buf.data(), static_cast<std::size_t>(n));
-        }
-      }
-      if (fds[0].revents & POLLIN) {
-        proxy.mirrorBaud();
-        ssize_t n = ::read(proxy.a, buf.data(), buf.size());
-        if (n > 0) proxy.forwardToDriver(buf.data(), static_cast<std::size_t>(n));
-      }
-      if (fds[2].revents & POLLIN) lcm.handle();
-      proxy.mirrorBaud();
-    };
+    auto step = [&](int timeout_ms) { proxy.pump(lcm, timeout_ms); };
     auto runFor = [&](std::chrono::duration<double> d) {
       const auto end = vn::driver::testing::Clock::now() + d;
       while (vn::driver::testing::Clock::now() < end) step(5);
