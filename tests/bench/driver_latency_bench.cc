@@ -205,6 +205,19 @@ const std::vector<std::pair<std::string, std::string>> kPerfEvents = {
 
 int runQuiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()); }
 
+// The load: 800 Hz IMU + 5 Hz GNSS + 50 Hz INS, as a vn-driver --config.
+void writeDriverConfig(const std::string& path) {
+  std::ofstream(path) << "outputs:\n"
+                         "  - name: imu\n    rate_hz: 800\n"
+                         "    fields: [Time.TimeStartup, Imu.Accel, Imu.AngularRate, Imu.DeltaTheta, Imu.DeltaVel]\n"
+                         "  - name: gnss\n    rate_hz: 5\n"
+                         "    fields: [Time.TimeStartup, Gnss.Utc, Gnss.Tow, Gnss.Week, Gnss.NumSats, Gnss.Fix,\n"
+                         "             Gnss.PosLla, Gnss.PosEcef, Gnss.VelNed, Gnss.VelEcef, Gnss.PosU, Gnss.VelU]\n"
+                         "  - name: ins\n    rate_hz: 50\n"
+                         "    fields: [Time.TimeStartup, Time.TimeGps, Attitude.YawPitchRoll, Attitude.Quaternion,\n"
+                         "             Ins.InsStatus, Ins.PosLla, Ins.VelNed]\n";
+}
+
 struct Proxy {
   int a = -1;          // vn-sim's pty, opened as a host would
   int b_master = -1;   // the driver's pty, master side
@@ -221,6 +234,21 @@ struct Proxy {
   vn::protocol::binary::BinaryOutput floor_decoded;
   std::size_t floor_seen = 0;  // IMU packets that came back in floor datagrams
 
+  // Opens vn-sim's pty at `sim_port` raw, as a host would, and creates the
+  // driver's pty behind the link `drv_port`.  False when either fails.
+  bool open(const std::string& sim_port, const std::string& drv_port) {
+    a = ::open(sim_port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    b_master = ::posix_openpt(O_RDWR | O_NOCTTY);
+    if (a < 0 || b_master < 0 || ::grantpt(b_master) != 0 || ::unlockpt(b_master) != 0) return false;
+    ::fcntl(b_master, F_SETFL, O_NONBLOCK);
+    ::unlink(drv_port.c_str());
+    if (::symlink(::ptsname(b_master), drv_port.c_str()) != 0) return false;
+    termios ta{};
+    ::tcgetattr(a, &ta);
+    ::cfmakeraw(&ta);
+    ::tcsetattr(a, TCSANOW, &ta);
+    return true;
+  }
   void mirrorBaud() {
     termios tb{};
     if (::tcgetattr(b_master, &tb) != 0) return;
@@ -330,15 +358,7 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
   const std::string sim_port = "/tmp/vn_latency_sim_" + tag, drv_port = "/tmp/vn_latency_drv_" + tag;
   const std::string url = "udpm://239.255.76.67:7599?ttl=0";
   const std::string cfg = "/tmp/vn_latency_cfg_" + tag + ".yaml";
-  std::ofstream(cfg) << "outputs:\n"
-                        "  - name: imu\n    rate_hz: 800\n"
-                        "    fields: [Time.TimeStartup, Imu.Accel, Imu.AngularRate, Imu.DeltaTheta, Imu.DeltaVel]\n"
-                        "  - name: gnss\n    rate_hz: 5\n"
-                        "    fields: [Time.TimeStartup, Gnss.Utc, Gnss.Tow, Gnss.Week, Gnss.NumSats, Gnss.Fix,\n"
-                        "             Gnss.PosLla, Gnss.PosEcef, Gnss.VelNed, Gnss.VelEcef, Gnss.PosU, Gnss.VelU]\n"
-                        "  - name: ins\n    rate_hz: 50\n"
-                        "    fields: [Time.TimeStartup, Time.TimeGps, Attitude.YawPitchRoll, Attitude.Quaternion,\n"
-                        "             Ins.InsStatus, Ins.PosLla, Ins.VelNed]\n";
+  writeDriverConfig(cfg);
   for (auto _ : state) {
     Process sim(VN_BINARY_DIR "/tools/vn-sim",
                 {"--port", sim_port, "--scenario", "static", "--lcm-url", url, "--duration", "600"});
@@ -347,20 +367,10 @@ void BM_DriverSerialToLcmLatency(benchmark::State& state) {
       break;
     }
     Proxy proxy;
-    proxy.a = ::open(sim_port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-    proxy.b_master = ::posix_openpt(O_RDWR | O_NOCTTY);
-    ::grantpt(proxy.b_master);
-    ::unlockpt(proxy.b_master);
-    ::fcntl(proxy.b_master, F_SETFL, O_NONBLOCK);
-    ::unlink(drv_port.c_str());
-    if (proxy.a < 0 || proxy.b_master < 0 || ::symlink(::ptsname(proxy.b_master), drv_port.c_str()) != 0) {
+    if (!proxy.open(sim_port, drv_port)) {
       state.SkipWithError("cannot set up the ptys");
       break;
     }
-    termios ta{};
-    ::tcgetattr(proxy.a, &ta);
-    ::cfmakeraw(&ta);
-    ::tcsetattr(proxy.a, TCSANOW, &ta);
     lcm::LCM lcm(url);
     lcm.subscribe("VN200_IMU", &Proxy::onImu, &proxy);
     const bool callgrind = std::getenv("VN_LATENCY_CALLGRIND") != nullptr;
@@ -568,15 +578,7 @@ void BM_PtyUdpFloor(benchmark::State& state) {
   const int lcm_port = 7598;
   const std::string url = "udpm://" + group + ":" + std::to_string(lcm_port) + "?ttl=0";
   const std::string cfg = "/tmp/vn_floor_cfg_" + tag + ".yaml";
-  std::ofstream(cfg) << "outputs:\n"
-                        "  - name: imu\n    rate_hz: 800\n"
-                        "    fields: [Time.TimeStartup, Imu.Accel, Imu.AngularRate, Imu.DeltaTheta, Imu.DeltaVel]\n"
-                        "  - name: gnss\n    rate_hz: 5\n"
-                        "    fields: [Time.TimeStartup, Gnss.Utc, Gnss.Tow, Gnss.Week, Gnss.NumSats, Gnss.Fix,\n"
-                        "             Gnss.PosLla, Gnss.PosEcef, Gnss.VelNed, Gnss.VelEcef, Gnss.PosU, Gnss.VelU]\n"
-                        "  - name: ins\n    rate_hz: 50\n"
-                        "    fields: [Time.TimeStartup, Time.TimeGps, Attitude.YawPitchRoll, Attitude.Quaternion,\n"
-                        "             Ins.InsStatus, Ins.PosLla, Ins.VelNed]\n";
+  writeDriverConfig(cfg);
   const bool perf = std::getenv("VN_LATENCY_PERF") != nullptr;
   const bool record = !perf && std::getenv("VN_LATENCY_RECORD") != nullptr;
   const bool realtime = std::getenv("VN_LATENCY_REALTIME") != nullptr;
@@ -591,22 +593,12 @@ void BM_PtyUdpFloor(benchmark::State& state) {
       break;
     }
     Proxy proxy;
-    proxy.a = ::open(sim_port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-    proxy.b_master = ::posix_openpt(O_RDWR | O_NOCTTY);
-    ::grantpt(proxy.b_master);
-    ::unlockpt(proxy.b_master);
-    ::fcntl(proxy.b_master, F_SETFL, O_NONBLOCK);
-    ::unlink(drv_port.c_str());
-    if (proxy.a < 0 || proxy.b_master < 0 || ::symlink(::ptsname(proxy.b_master), drv_port.c_str()) != 0) {
+    if (!proxy.open(sim_port, drv_port)) {
       state.SkipWithError("cannot set up the ptys");
       break;
     }
     // Held open so that the driver's exit does not hang the pty up before the floor opens it.
     const int hold = ::open(::ptsname(proxy.b_master), O_RDWR | O_NOCTTY | O_NONBLOCK);
-    termios ta{};
-    ::tcgetattr(proxy.a, &ta);
-    ::cfmakeraw(&ta);
-    ::tcsetattr(proxy.a, TCSANOW, &ta);
     lcm::LCM lcm(url);
     lcm.subscribe("VN200_IMU", &Proxy::onImu, &proxy);
     lcm.subscribe(kFloorChannel, &Proxy::onFloor, &proxy);
