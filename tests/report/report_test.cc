@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -18,6 +19,7 @@
 #include "vn/heave_t.hpp"
 #include "vn/ins_state_t.hpp"
 #include "vn/report/accuracy.h"
+#include "vn/report/driver_counters.h"
 #include "vn/report/html_report.h"
 #include "vn/report/live_status.h"
 #include "vn/report/log_data.h"
@@ -161,6 +163,28 @@ TEST(Accuracy, NoTrackingComparesAligningSolutionsAndSaysSo) {
   EXPECT_NE(formatAccuracyTable({a}).find("never reached TRACKING"), std::string::npos);
 }
 
+TEST(DriverCounters, NamesEveryCounterWithItsValue) {
+  StatusSample s;
+  s.link_state = vn::status_t::LINK_STALLED;
+  s.bytes_received = 123456;
+  s.crc_failures = 13;
+  s.checksum_failures = 17;
+  s.resyncs = 19;
+  s.reconnects = 23;
+  s.device_errors = 29;
+  s.packets_unexpected = 3;
+  s.packets_implausible = 5;
+  s.packets_unframed = 7;
+  s.packets_undecodable = 11;
+  const std::string line = formatDriverCounters(s);
+  for (const char* part : {"link STALLED", "123456 bytes", "CRC failures 13", "checksum failures 17", "resyncs 19",
+                           "reconnects 23", "device errors 29", "unexpected 3", "implausible 5", "unframed 7",
+                           "undecodable 11"})
+    EXPECT_NE(line.find(part), std::string::npos) << part << " not in: " << line;
+  s.link_state = 9;
+  EXPECT_NE(formatDriverCounters(s).find("link UNKNOWN"), std::string::npos);
+}
+
 TEST(LiveStatus, NamesModeAndErrors) {
   const TruthSample t = truthAt(0, 45.0, 7.5, 300.0, 30.0);
   const std::string line = formatLiveStatus("vn-estimator", displaced(t, 3.0, 4.0, 0.0, 1.5), t);
@@ -280,6 +304,13 @@ void writeSyntheticLog(const std::string& path) {
       st.n_rates = 1;
       st.rate_names = {"VN200_IMU"};
       st.rates_hz = {400.0f};
+      // Cumulative counters, distinct per member so a swapped one shows.
+      const int64_t k = i / 100;
+      st.packets_unexpected = 2 * k;
+      st.packets_implausible = 3 * k;
+      st.packets_unframed = k;
+      st.packets_undecodable = k >= 5 ? 1 : 0;
+      st.crc_failures = 4 * k;
       put("VN200_STATUS", st);
     }
   }
@@ -315,6 +346,14 @@ TEST(ReadLog, FindsEachMessageByItsType) {
   EXPECT_EQ(data->status.size(), 11u);
   EXPECT_EQ(data->calibration.size(), 1u);
   EXPECT_FLOAT_EQ(static_cast<float>(data->status.front().imu_rate_hz), 400.0f);
+  // The last of the 11 statuses (k = 10): the counters the synthetic log wrote.
+  const StatusSample& last = data->status.back();
+  EXPECT_EQ(last.packets_unexpected, 20);
+  EXPECT_EQ(last.packets_implausible, 30);
+  EXPECT_EQ(last.packets_unframed, 10);
+  EXPECT_EQ(last.packets_undecodable, 1);
+  EXPECT_EQ(data->status[4].packets_undecodable, 0);
+  EXPECT_EQ(last.crc_failures, 40);
   EXPECT_EQ(data->undecoded, 0);
 }
 
@@ -359,6 +398,46 @@ TEST(VnReportProgram, WritesPageAndPrintsAccuracy) {
   }
   EXPECT_NE(page.find("Calibration results"), std::string::npos);
   EXPECT_NE(page.find("synthetic"), std::string::npos);
+}
+
+// The counters of the last VN200_STATUS on stdout and on the page, and every
+// status in status.csv with the four not-published counters in columns 8-11
+// (the columns the health plot's fourth panel draws).
+TEST(VnReportProgram, ShowsTheDriversNotPublishedCounters) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_counters";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  writeSyntheticLog((dir / "drive.lcm").string());
+  int status = -1;
+  const std::string out = run("'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" +
+                                  (dir / "rep").string() + "'",
+                              &status);
+  ASSERT_EQ(status, 0) << out;
+  const std::string expected = "not published: unexpected 20 implausible 30 unframed 10 undecodable 1";
+  EXPECT_NE(out.find("driver: link STREAMING"), std::string::npos) << out;
+  EXPECT_NE(out.find("CRC failures 40"), std::string::npos) << out;
+  EXPECT_NE(out.find(expected), std::string::npos) << out;
+  std::ifstream html(dir / "rep" / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("Driver counters"), std::string::npos);
+  EXPECT_NE(page.find(expected), std::string::npos);
+
+  std::ifstream csv(dir / "rep" / "status.csv");
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(csv, line);) {
+    std::istringstream in(line);
+    std::vector<double> row;
+    for (double v; in >> v;) row.push_back(v);
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 11u);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), 11u) << "row " << k;
+    EXPECT_DOUBLE_EQ(rows[k][7], 2.0 * static_cast<double>(k)) << "unexpected, row " << k;
+    EXPECT_DOUBLE_EQ(rows[k][8], 3.0 * static_cast<double>(k)) << "implausible, row " << k;
+    EXPECT_DOUBLE_EQ(rows[k][9], static_cast<double>(k)) << "unframed, row " << k;
+    EXPECT_DOUBLE_EQ(rows[k][10], k >= 5 ? 1.0 : 0.0) << "undecodable, row " << k;
+  }
 }
 
 TEST(VnReportProgram, BadInputExitsOneWithOneLine) {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "vn/report/driver_counters.h"
 #include "vn/report/html_report.h"
 #include "vn/report/live_status.h"
 #include "vn/report/mag_check.h"
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
       "vn-report: turns an LCM log (lcm-logger) of the stack into one HTML page with gnuplot plots -\n"
       "trajectory, attitude, velocity, errors against SIM_TRUTH with the 1-sigma the solutions claim, heave,\n"
       "driver health (VN200_STATUS), calibration results (CALIBRATION) - and prints the accuracy table (RMS\n"
-      "errors against SIM_TRUTH) on stdout.  With --live it prints a status line of the running stack instead.\n\n"
+      "errors against SIM_TRUTH) and the driver's counters of the last VN200_STATUS on stdout.  With --live it prints a status line of the running stack instead.\n\n"
       "Exit codes: 0 done; 1 bad flags, unreadable log or gnuplot failure; 2 cannot reach LCM (--live)."};
   std::string log_path, out_dir, prefix = "VN200", lcm_url, gnuplot = "gnuplot";
   bool live = false;
@@ -190,6 +191,7 @@ int main(int argc, char** argv) {
   else
     std::printf("%s", vn::report::formatAccuracyTable(files->accuracy).c_str());
   if (auto check = vn::report::checkMagCalibration(*data)) std::printf("%s\n", check->summary.c_str());
+  if (!data->status.empty()) std::printf("%s\n", vn::report::formatDriverCounters(data->status.back()).c_str());
   std::printf("report: %s\n", files->html.c_str());
   return 0;
 }

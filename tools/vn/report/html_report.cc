@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "vn/nav/wgs84.h"
+#include "vn/report/driver_counters.h"
 #include "vn/report/mag_check.h"
 
 namespace vn::report {
@@ -208,7 +209,9 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     for (const StatusSample& s : data.status)
       csv.row({static_cast<double>(s.utime - u0) * 1e-6, s.imu_rate_hz, static_cast<double>(s.link_state),
                static_cast<double>(s.crc_failures + s.checksum_failures), static_cast<double>(s.resyncs),
-               static_cast<double>(s.reconnects), static_cast<double>(s.device_errors)});
+               static_cast<double>(s.reconnects), static_cast<double>(s.device_errors),
+               static_cast<double>(s.packets_unexpected), static_cast<double>(s.packets_implausible),
+               static_cast<double>(s.packets_unframed), static_cast<double>(s.packets_undecodable)});
   }
 
   const bool mag_plot = !data.mag.empty() && !data.calibration.empty();
@@ -239,13 +242,13 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     gp += "plot " + p + "\nset size noratio\nunset title\n";
 
     plot("attitude.png");
-    gp += "set multiplot layout 3,1 title 'Attitude'\nset xlabel 'time [s]'\n";
+    gp += "set multiplot layout 4,1 title 'Attitude'\nset xlabel 'time [s]'\n";
     for (int i = 0; i < 3; ++i)
       gp += std::string("set ylabel '") + att[i] + " [deg]'\nplot " + plotLines(nav, 5 + i) + "\n";
     gp += "unset multiplot\n";
 
     plot("velocity.png");
-    gp += "set multiplot layout 3,1 title 'Velocity'\n";
+    gp += "set multiplot layout 4,1 title 'Velocity'\n";
     for (int i = 0; i < 3; ++i)
       gp += std::string("set ylabel 'v ") + axes[i] + " [m/s]'\nplot " + plotLines(nav, 8 + i) + "\n";
     gp += "unset multiplot\n";
@@ -255,7 +258,7 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     auto errPlot = [&](const std::string& png, const std::string& title, const char* const* names,
                        const std::string& unit, int err_col, int sigma_col) {
       plot(png);
-      gp += "set multiplot layout 3,1 title '" + title + "'\n";
+      gp += "set multiplot layout 4,1 title '" + title + "'\n";
       for (int i = 0; i < 3; ++i) {
         std::string p;
         for (const Series& x : err) {
@@ -282,15 +285,20 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     gp += "\nunset title\n";
   }
   if (!data.status.empty()) {
+    gp += "set terminal pngcairo size 1000,900 noenhanced\n";  // four panels
     plot("driver_health.png");
-    gp += "set multiplot layout 3,1 title 'Driver health (VN200_STATUS)'\nset xlabel 'host time [s]'\n"
+    gp += "set multiplot layout 4,1 title 'Driver health (VN200_STATUS)'\nset xlabel 'host time [s]'\n"
           "set ylabel 'IMU rate [Hz]'\nplot 'status.csv' using 1:2 with lines title 'IMU messages/s'\n"
           "set ylabel 'link state'\nset ytics ('DISC' 0, 'CONN' 1, 'CONF' 2, 'STREAM' 3, 'STALL' 4)\n"
           "set yrange [-0.5:4.5]\nplot 'status.csv' using 1:3 with steps title 'link'\n"
           "set ytics autofreq\nset yrange [*:*]\nset ylabel 'count'\n"
           "plot 'status.csv' using 1:4 with steps title 'CRC/checksum failures', 'status.csv' using 1:5 with "
           "steps title 'resyncs', 'status.csv' using 1:6 with steps title 'reconnects', 'status.csv' using 1:7 "
-          "with steps title 'device errors'\nunset multiplot\n";
+          "with steps title 'device errors'\n"
+          "set ylabel 'not published'\n"
+          "plot 'status.csv' using 1:8 with steps title 'unexpected', 'status.csv' using 1:9 with steps title "
+          "'implausible', 'status.csv' using 1:10 with steps title 'unframed', 'status.csv' using 1:11 with steps "
+          "title 'undecodable'\nunset multiplot\nset terminal pngcairo size 1000,700 noenhanced\n";
   }
   if (mag_plot) {
     plot("magnetometer.png");
@@ -356,6 +364,9 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     html << "</table>\n";
     if (auto check = checkMagCalibration(data)) html << "<p>" << htmlEscape(check->summary) << "</p>\n";
   }
+  if (!data.status.empty())
+    html << "<h2>Driver counters (the last VN200_STATUS)</h2>\n<p><code>"
+         << htmlEscape(formatDriverCounters(data.status.back())) << "</code></p>\n";
   if (!data.status.empty() && !data.status.back().last_error.empty())
     html << "<p>Driver's last error: <code>" << htmlEscape(data.status.back().last_error) << "</code></p>\n";
   html << "</body></html>\n";

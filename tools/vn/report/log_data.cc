@@ -143,6 +143,10 @@ void addMessage(LogData& data, const void* bytes, int size) {
       s.resyncs = m.resyncs;
       s.reconnects = m.reconnects;
       s.device_errors = m.device_errors;
+      s.packets_unexpected = m.packets_unexpected;
+      s.packets_implausible = m.packets_implausible;
+      s.packets_unframed = m.packets_unframed;
+      s.packets_undecodable = m.packets_undecodable;
       for (int i = 0; i < m.n_rates && i < static_cast<int>(m.rate_names.size()); ++i)
         if (endsWith(m.rate_names[i], "IMU")) s.imu_rate_hz = m.rates_hz[i];
       s.last_error = m.last_error;

@@ -52,6 +52,9 @@ struct StatusSample {
   int link_state = 0;
   int64_t bytes_received = 0, crc_failures = 0, checksum_failures = 0, resyncs = 0, reconnects = 0;
   int64_t device_errors = 0;
+  // Intact packets the driver did not publish, by reason (docs/channels.md,
+  // the VN200_STATUS counter table; vnctl monitor's "not published" line).
+  int64_t packets_unexpected = 0, packets_implausible = 0, packets_unframed = 0, packets_undecodable = 0;
   double imu_rate_hz = 0;  // the *_IMU entry of rates_hz, 0 if absent
   std::string last_error;
 };
