@@ -17,6 +17,7 @@
 #include "vn/estimator/estimator_pipeline.h"
 #include "vn/estimator/i2nav_format.h"
 #include "vn/estimator/log_processing.h"
+#include "vn/lcm_log_io.h"
 #include "vn/nav/wmm.h"
 
 namespace {
@@ -62,7 +63,7 @@ std::string liveLcmUrl(std::string url, long bytes) {
 class LiveNode {
  public:
   LiveNode(lcm::LCM& lcm, vn::estimator::EstimatorPipeline& pipeline, vn::estimator::ChannelNames channels,
-           lcm::LogFile* record)
+           vn::lcmlog::LcmLogWriter* record)
       : lcm_(lcm), pipeline_(pipeline), channels_(std::move(channels)), record_(record), buffer_(4096) {}
 
   void subscribe() {
@@ -78,6 +79,17 @@ class LiveNode {
   }
   static constexpr int kImuQueueCapacity = 4000;
   static constexpr int kOtherQueueCapacity = 200;
+
+  // Puts what --record buffered on disk (the main loop: once a second).
+  void flushRecord() {
+    if (record_ != nullptr && !record_failed_ && !record_->flushNow()) recordFailed();
+  }
+  // Flushes and closes the --record log; false when any of it could not be written.
+  bool closeRecord() {
+    if (record_ == nullptr) return true;
+    if (!record_->close() && !record_failed_) recordFailed();
+    return !record_failed_;
+  }
 
  private:
   void onImu(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
@@ -104,25 +116,22 @@ class LiveNode {
     record(channel, msg.utime, buffer_.data(), static_cast<unsigned>(size));
   }
   // --record: exactly what this process received and published, for a
-  // --log replay on the very same inputs.
+  // --log replay on the very same inputs; the same writer as --log --out
+  // (lcm-logger's format: event number, receive/publish time, channel, bytes).
   void record(const std::string& channel, std::int64_t utime, const void* data, unsigned size) {
-    if (record_ == nullptr) return;
-    lcm::LogEvent e;
-    e.eventnum = 0;
-    e.timestamp = utime;
-    e.channel = channel;
-    e.datalen = static_cast<std::int32_t>(size);
-    e.data = const_cast<void*>(data);
-    if (record_->writeEvent(&e) != 0 && !record_failed_) {
-      record_failed_ = true;
-      spdlog::error("--record: writing the log failed (disk full?); recording stops, estimation goes on");
-    }
+    if (record_ == nullptr || record_failed_) return;
+    if (!record_->write(channel, utime, data, static_cast<std::int32_t>(size))) recordFailed();
+  }
+
+  void recordFailed() {
+    record_failed_ = true;
+    spdlog::error("--record: writing the log failed (disk full?); recording stops, estimation goes on");
   }
 
   lcm::LCM& lcm_;
   vn::estimator::EstimatorPipeline& pipeline_;
   vn::estimator::ChannelNames channels_;
-  lcm::LogFile* record_;
+  vn::lcmlog::LcmLogWriter* record_;
   std::vector<std::uint8_t> buffer_;
   vn::imu_t imu_;
   vn::gnss_t gnss_;
@@ -282,13 +291,14 @@ int main(int argc, char** argv) {
     spdlog::error("cannot open LCM at {}", url);
     return kExitRuntime;
   }
-  std::unique_ptr<lcm::LogFile> record;
+  std::unique_ptr<vn::lcmlog::LcmLogWriter> record;
   if (!record_path.empty()) {
-    record = std::make_unique<lcm::LogFile>(record_path, "w");
-    if (!record->good()) {
-      spdlog::error("--record {}: cannot open for writing", record_path);
+    auto created = vn::lcmlog::LcmLogWriter::create(record_path);
+    if (!created) {
+      spdlog::error("--record {}", created.message());
       return kExitRuntime;
     }
+    record = std::move(*created);
   }
   LiveNode node(lcm, **pipeline, channels, record.get());
   node.subscribe();
@@ -296,12 +306,20 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, onSignal);
   spdlog::info("vn-estimator: {} -> {}, {}", channels.imu, channels.ins_state, channels.heave);
   auto next_stats = std::chrono::steady_clock::now() + std::chrono::duration<double>(stats_interval);
+  // --record reaches the disk at least once a second (a reader of the growing
+  // file, or a kill -9, loses at most that much), not only when its 128 KiB
+  // buffer fills.
+  auto next_flush = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   while (!g_stop) {
     // Bounded wait: the loop notices a signal within 100 ms and never spins.
     if (lcm.handleTimeout(100) < 0) {
       if (g_stop) break;  // the signal interrupted the wait
       spdlog::error("LCM receive failed");
       return kExitRuntime;
+    }
+    if (record && std::chrono::steady_clock::now() >= next_flush) {
+      node.flushRecord();
+      next_flush = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     }
     if (stats_interval > 0 && std::chrono::steady_clock::now() >= next_stats) {
       logStats((*pipeline)->stats());
@@ -310,6 +328,10 @@ int main(int argc, char** argv) {
     }
   }
   logStats((*pipeline)->stats());
+  if (!node.closeRecord()) {
+    spdlog::error("--record {}: the log is incomplete (a write failed)", record_path);
+    return kExitRuntime;
+  }
   spdlog::info("vn-estimator: stopped");
   return kExitOk;
 }

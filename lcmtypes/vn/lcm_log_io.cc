@@ -164,6 +164,12 @@ bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const
   return true;
 }
 
+bool LcmLogWriter::flushNow() {
+  reserved_ = 0;
+  if (fd_ < 0) return !failed_;
+  return flush();
+}
+
 bool LcmLogWriter::close() {
   if (fd_ < 0) return !failed_;
   flush();

@@ -86,6 +86,11 @@ class LcmLogWriter {
   // or write() drops an uncommitted event.
   std::uint8_t* reserve(std::string_view channel, std::int64_t timestamp, std::int32_t datalen);
   void commit();
+  // Writes what is buffered now and keeps the file open, so a reader (or a
+  // crash) sees every event committed so far; a live recorder calls it
+  // periodically (vn-estimator --record: once a second).  Drops an
+  // uncommitted reserve().  False when any write failed.
+  bool flushNow();
   // Writes what is buffered and closes; false when any write failed.
   bool close();
 
