@@ -277,5 +277,15 @@ TEST_F(ManualDevice, VnSimKnowsEveryCommandTheManualNames) {
   EXPECT_EQ(send(with8("VNXYZ")), with8("VNERR,04"));
 }
 
+// 5.1.1: a read is the register ID alone.  The optional serial port of
+// registers 5-7 (5.2.6-5.2.8) is described for writes; a read with it is
+// Too Many Parameters (06) here (errata, a gap in docs/manual-coverage.md).
+TEST_F(ManualDevice, AReadTakesTheRegisterIdAlone) {
+  EXPECT_EQ(send(with8("VNRRG,05,2")), with8("VNERR,06"));
+  EXPECT_EQ(send(with8("VNRRG,06,1")), with8("VNERR,06"));
+  EXPECT_EQ(send(with8("VNRRG")), with8("VNERR,05"));
+  EXPECT_EQ(send(with8("VNWRG,05,115200,2")), with8("VNWRG,05,115200,2")) << "a write takes it";
+}
+
 }  // namespace
 }  // namespace vn::sim
