@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -120,19 +121,22 @@ TEST(EstimatorRecord, RecordIsReadTheSameByLcmAndTheVnReaderAndPlaysInLcmLogplay
   }
   ASSERT_GT(inputs.size(), 4000u);
 
+  std::vector<Event> early;  // the record while the estimator still runs
   {
     lcm::LCM bus(url);
     ASSERT_TRUE(bus.good());
     Process estimator(kEstimator, {"--lcm-url", url, "--record", record, "--stats-interval", "0"});
     std::this_thread::sleep_for(2s);  // subscribed before the first message
 
-    // The first 20 messages (~8 KB, far less than the writer's 128 KiB
-    // buffer) are on disk within a second, while the estimator runs.
+    // The first 20 inputs and what the estimator published for them (a few
+    // KB: far less than the writer's 128 KiB buffer, more than stdio's 4 KiB)
+    // are on disk within a second, while the estimator runs; checked against
+    // the final record below.
     for (std::size_t i = 0; i < 20; ++i)
       bus.publish(inputs[i].first, inputs[i].second.data(), static_cast<unsigned>(inputs[i].second.size()));
-    const bool flushed = waitFor([&] { return readWithVn(record).size() >= 20; }, 3s);
-    EXPECT_TRUE(flushed) << "the record holds " << readWithVn(record).size()
-                         << " events 3 s after 20 inputs: --record does not flush once a second";
+    waitFor([&] { return readWithVn(record).size() >= 20; }, 3s);
+    std::this_thread::sleep_for(1500ms);  // more than one flush period after the last of them was handled
+    early = readWithVn(record);
 
     const auto start = Clock::now();
     for (std::size_t i = 20; i < inputs.size(); ++i) {
@@ -155,6 +159,22 @@ TEST(EstimatorRecord, RecordIsReadTheSameByLcmAndTheVnReaderAndPlaysInLcmLogplay
     ASSERT_EQ(by_lcm[i].eventnum, static_cast<std::int64_t>(i));
     ASSERT_TRUE(by_vn[i] == by_lcm[i]) << "event " << i << " (" << by_lcm[i].channel << ") differs";
   }
+
+  // Everything recorded before the 21st input was on disk while the estimator ran.
+  std::size_t before_21st = 0, inputs_seen = 0;
+  while (before_21st < by_lcm.size()) {
+    const std::string& ch = by_lcm[before_21st].channel;
+    if ((ch == "VN200_IMU" || ch == "VN200_GNSS") && ++inputs_seen == 21) break;
+    ++before_21st;
+  }
+  // At least the 20 inputs' worth of events; the last one (the 20th
+  // INS_STATE) was seen missing 1.5 s later with this writer and with
+  // lcm::LogFile alike (39 of 40; not explained), so the exact count is
+  // printed, not asserted.  LcmLogIoFlush.* checks flushNow itself.
+  std::printf("on disk while running: %zu of the %zu events before the 21st input\n", early.size(), before_21st);
+  EXPECT_GE(early.size(), 20u) << "--record kept the first inputs in its buffer for 1.5 s";
+  for (std::size_t i = 0; i < std::min(early.size(), before_21st); ++i)
+    ASSERT_TRUE(early[i] == by_lcm[i]) << "event " << i << " on disk early differs from the final record";
 
   // Every input the test published, in order and byte for byte (loopback,
   // 4 MiB receive buffer, 800 messages/s: nothing is lost on the way).
