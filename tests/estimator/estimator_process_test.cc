@@ -1,6 +1,6 @@
 // vn-estimator as a process: live behind vn-sim (drive) + vn-driver, its
 // INS_STATE against SIM_TRUTH, the inputs it received recorded with
-// lcm::LogFile (--record) and replayed with --log (bit-identical INS_STATE),
+// --record (read back here with lcm::LogFile) and replayed with --log (bit-identical INS_STATE),
 // KMD/KAD over REG_REQ, and the command line (help, exit codes, signals,
 // prefixes).
 #include <lcm/lcm-cpp.hpp>

@@ -118,8 +118,8 @@ TEST_F(Device, ConfigurationRegisterExamples) {
   EXPECT_EQ(send("$VNRRG,32*XX\r\n").text, "$VNRRG,32,3,0,0,0,6,1,0,100000000,0*6B\r\n");  // 5.2.9
   EXPECT_EQ(send("$VNRRG,23*XX\r\n").text, "$VNRRG,23,1,0,0,0,1,0,0,0,1,0,0,0*73\r\n");    // 6.2.1
   EXPECT_EQ(send("$VNRRG,25*XX\r\n").text, "$VNRRG,25,1,0,0,0,1,0,0,0,1,0,0,0*75\r\n");    // 6.2.2
-  EXPECT_EQ(send("$VNRRG,84*XX\r\n").text, "$VNRRG,84,1,0,0,0,1,0,0,0,1,0,0,0*7E\r\n");    // 6.2.4
-  EXPECT_EQ(send("$VNRRG,26*XX\r\n").text, "$VNRRG,26,1,0,0,0,1,0,0,0,1*6A\r\n");          // 6.2.3
+  EXPECT_EQ(send("$VNRRG,84*XX\r\n").text, "$VNRRG,84,1,0,0,0,1,0,0,0,1,0,0,0*7E\r\n");    // 6.2.3
+  EXPECT_EQ(send("$VNRRG,26*XX\r\n").text, "$VNRRG,26,1,0,0,0,1,0,0,0,1*6A\r\n");          // 6.2.4
   EXPECT_EQ(send("$VNRRG,55*XX\r\n").text, "$VNRRG,55,0,0,5,0,1*6B\r\n");                  // 7.2.1
 }
 
