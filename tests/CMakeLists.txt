@@ -100,7 +100,12 @@ foreach(area ${test_areas})
     add_dependencies(${name} ${program})
   endforeach()
   add_dependencies(vn_tests ${program})
-  gtest_discover_tests(${program} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+  # NO_PRETTY_VALUES: a value-parameterized test keeps gtest's own name (`.../3`,
+  # or its name generator's) instead of the printed value ("Hs 2 m, Tp 4 s, ...",
+  # "24-byte object <...>"): ctest cannot record the time of a name with spaces
+  # (CTestCostData.txt is space-separated), so it could not start those long
+  # tests first.
+  gtest_discover_tests(${program} DISCOVERY_TIMEOUT 30 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 endforeach()
 
 # Benchmarks are part of `all` (scripts/build) but not of vn_tests
@@ -132,7 +137,22 @@ file(GLOB fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*_fuzz.cc)
 foreach(fuzz_source ${fuzzers})
   get_filename_component(name ${fuzz_source} NAME_WE)
   add_executable(${name}_run ${fuzz_source} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_runner.cc)
-  target_link_libraries(${name}_run PRIVATE vn_protocol vn_nav)
+  target_link_libraries(${name}_run PRIVATE vn_protocol)
+  if(name STREQUAL "wmm_cof_fuzz")
+    if(VN_TEST_AREAS)
+      # A build of some test areas only (the sanitized CI half) would otherwise
+      # compile all of vn_nav for the two files this target uses: under ASan
+      # that was half of that build and kept CI waiting after the normal suite.
+      target_sources(${name}_run PRIVATE ${CMAKE_SOURCE_DIR}/estimator/vn/nav/wmm.cc
+        ${CMAKE_SOURCE_DIR}/estimator/vn/nav/wgs84.cc)
+      target_include_directories(${name}_run PRIVATE ${CMAKE_SOURCE_DIR}/estimator)
+      # (estimator/'s imported target is local to that directory)
+      pkg_check_modules(VN_FUZZ_GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+      target_link_libraries(${name}_run PRIVATE Eigen3::Eigen PkgConfig::VN_FUZZ_GEOGRAPHICLIB)
+    else()
+      target_link_libraries(${name}_run PRIVATE vn_nav)
+    endif()
+  endif()
   target_include_directories(${name}_run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
   target_compile_definitions(${name}_run PRIVATE VN_DATA_DIR="${VN_DATA_DIR}")
   add_dependencies(vn_tests ${name}_run)
