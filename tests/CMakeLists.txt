@@ -105,7 +105,9 @@ foreach(area ${test_areas})
   # "24-byte object <...>"): ctest cannot record the time of a name with spaces
   # (CTestCostData.txt is space-separated), so it could not start those long
   # tests first.
-  gtest_discover_tests(${program} DISCOVERY_TIMEOUT 30 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
+  # LABELS: scripts/test runs the areas whose tests run programs in real time
+  # while the other areas still compile (ctest -L / -LE).
+  gtest_discover_tests(${program} DISCOVERY_TIMEOUT 30 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300 LABELS ${area})
 endforeach()
 
 # Benchmarks are part of `all` (scripts/build) but not of vn_tests
