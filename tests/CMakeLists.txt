@@ -51,6 +51,9 @@ set(VN_TEST_PROGRAMS_lcmtypes vn_lcmtypes_jar)
 foreach(area driver estimator calib ctl report ops)
   set(VN_TEST_PROGRAMS_${area} ${VN_TEST_PROGRAMS})
 endforeach()
+# tests/ops/lcm_spy_test.cc decodes with build/lcmtypes.jar (scripts/test runs
+# the ops tests before the lcmtypes area is built).
+list(APPEND VN_TEST_PROGRAMS_ops vn_lcmtypes_jar)
 
 # One program per area: tests/<area>/*_test.cc all link into <area>_tests
 # (108 links of the same static libraries were a third of the build).  The
