@@ -69,10 +69,16 @@ TEST(LoggingPlayback, ReplayIntoEstimatorEqualsOfflineProcessing) {
   const auto expected = insStates(readEvents(offline));
   ASSERT_GT(expected.size(), 10u) << "vn-estimator --log made no INS_STATE: " << out;
 
-  // 3. Replay at recorded speed into a live estimator, recording what it publishes.
+  // 3. Replay at recorded speed into a live estimator.  What it published is
+  // compared from its own --record (every message it published, written in
+  // the process), because lcm-logger's subscription queue holds 30 messages:
+  // on a loaded machine it drops some of the ~240 INS_STATE/s it is sent
+  // (seen: 2603 of 2866 at load 8-10), which says nothing of the estimator.
+  // lcm-logger's copy from the bus is then checked message by message.
   const std::string replayed = (dir / "replayed.lcm").string();
+  const std::string published = (dir / "published.lcm").string();
   {
-    Process estimator(kEstimator, {"--lcm-url", replay_url});
+    Process estimator(kEstimator, {"--lcm-url", replay_url, "--record", published});
     Process logger("/usr/bin/lcm-logger",
                    {"--lcm-url=" + replay_url + "&recv_buf_size=4194304", "-q", "-c", "INS_STATE", replayed});
     std::this_thread::sleep_for(std::chrono::seconds(2));  // both subscribed before the first message
@@ -82,9 +88,20 @@ TEST(LoggingPlayback, ReplayIntoEstimatorEqualsOfflineProcessing) {
     estimator.stop();
     logger.stop();
   }
-  const auto got = insStates(readEvents(replayed));
+  const auto got = insStates(readEvents(published));
   ASSERT_EQ(got.size(), expected.size()) << "replay and offline gave different numbers of INS_STATE";
   for (size_t i = 0; i < got.size(); ++i) ASSERT_TRUE(sameState(got[i], expected[i])) << "message " << i;
+
+  // What reached the bus is what was published: each INS_STATE lcm-logger
+  // caught equals the published one of the same device time.
+  const auto on_bus = insStates(readEvents(replayed));
+  ASSERT_GT(on_bus.size(), expected.size() / 2) << "lcm-logger caught few INS_STATE from the bus";
+  size_t j = 0;
+  for (const vn::ins_state_t& m : on_bus) {
+    while (j < got.size() && got[j].time_startup_ns != m.time_startup_ns) ++j;
+    ASSERT_LT(j, got.size()) << "an INS_STATE on the bus at " << m.time_startup_ns << " was not published, or out of order";
+    ASSERT_TRUE(sameState(m, got[j]));
+  }
 }
 
 }  // namespace
