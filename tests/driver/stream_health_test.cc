@@ -90,8 +90,8 @@ TEST(PacketGate, AParsedPacketDecodesFromTheParsersHeaderToTheSameValue) {
   protocol::StreamParser parser;
   std::span<const std::uint8_t> rest(stream);
   std::vector<std::uint64_t> seen;
-  PacketGate gate;
   while (auto m = parser.next(rest)) {
+    PacketGate gate;  // a fresh time line each: only the decode is under test
     ASSERT_EQ(m->kind, protocol::MessageKind::kBinary);
     EXPECT_EQ(m->header.header_size, 4u) << "sync, group byte, one field word";
     EXPECT_TRUE(m->header.selection.has(bin::Group::kCommon, bin::common::kTimeStartup));
