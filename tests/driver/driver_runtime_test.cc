@@ -21,6 +21,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
+#include <sstream>
 #include <mutex>
 #include <thread>
 
@@ -28,6 +30,7 @@
 #include "vn/driver/device_session.h"
 #include "vn/driver/driver_config.h"
 #include "vn/protocol/binary_output.h"
+#include "vn/protocol/stream_parser.h"
 #include "vn/imu_t.hpp"
 #include "vn/reg_reply_t.hpp"
 
@@ -416,6 +419,45 @@ TEST(DriverRuntime, StopsPromptlyWhileStreaming) {
   rt.stop();
   EXPECT_LT(std::chrono::steady_clock::now() - asked, 500ms);
   EXPECT_EQ(rec.lastStatus().link_state, status_t::LINK_DISCONNECTED);
+}
+
+// --raw-log from the reader thread: every byte read lands in the capture, in
+// order, so the capture parses (with the library's StreamParser, as
+// `vn-driver --decode` does) into at least the IMU packets that were
+// published, each intact (CRC-verified), with the published TimeStartups among them.
+TEST(DriverRuntime, RawLogWrittenByTheReaderThreadHoldsEveryPublishedPacket) {
+  const std::string port = testing::uniquePath("rt_rawlog");
+  Process sim(kSim, simArgs(port, 35));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  std::ostringstream capture;
+  auto o = optionsFor(port);
+  o.raw_log = &capture;
+  {
+    RuntimeThread rt(o, rec);
+    ASSERT_TRUE(rt.ok()) << rt.error();
+    ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+    ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 400, 5s));
+  }  // stopped: the reader was joined and the log flushed
+  const std::string bytes = capture.str();
+  std::span<const std::uint8_t> rest(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  protocol::StreamParser parser;
+  std::set<std::int64_t> captured;
+  auto decoded = std::make_unique<protocol::binary::BinaryOutput>();
+  while (auto m = parser.next(rest)) {
+    if (m->kind != protocol::MessageKind::kBinary) continue;
+    if (!protocol::binary::decodePacket(m->bytes, *decoded).ok()) continue;
+    namespace bin = protocol::binary;
+    if (decoded->present.has(bin::Group::kCommon, bin::common::kTimeStartup) ||
+        decoded->present.has(bin::Group::kTime, bin::time::kTimeStartup))
+      captured.insert(static_cast<std::int64_t>(decoded->time.startup_ns));
+  }
+  const auto imu = rec.imu();
+  ASSERT_GE(imu.size(), 400u);
+  std::size_t missing = 0;
+  for (const auto& x : imu) missing += captured.count(x.startup_ns) == 0 ? 1 : 0;
+  EXPECT_EQ(missing, 0u) << "of " << imu.size() << " published IMU samples, not in the " << bytes.size()
+                         << "-byte capture";
 }
 
 TEST(DriverRuntime, ConnectsConfiguresAndStreamsInThatOrder) {

@@ -400,7 +400,10 @@ const std::string& DriverRuntime::replyChannel() const { return s_->reply_channe
 const vn::status_t& DriverRuntime::status() const { return s_->status; }
 
 void DriverRuntime::submit(const vn::reg_request_t& request) {
-  if (auto full = s_->service.submit(request)) s_->publishReply(*full);
+  if (auto full = s_->service.submit(request)) {
+    auto lock = s_->guard();  // the reader may be publishing
+    s_->publishReply(*full);
+  }
 }
 
 void DriverRuntime::run(const std::atomic<bool>& stop) {

@@ -121,7 +121,8 @@ class DriverRuntime {
   const std::string& replyChannel() const;
 
   // A register request from the bus: queued and answered on REG_REPLY when
-  // served (at once, refused, when the queue is full).
+  // served (at once, refused, when the queue is full).  Call it from run()'s
+  // thread, i.e. from Transport::poll, as LCM's handler does.
   void submit(const vn::reg_request_t& request);
 
   // Runs the state machine until `stop` reads true (checked at least every
