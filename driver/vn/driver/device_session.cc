@@ -331,13 +331,6 @@ Status DeviceSession::pump(milliseconds timeout) {
   return Status::Ok();
 }
 
-Status DeviceSession::pumpReady(short revents) {
-  auto n = port_.readReady(buffer_, revents);
-  if (!n) return n.status();
-  deliver(*n);
-  return Status::Ok();
-}
-
 Status DeviceSession::startReaderMode(milliseconds wake) {
   if (wake.count() <= 0) return Status::Error("reader mode needs a wake-up period above 0 ms");
   if (Status s = port_.setBlockingReads(wake); !s) return s;

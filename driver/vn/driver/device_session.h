@@ -117,11 +117,9 @@ class DeviceSession {
   Status writeOutputs(std::span<const OutputRequest> outputs);
 
   // Reads whatever arrived (up to `timeout`) and hands every message to the
-  // handler.  The streaming loop's step.  Error when the port was lost.
+  // handler (one thread; the streaming loop uses pumpBlocking).  Error when
+  // the port was lost.
   Status pump(std::chrono::milliseconds timeout);
-  // The same after the caller's own poll() reported `revents` for
-  // port().fd() (SerialPort::readReady): one read, no second poll.
-  Status pumpReady(short revents);
 
   // Reader mode: blocking reads that wake at least every `wake` with
   // nothing (SerialPort::setBlockingReads), command responses handed over
