@@ -83,16 +83,23 @@ ErrorVector processNoiseDiagonal(const ProcessNoise& n) {
 
 void discretize(const ErrorMatrix& F, const ErrorVector& qc, double T, ErrorMatrix& Phi, ErrorMatrix& Qd) {
   using ekf::kDynamic;
-  const ErrorMatrix FT = F * T;
+  using ekf::kStates;
   // Only the first kDynamic rows of F T are non-zero, so (F T)^2 has only
   // those rows, and in them only F T's first kDynamic columns meet a non-zero
-  // row: 9 x 9 x 25 products instead of 25^3.
-  Phi = FT;
-  Phi.topRows<kDynamic>().noalias() += 0.5 * FT.topLeftCorner<kDynamic, kDynamic>() * FT.topRows<kDynamic>();
+  // row: 9 x 9 x 25 products instead of 25^3 (coefficient-wise: at this size
+  // the blocked GEMM costs more than the arithmetic).
+  Phi = F * T;
+  const Eigen::Matrix<double, kDynamic, kDynamic> FT_dd = Phi.topLeftCorner<kDynamic, kDynamic>();
+  const Eigen::Matrix<double, kDynamic, kStates> FT_top = Phi.topRows<kDynamic>();
+  Phi.topRows<kDynamic>().noalias() += (0.5 * FT_dd).lazyProduct(FT_top);
   Phi.diagonal().array() += 1.0;
-  // F Qc scales the columns of F by qc; Qc F^T is its transpose.
-  const ErrorMatrix FQ = F * qc.asDiagonal();
-  Qd = (FQ + FQ.transpose()) * (0.5 * T * T);
+  // F Qc scales the columns of F by qc (non-zero in F's first kDynamic rows
+  // only); Qc F^T is its transpose.
+  const Eigen::Matrix<double, kDynamic, kStates> FQ = F.topRows<kDynamic>() * qc.asDiagonal();
+  Qd.setZero();
+  Qd.topRows<kDynamic>() = FQ;
+  Qd.leftCols<kDynamic>() += FQ.transpose();
+  Qd *= 0.5 * T * T;
   Qd.diagonal() += qc * T;
 }
 

@@ -35,13 +35,18 @@ class KalmanFilter {
   void predictConstantTail(const Eigen::Matrix<double, A, A>& Phi_aa, const Eigen::Matrix<double, A, N - A>& Phi_as,
                            const Matrix& Q) {
     constexpr int B = N - A;
-    const Eigen::Matrix<double, A, A> Paa = P_.template topLeftCorner<A, A>();
-    const Eigen::Matrix<double, A, B> Pas = P_.template topRightCorner<A, B>();
-    const Eigen::Matrix<double, B, B> Pss = P_.template bottomRightCorner<B, B>();
-    // Rows of the new upper blocks: [Phi_aa Phi_as] P.
-    const Eigen::Matrix<double, A, A> Ma = Phi_aa * Paa + Phi_as * Pas.transpose();
-    const Eigen::Matrix<double, A, B> Ms = Phi_aa * Pas + Phi_as * Pss;
-    const Eigen::Matrix<double, A, A> new_aa = Ma * Phi_aa.transpose() + Ms * Phi_as.transpose();
+    // Rows of the new upper blocks: [Phi_aa Phi_as] P.  Coefficient-wise
+    // (lazy) products: at these sizes Eigen's blocked GEMM spends more on
+    // packing than on the arithmetic.
+    Eigen::Matrix<double, A, A> Ma;
+    Ma.noalias() = Phi_aa.lazyProduct(P_.template topLeftCorner<A, A>());
+    Ma.noalias() += Phi_as.lazyProduct(P_.template bottomLeftCorner<B, A>());
+    Eigen::Matrix<double, A, B> Ms;
+    Ms.noalias() = Phi_aa.lazyProduct(P_.template topRightCorner<A, B>());
+    Ms.noalias() += Phi_as.lazyProduct(P_.template bottomRightCorner<B, B>());
+    Eigen::Matrix<double, A, A> new_aa;
+    new_aa.noalias() = Ma.lazyProduct(Phi_aa.transpose());
+    new_aa.noalias() += Ms.lazyProduct(Phi_as.transpose());
     P_.template topLeftCorner<A, A>() = new_aa;
     P_.template topRightCorner<A, B>() = Ms;
     P_.template bottomLeftCorner<B, A>() = Ms.transpose();
@@ -74,11 +79,18 @@ class KalmanFilter {
     if (llt.info() != Eigen::Success) return false;
     const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
     dx.noalias() = K * dz;
-    Matrix IKH = -K * H;
-    IKH.diagonal().array() += 1.0;
-    tmp_.noalias() = IKH * P_;
-    P_.noalias() = tmp_ * IKH.transpose();
-    P_.noalias() += K * R * K.transpose();
+    // The Joseph form (I - K H) P (I - K H)^T + K R K^T with its products
+    // taken through the M columns of K and H^T instead of as N x N x N:
+    // A = (I - K H) P = P - K (P H^T)^T (P is symmetric), then
+    // A (I - K H)^T = A - (A H^T) K^T.  Same algebra (valid for any K), a
+    // tenth of the work for N = 25, M <= 3.
+    tmp_ = P_;
+    tmp_.noalias() -= K.lazyProduct(PHt.transpose());
+    const Eigen::Matrix<double, N, M> AHt = tmp_.lazyProduct(H.transpose());
+    P_ = tmp_;
+    P_.noalias() -= AHt.lazyProduct(K.transpose());
+    const Eigen::Matrix<double, N, M> KR = K.lazyProduct(R);
+    P_.noalias() += KR.lazyProduct(K.transpose());
     condition();
     return true;
   }
@@ -86,7 +98,15 @@ class KalmanFilter {
   // Symmetrise and keep the variances inside [floor, ceiling]: rounding can
   // otherwise make P indefinite over hours of updates.
   void condition() {
-    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    // 0.5 (P + P^T), one pair at a time (the sum commutes: the same bits as
+    // the whole-matrix expression, without its temporary).
+    for (int j = 1; j < N; ++j) {
+      for (int i = 0; i < j; ++i) {
+        const double m = 0.5 * (P_(i, j) + P_(j, i));
+        P_(i, j) = m;
+        P_(j, i) = m;
+      }
+    }
     for (int i = 0; i < N; ++i) {
       double& d = P_(i, i);
       if (!(d >= floor_(i))) d = floor_(i);  // also catches NaN
