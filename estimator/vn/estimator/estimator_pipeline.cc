@@ -8,22 +8,26 @@
 namespace vn::estimator {
 namespace {
 
+// x - x is +0 for a finite x and NaN for an infinite or NaN one, so a sum of
+// such differences is finite exactly when every value is: one test per
+// message instead of a branch per value (about 70 per INS_STATE at 800 Hz).
 template <std::size_t N>
-bool finite(const double (&v)[N]) {
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
+double spread(const double (&v)[N]) {
+  double sum = 0.0;
+  for (double x : v) sum += x - x;
+  return sum;
 }
 
 bool allFinite(const vn::ins_state_t& m) {
-  for (const auto& row : m.dcm_ned_to_body)
-    if (!finite(row)) return false;
-  return finite(m.quat_xyzw) && finite(m.ypr_deg) && std::isfinite(m.lat_deg) && std::isfinite(m.lon_deg) &&
-         std::isfinite(m.alt_m) && finite(m.pos_ecef_m) && finite(m.vel_ned_mps) && finite(m.vel_body_mps) &&
-         finite(m.vel_ecef_mps) && finite(m.accel_body_mps2) && finite(m.accel_ned_mps2) &&
-         finite(m.linear_accel_body_mps2) && finite(m.linear_accel_ned_mps2) && finite(m.angular_rate_radps) &&
-         finite(m.gyro_bias_radps) && finite(m.accel_bias_mps2) && std::isfinite(m.baro_bias_m) &&
-         finite(m.att_sigma_deg) && finite(m.pos_sigma_ned_m) && finite(m.vel_sigma_ned_mps);
+  double sum = 0.0;
+  for (const auto& row : m.dcm_ned_to_body) sum += spread(row);
+  sum += spread(m.quat_xyzw) + spread(m.ypr_deg) + (m.lat_deg - m.lat_deg) + (m.lon_deg - m.lon_deg) +
+         (m.alt_m - m.alt_m) + spread(m.pos_ecef_m) + spread(m.vel_ned_mps) + spread(m.vel_body_mps) +
+         spread(m.vel_ecef_mps) + spread(m.accel_body_mps2) + spread(m.accel_ned_mps2) +
+         spread(m.linear_accel_body_mps2) + spread(m.linear_accel_ned_mps2) + spread(m.angular_rate_radps) +
+         spread(m.gyro_bias_radps) + spread(m.accel_bias_mps2) + (m.baro_bias_m - m.baro_bias_m) +
+         spread(m.att_sigma_deg) + spread(m.pos_sigma_ned_m) + spread(m.vel_sigma_ned_mps);
+  return sum == 0.0;
 }
 
 bool allFinite(const vn::heave_t& m) {

@@ -131,7 +131,7 @@ class InsNavigator final : public Navigator {
     last_fix_imu_time_ = -1e300;
     ever_fix_ = false;
     rejections_pos_ = rejections_vel_ = 0;
-    hist_count_ = hist_head_ = 0;
+    clearHistory();
     resetAccumulators();
     mag_sum_.setZero();
     mag_n_ = 0;
@@ -386,7 +386,7 @@ class InsNavigator final : public Navigator {
         Eigen::Vector3d::Constant(o_.initial_accel_bias_sigma * kMg), 10.0, sf, mis, mis, mis, sf, mis, mis, mis, sf;
     kf_.covariance() = d.cwiseProduct(d).asDiagonal();
     resetAccumulators();
-    hist_count_ = hist_head_ = 0;
+    clearHistory();
     running_ = true;
     baro_initialized_ = false;
     baro_sum_ = 0.0;
@@ -629,7 +629,7 @@ class InsNavigator final : public Navigator {
     P.block<ekf::kStates, 6>(0, kPos).setZero();
     P.block<3, 3>(kPos, kPos) = (sigma_p.array() + 1.0).square().matrix().asDiagonal();
     P.block<3, 3>(kVel, kVel) = Eigen::Matrix3d::Identity() * (g.has_velocity ? 0.25 : 4.0);
-    hist_count_ = hist_head_ = 0;
+    clearHistory();
     rejections_pos_ = rejections_vel_ = 0;
     if (observer_ != nullptr) observer_->onRestart();
   }
@@ -690,14 +690,13 @@ class InsNavigator final : public Navigator {
     x_.baro_bias += dx(kBaroBias);
     for (int i = 0; i < 3; ++i) x_.gyro_scale.row(i) += dx.segment<3>(kGyroScale + 3 * i).transpose();
     gyro_compensation_ = (Eigen::Matrix3d::Identity() + x_.gyro_scale).inverse();
-    // The history stays consistent with the corrected state.
-    for (std::size_t i = 0; i < hist_count_; ++i) {
-      History& h = hist_[i];
-      h.lat += dlat;
-      h.lon += dlon;
-      h.h += dh;
-      h.v += dv;
-    }
+    // The history stays consistent with the corrected state: its entries are
+    // kept relative to the sum of the corrections (one addition here instead
+    // of one per entry, 1024 of them).
+    hist_corr_.lat += dlat;
+    hist_corr_.lon += dlon;
+    hist_corr_.h += dh;
+    hist_corr_.v += dv;
   }
 
   // ---------------------------------------------------------------- history for latency
@@ -705,13 +704,21 @@ class InsNavigator final : public Navigator {
     double time = 0.0, lat = 0.0, lon = 0.0, h = 0.0;
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
   };
+  // Entries are stored minus hist_corr_ (the feedback corrections since the
+  // history was cleared) and read plus it.
+  void clearHistory() {
+    hist_count_ = hist_head_ = 0;
+    hist_corr_ = History{};
+  }
   void pushHistory() {
-    hist_[hist_head_] = History{x_.time, x_.latitude, x_.longitude, x_.height, x_.v_n};
+    hist_[hist_head_] = History{x_.time, x_.latitude - hist_corr_.lat, x_.longitude - hist_corr_.lon,
+                                x_.height - hist_corr_.h, x_.v_n - hist_corr_.v};
     hist_head_ = (hist_head_ + 1) % hist_.size();
     hist_count_ = std::min(hist_count_ + 1, hist_.size());
   }
-  const History& historyBack(std::size_t k) const {  // k = 0: newest
-    return hist_[(hist_head_ + hist_.size() - 1 - k) % hist_.size()];
+  History historyBack(std::size_t k) const {  // k = 0: newest
+    const History& e = hist_[(hist_head_ + hist_.size() - 1 - k) % hist_.size()];
+    return History{e.time, e.lat + hist_corr_.lat, e.lon + hist_corr_.lon, e.h + hist_corr_.h, e.v + hist_corr_.v};
   }
   // The state at time t (<= now): position and velocity interpolated from the
   // history, attitude and biases the current ones.  False when t is older than
@@ -727,8 +734,8 @@ class InsNavigator final : public Navigator {
       return true;
     }
     for (std::size_t k = 0; k + 1 < hist_count_; ++k) {
-      const History& b = historyBack(k);
-      const History& a = historyBack(k + 1);
+      const History b = historyBack(k);
+      const History a = historyBack(k + 1);
       if (a.time <= t && t <= b.time) {
         const double u = b.time > a.time ? (t - a.time) / (b.time - a.time) : 1.0;
         out.latitude = a.lat + u * (b.lat - a.lat);
@@ -952,6 +959,7 @@ class InsNavigator final : public Navigator {
   Eigen::Matrix3d gyro_compensation_ = Eigen::Matrix3d::Identity();  // (I + S_g)^-1
   std::array<History, 1024> hist_{};
   std::size_t hist_head_ = 0, hist_count_ = 0;
+  History hist_corr_;
 
   bool have_position_ = false;
   Eigen::Vector3d origin_lla_ = Eigen::Vector3d::Zero(), last_lla_ = Eigen::Vector3d::Zero();
