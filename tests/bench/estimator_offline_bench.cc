@@ -145,6 +145,29 @@ void logFile(benchmark::State& state) {
 }
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
 
+// `--log` and `--log --out` with the covariance propagated every 40 ms / 100 ms
+// (navigator.covariance_interval; the default is 20 ms): the accuracy cost
+// of the coarser step is in the README's speed section.
+void logFileCovarianceInterval(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = state.range(1) != 0 ? in.log_path + ".outc" : std::string();
+  vn::estimator::EstimatorConfig config;
+  config.navigator.covariance_interval = static_cast<double>(state.range(0)) * 1e-3;
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
+  }
+  if (!out.empty()) std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+// Arguments: covariance interval [ms], with the output log (1) or without (0).
+BENCHMARK(logFileCovarianceInterval)->Args({40, 0})->Args({100, 0})->Args({40, 1})->Args({100, 1})
+    ->Unit(benchmark::kMillisecond);
+
 // Reading and decoding the IMU/GNSS events alone: LCM's lcm::LogFile (what
 // --log used before) against the buffered reader (lcm_log_io.h).
 void readDecodeLcmLogFile(benchmark::State& state) {

@@ -72,8 +72,8 @@ void BM_NavigatorOffline(benchmark::State& state) {
   state.counters["x_realtime"] = benchmark::Counter(static_cast<double>(state.iterations()) * rec.duration,
                                                     benchmark::Counter::kIsRate);
 }
-// Argument: IMU samples per covariance propagation (8 = the default 10 ms).
-BENCHMARK(BM_NavigatorOffline)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond);
+// Argument: IMU samples per covariance propagation (16 = the default 20 ms).
+BENCHMARK(BM_NavigatorOffline)->Arg(8)->Arg(16)->Arg(32)->Arg(80)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
