@@ -3,6 +3,7 @@
 // on one core, i.e. <= 1.25 us per IMU sample.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct Recording {
   std::vector<vn::nav::ImuSample> imu;
   std::vector<vn::nav::GnssSample> gnss;
   std::vector<std::size_t> gnss_after;  // index of the IMU sample each fix follows
+  std::vector<vn::sim::TruthState> truth;  // at each IMU sample
   double duration = 0.0;
 };
 
@@ -39,6 +41,7 @@ const Recording& recording() {
       imu.has_pressure = true;
       imu.pressure = s.baro.pressure;
       rec.imu.push_back(imu);
+      rec.truth.push_back(s.truth.truth);
       if (s.gnss) {
         rec.gnss.push_back(vn::sim::gnssSampleFromFix(*s.gnss, 0.05));
         rec.gnss_after.push_back(rec.imu.size() - 1);
@@ -74,6 +77,54 @@ void BM_NavigatorOffline(benchmark::State& state) {
 }
 // Argument: IMU samples per covariance propagation (16 = the default 20 ms).
 BENCHMARK(BM_NavigatorOffline)->Arg(8)->Arg(16)->Arg(32)->Arg(80)->Unit(benchmark::kMillisecond);
+
+// Not a speed figure: what the covariance step interval costs in accuracy.
+// One run per interval (argument: IMU samples per step; 16 = the default
+// 20 ms), scored against the simulation's truth every 0.1 s after 60 s: RMS
+// horizontal / vertical position, horizontal velocity, heading, pitch, roll.
+void BM_CovarianceIntervalAccuracy(benchmark::State& state) {
+  const Recording& rec = recording();
+  auto wmm = vn::nav::MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
+  vn::nav::NavigatorOptions o;
+  o.decimal_year = 2026.0;
+  o.covariance_interval = static_cast<double>(state.range(0)) / 800.0;
+  double sum[6] = {0, 0, 0, 0, 0, 0};
+  int n = 0;
+  for (auto _ : state) {
+    auto nav = vn::nav::Navigator::create(o, &*wmm);
+    std::size_t g = 0;
+    for (std::size_t i = 0; i < rec.imu.size(); ++i) {
+      (*nav)->addImu(rec.imu[i]);
+      while (g < rec.gnss.size() && rec.gnss_after[g] == i) (*nav)->addGnss(rec.gnss[g++]);
+      const vn::sim::TruthState& t = rec.truth[i];
+      if (t.time < 60.0 || i % 80 != 0) continue;
+      const vn::nav::NavSolution& sol = (*nav)->solution();
+      if (!sol.valid) continue;
+      const double r = 6378137.0;  // scale of the difference only
+      const double dn = (sol.latitude - t.latitude) * r, de = (sol.longitude - t.longitude) * r * std::cos(t.latitude);
+      Eigen::Quaterniond dq = t.q_nb.conjugate() * sol.q_nb;
+      if (dq.w() < 0.0) dq.coeffs() *= -1.0;
+      const Eigen::Vector3d e_b = 2.0 * dq.vec();  // small rotation, body axes
+      const Eigen::Vector3d e_n = t.q_nb * e_b;
+      sum[0] += dn * dn + de * de;
+      sum[1] += (sol.height - t.height) * (sol.height - t.height);
+      sum[2] += (sol.velocity_ned - t.velocity_ned).head<2>().squaredNorm();
+      sum[3] += e_n.z() * e_n.z();
+      sum[4] += e_b.y() * e_b.y();
+      sum[5] += e_b.x() * e_b.x();
+      ++n;
+    }
+  }
+  const double deg = 180.0 / 3.14159265358979323846;
+  auto rms = [&](int k) { return n > 0 ? std::sqrt(sum[k] / n) : 0.0; };
+  state.counters["horiz_m"] = rms(0);
+  state.counters["vert_m"] = rms(1);
+  state.counters["hvel_mps"] = rms(2);
+  state.counters["heading_deg"] = rms(3) * deg;
+  state.counters["pitch_deg"] = rms(4) * deg;
+  state.counters["roll_deg"] = rms(5) * deg;
+}
+BENCHMARK(BM_CovarianceIntervalAccuracy)->Arg(16)->Arg(32)->Arg(80)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
