@@ -652,9 +652,12 @@ class InsNavigator final : public Navigator {
     ErrorMatrix Phi, Qd;
     discretize(F, qc_, acc_T_, Phi, Qd);
     // The states after the attitude are random walks and constants: their
-    // rows of Phi are the identity.
-    kf_.predictConstantTail<ekf::kDynamic>(Phi.topLeftCorner<ekf::kDynamic, ekf::kDynamic>(),
-                                           Phi.topRightCorner<ekf::kDynamic, ekf::kStates - ekf::kDynamic>(), Qd);
+    // rows of Phi are the identity.  The block taken as "dynamic" is one row
+    // wider than ekf::kDynamic (the first gyro-bias row, an identity row:
+    // the same result): 10 rows fill SSE2's two-double packets, 9 leave a
+    // scalar row in every product.
+    constexpr int kA = ekf::kDynamic + 1;
+    kf_.predictConstantTail<kA>(Phi.topLeftCorner<kA, kA>(), Phi.topRightCorner<kA, ekf::kStates - kA>(), Qd);
     if (observer_ != nullptr) observer_->onPredict(x_.time, Phi, kf_.covariance());
     resetAccumulators();
   }
