@@ -18,6 +18,9 @@ constexpr double kMinFitTime = 30.0;     // s of delayed heave before the fit re
 constexpr double kMinRidge = 0.01;       // share of the fit's diagonal pulling it to the blend
 constexpr double kPriorTime = 3.0;       // s of data the blend prior weighs at first
 constexpr double kCutoffTimeConstant = 60.0;  // s, of the adaptive cut-off following the tracked period
+constexpr double kInitialBiasSigma = 0.05;    // m/s^2, bias + scale error x g, a factory-calibrated MEMS
+constexpr double kMomentPriorTime = 10.0;     // s the initial period and amplitude weigh in the moments
+constexpr double kMinDelayedMomentTime = 30.0;  // s of delayed heave before its moments replace the real-time ones
 
 std::size_t windowFor(const HeaveOptions& o) {
   return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
@@ -39,7 +42,14 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"adaptive_cutoff_ratio", &o.adaptive_cutoff_ratio, 0.0, 10.0},
                                 {"min_cutoff_freq", &o.min_cutoff_freq, 0.0, 100.0},
                                 {"bias_time_constant", &o.bias_time_constant, 0.0, 1e6},
-                                {"fit_time_constant", &o.fit_time_constant, 0.0, 1e6}});
+                                {"fit_time_constant", &o.fit_time_constant, 0.0, 1e6},
+                                {"realtime_kalman", &o.realtime_kalman, 0.0, 1.0},
+                                {"wave_frequency_ratio", &o.wave_frequency_ratio, 0.0, 10.0},
+                                {"wave_model_damping", &o.wave_model_damping, 0.0, 10.0},
+                                {"wave_model_spread", &o.wave_model_spread, 0.0, 10.0},
+                                {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
+                                {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
+                                {"accel_bias_walk", &o.accel_bias_walk, 0.0, 1.0}});
       !s.ok())
     return s;
   if (Status s = validate(o); !s.ok()) return s;
@@ -74,6 +84,20 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.bias_time_constant must be >= 10 s");
   if (!finite(o.fit_time_constant) || (o.fit_time_constant != 0.0 && o.fit_time_constant < 30.0))
     return Status::Error("heave.fit_time_constant must be 0 (no fit) or >= 30 s");
+  if (o.realtime_kalman != 0.0 && o.realtime_kalman != 1.0)
+    return Status::Error("heave.realtime_kalman must be 0 (complementary chain) or 1 (oscillator Kalman filter)");
+  if (!finite(o.wave_frequency_ratio) || o.wave_frequency_ratio < 0.2 || o.wave_frequency_ratio > 5.0)
+    return Status::Error("heave.wave_frequency_ratio must be within [0.2, 5]");
+  if (!finite(o.wave_model_damping) || o.wave_model_damping < 0.01 || o.wave_model_damping > 2.0)
+    return Status::Error("heave.wave_model_damping must be within [0.01, 2]");
+  if (!finite(o.wave_model_spread) || o.wave_model_spread < 0.0 || o.wave_model_spread > 1.0)
+    return Status::Error("heave.wave_model_spread must be within [0, 1]");
+  if (!finite(o.moment_time_constant) || o.moment_time_constant < 10.0)
+    return Status::Error("heave.moment_time_constant must be >= 10 s");
+  if (!finite(o.accel_noise_density) || o.accel_noise_density <= 0.0)
+    return Status::Error("heave.accel_noise_density must be > 0 m/s^2/sqrt(Hz) (VN-200: 1.37e-3)");
+  if (!finite(o.accel_bias_walk) || o.accel_bias_walk < 0.0)
+    return Status::Error("heave.accel_bias_walk must be >= 0 m/s^2/sqrt(s)");
   return Status::Ok();
 }
 
@@ -113,6 +137,43 @@ void HeaveFilter::reset() {
   frozen_cutoff_ = 0.0;
   freeze_block_ = 0;
   if (enabled_) blendCoefficients(cutoff(options_.heave_cutoff_freq), g_);
+  // The wave model starts from register 116's initial period and amplitude.
+  m0_ = 0.5 * options_.initial_wave_amplitude * options_.initial_wave_amplitude;
+  m2_ = m0_ * omega0_ * omega0_;
+  moment_time_ = 0.0;
+  moments_from_delayed_ = false;
+  delayed_moment_time_ = dm0_ = dm2_ = 0.0;
+  last_delayed_ = 0.0;
+  have_last_delayed_ = false;
+  if (enabled_) kalman_.reset(waveModel(), 0.0, kInitialBiasSigma);
+}
+
+bool HeaveFilter::useKalman() const {
+  return options_.realtime_kalman != 0.0 && options_.heave_cutoff_freq <= 0.0;
+}
+
+WaveModel HeaveFilter::waveModel() const {
+  WaveModel m;
+  const double m0 = moments_from_delayed_ ? dm0_ : m0_;
+  const double m2 = moments_from_delayed_ ? dm2_ : m2_;
+  const double zero_crossing = std::sqrt(std::max(m2, 1e-12) / std::max(m0, 1e-12));
+  m.omega = std::clamp(options_.wave_frequency_ratio * zero_crossing, kTwoPi / options_.max_wave_period,
+                       kTwoPi / kShortestPeriod);
+  m.damping = options_.wave_model_damping;
+  m.spread = options_.wave_model_spread;
+  m.heave_variance = std::max(m0, 0.5 * options_.min_wave_amplitude * options_.min_wave_amplitude);
+  m.noise_density = options_.accel_noise_density;
+  m.bias_walk = options_.accel_bias_walk;
+  return m;
+}
+
+void HeaveFilter::updateMoments(double dt, double z, double rate) {
+  // Running means at first (after a prior worth kMomentPriorTime), then
+  // exponential with the configured memory.
+  moment_time_ += dt;
+  const double tau = std::clamp(moment_time_ + kMomentPriorTime, kMomentPriorTime, options_.moment_time_constant);
+  m0_ += dt / tau * (z * z - m0_);
+  m2_ += dt / tau * (rate * rate - m2_);
 }
 
 void HeaveFilter::blendCoefficients(double w, double g[3]) const {
@@ -186,8 +247,17 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   if (!fitted_) blendCoefficients(wh, g_);
   const double* h = heave_chain_.x;
   const double c0 = g_[0] * wh * wh * wh, c1 = g_[1] * wh * wh, c2 = g_[2] * wh;
-  output_.heave = h[3] + c2 * h[2] + c1 * h[1] + c0 * h[0];
-  if (wr == wh) {
+  const bool kalman = useKalman();
+  if (kalman) {
+    kalman_.update(dt, accel_down);
+    output_.heave = kalman_.heave();
+    updateMoments(dt, kalman_.heave(), kalman_.heaveRate());
+  } else {
+    output_.heave = h[3] + c2 * h[2] + c1 * h[1] + c0 * h[0];
+  }
+  if (kalman && options_.heave_rate_cutoff_freq <= 0.0) {
+    output_.heave_rate = kalman_.heaveRate();
+  } else if (wr == wh) {
     // The rate is s times the heave filter: the same coefficients one
     // derivative up the same chain.
     output_.heave_rate = h[4] + c2 * h[3] + c1 * h[2] + c0 * h[1];
@@ -203,7 +273,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
   output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
   trackPeriod(time);
-  output_.wave_period = kTwoPi / omega0_;
+  output_.wave_period = kalman ? kTwoPi / kalman_.model().omega : kTwoPi / omega0_;
 
   block_sum_ += a * dt;
   block_bias_ += bias_ * dt;
@@ -223,6 +293,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   // keeps its own centre time, so the delayed stamp never assumes the step.
   if (block_time_ + 0.5 * dt >= kDecimatedStep) {
     pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_, block_bias_ / block_time_);
+    if (kalman) kalman_.setModel(waveModel());
     block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
     snapshot_taken_ = false;
@@ -309,6 +380,20 @@ void HeaveFilter::computeDelayed() {
   for (std::size_t i = 0; i < n; ++i) mean_bias += at(i).bias;
   window_bias_ = mean_bias / static_cast<double>(n) + 8.0 * c2 / (span * span);
   have_window_bias_ = true;
+  // The delayed heave's spectral moments, for the real-time wave model.
+  if (have_last_delayed_) {
+    const double step = at(centre).time - output_.delayed_time;
+    if (step > 0.0) {
+      const double rate = (output_.delayed_heave - last_delayed_) / step;
+      delayed_moment_time_ += step;
+      const double tau = std::min(delayed_moment_time_, options_.moment_time_constant);
+      dm0_ += step / tau * (output_.delayed_heave * output_.delayed_heave - dm0_);
+      dm2_ += step / tau * (rate * rate - dm2_);
+      if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
+    }
+  }
+  last_delayed_ = output_.delayed_heave;
+  have_last_delayed_ = true;
   output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
   fitToDelayed(output_.delayed_heave);

@@ -38,6 +38,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vn/nav/heave_wave_kalman.h"
 #include "vn/nav/status.h"
 
 namespace vn::nav {
@@ -66,6 +67,21 @@ struct HeaveOptions {
   // s, memory of the least-squares fit of the real-time filter to the delayed
   // heave; 0 keeps the blend at the tracked period.
   double fit_time_constant = 0.0;
+  // Real-time design.  1: the oscillator Kalman filter (heave_wave_kalman.h)
+  // on a wave model at the tracked frequency; 0: the complementary chain
+  // above.  A fixed heave_cutoff_freq (register 116) always selects the
+  // chain at that cut-off, so the register's field keeps its meaning.
+  double realtime_kalman = 1.0;
+  // The wave model: natural frequency = wave_frequency_ratio * sqrt(m2 / m0),
+  // the zero-crossing frequency of the delayed heave (of the real-time heave
+  // before the delayed one exists); each resonator's damping, and the spread
+  // of the two resonators about it (heave_wave_kalman.h).
+  double wave_frequency_ratio = 1.0;
+  double wave_model_damping = 0.1;
+  double wave_model_spread = 0.0;
+  double moment_time_constant = 100.0;  // s, memory of the spectral moments m0, m2
+  double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
+  double accel_bias_walk = 1e-5;         // m/s^2/sqrt(s), the bias state's random walk
 };
 
 // Reads the `heave` mapping (unknown keys are an error naming the key).
@@ -111,6 +127,9 @@ class HeaveFilter {
   void computeDelayed();
   void fitToDelayed(double delayed_heave);
   void blendCoefficients(double w, double g[3]) const;
+  bool useKalman() const;
+  WaveModel waveModel() const;
+  void updateMoments(double dt, double z, double rate);
 
   HeaveOptions options_;
   HeaveOutput output_;
@@ -150,6 +169,15 @@ class HeaveFilter {
   bool fitted_ = false;
   double frozen_cutoff_ = 0.0;       // rad/s, adaptive cut-off held for the fit; 0: moving
   std::size_t freeze_block_ = 0;     // first block whose snapshot used it
+  // Oscillator Kalman filter and the spectral moments its model follows.
+  WaveKalman kalman_;
+  double m0_ = 0.0, m2_ = 0.0;       // m^2, (m/s)^2: mean squares of heave and rate
+  double moment_time_ = 0.0;         // s accumulated in m0_, m2_
+  bool moments_from_delayed_ = false;
+  double delayed_moment_time_ = 0.0;  // s of delayed heave accumulated
+  double dm0_ = 0.0, dm2_ = 0.0;      // the delayed heave's moments
+  double last_delayed_ = 0.0;
+  bool have_last_delayed_ = false;
 };
 
 }  // namespace vn::nav
