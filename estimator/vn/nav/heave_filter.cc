@@ -18,6 +18,8 @@ constexpr double kMinFitTime = 30.0;     // s of delayed heave before the fit re
 constexpr double kMinRidge = 0.01;       // share of the fit's diagonal pulling it to the blend
 constexpr double kPriorTime = 3.0;       // s of data the blend prior weighs at first
 constexpr double kCutoffTimeConstant = 60.0;  // s, of the adaptive cut-off following the tracked period
+constexpr double kMaxAcceleration = 1000.0;   // m/s^2: beyond any accelerometer's range (VN-200: 16 g); ignored
+constexpr double kMinWaveDamping = 0.05, kMaxWaveDamping = 0.5;  // of the wave model's resonators
 constexpr double kInitialBiasSigma = 0.05;    // m/s^2, bias + scale error x g, a factory-calibrated MEMS
 constexpr double kMomentPriorTime = 10.0;     // s the initial period and amplitude weigh in the moments
 constexpr double kMinDelayedMomentTime = 30.0;  // s of delayed heave before its moments replace the real-time ones
@@ -45,7 +47,7 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"fit_time_constant", &o.fit_time_constant, 0.0, 1e6},
                                 {"realtime_kalman", &o.realtime_kalman, 0.0, 1.0},
                                 {"wave_frequency_ratio", &o.wave_frequency_ratio, 0.0, 10.0},
-                                {"wave_model_damping", &o.wave_model_damping, 0.0, 10.0},
+                                {"wave_damping_per_width", &o.wave_damping_per_width, 0.0, 10.0},
                                 {"wave_model_spread", &o.wave_model_spread, 0.0, 10.0},
                                 {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
                                 {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
@@ -88,8 +90,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.realtime_kalman must be 0 (complementary chain) or 1 (oscillator Kalman filter)");
   if (!finite(o.wave_frequency_ratio) || o.wave_frequency_ratio < 0.2 || o.wave_frequency_ratio > 5.0)
     return Status::Error("heave.wave_frequency_ratio must be within [0.2, 5]");
-  if (!finite(o.wave_model_damping) || o.wave_model_damping < 0.01 || o.wave_model_damping > 2.0)
-    return Status::Error("heave.wave_model_damping must be within [0.01, 2]");
+  if (!finite(o.wave_damping_per_width) || o.wave_damping_per_width < 0.01 || o.wave_damping_per_width > 2.0)
+    return Status::Error("heave.wave_damping_per_width must be within [0.01, 2]");
   if (!finite(o.wave_model_spread) || o.wave_model_spread < 0.0 || o.wave_model_spread > 1.0)
     return Status::Error("heave.wave_model_spread must be within [0, 1]");
   if (!finite(o.moment_time_constant) || o.moment_time_constant < 10.0)
@@ -140,11 +142,13 @@ void HeaveFilter::reset() {
   // The wave model starts from register 116's initial period and amplitude.
   m0_ = 0.5 * options_.initial_wave_amplitude * options_.initial_wave_amplitude;
   m2_ = m0_ * omega0_ * omega0_;
+  // A start as wide as the JONSWAP sea (eps 0.63).
+  m4_ = m2_ * omega0_ * omega0_ / (1.0 - 0.63 * 0.63);
   moment_time_ = 0.0;
   moments_from_delayed_ = false;
-  delayed_moment_time_ = dm0_ = dm2_ = 0.0;
-  last_delayed_ = 0.0;
-  have_last_delayed_ = false;
+  delayed_moment_time_ = dm0_ = dm2_ = dm4_ = 0.0;
+  last_delayed_ = last_delayed_rate_ = 0.0;
+  delayed_history_ = 0;
   if (enabled_) kalman_.reset(waveModel(), 0.0, kInitialBiasSigma);
 }
 
@@ -156,10 +160,12 @@ WaveModel HeaveFilter::waveModel() const {
   WaveModel m;
   const double m0 = moments_from_delayed_ ? dm0_ : m0_;
   const double m2 = moments_from_delayed_ ? dm2_ : m2_;
+  const double m4 = moments_from_delayed_ ? dm4_ : m4_;
+  const double width = std::sqrt(std::max(0.0, 1.0 - m2 * m2 / std::max(m0 * m4, 1e-24)));
   const double zero_crossing = std::sqrt(std::max(m2, 1e-12) / std::max(m0, 1e-12));
   m.omega = std::clamp(options_.wave_frequency_ratio * zero_crossing, kTwoPi / options_.max_wave_period,
                        kTwoPi / kShortestPeriod);
-  m.damping = options_.wave_model_damping;
+  m.damping = std::clamp(options_.wave_damping_per_width * width, kMinWaveDamping, kMaxWaveDamping);
   m.spread = options_.wave_model_spread;
   m.heave_variance = std::max(m0, 0.5 * options_.min_wave_amplitude * options_.min_wave_amplitude);
   m.noise_density = options_.accel_noise_density;
@@ -167,13 +173,14 @@ WaveModel HeaveFilter::waveModel() const {
   return m;
 }
 
-void HeaveFilter::updateMoments(double dt, double z, double rate) {
+void HeaveFilter::updateMoments(double dt, double z, double rate, double accel) {
   // Running means at first (after a prior worth kMomentPriorTime), then
   // exponential with the configured memory.
   moment_time_ += dt;
   const double tau = std::clamp(moment_time_ + kMomentPriorTime, kMomentPriorTime, options_.moment_time_constant);
   m0_ += dt / tau * (z * z - m0_);
   m2_ += dt / tau * (rate * rate - m2_);
+  m4_ += dt / tau * (accel * accel - m4_);
 }
 
 void HeaveFilter::blendCoefficients(double w, double g[3]) const {
@@ -205,7 +212,8 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     output_.time = time;
     return;
   }
-  if (!std::isfinite(time) || !std::isfinite(dt) || !std::isfinite(accel_down) || dt <= 0.0 || dt > kMaxGap)
+  if (!std::isfinite(time) || !std::isfinite(dt) || !std::isfinite(accel_down) || dt <= 0.0 || dt > kMaxGap ||
+      std::abs(accel_down) > kMaxAcceleration)
     return;
   if (started_ && time <= last_time_) return;  // out of order or duplicated
   if (started_ && time - last_time_ > kMaxGap) reset();
@@ -251,7 +259,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   if (kalman) {
     kalman_.update(dt, accel_down);
     output_.heave = kalman_.heave();
-    updateMoments(dt, kalman_.heave(), kalman_.heaveRate());
+    updateMoments(dt, kalman_.heave(), kalman_.heaveRate(), kalman_.waveAcceleration());
   } else {
     output_.heave = h[3] + c2 * h[2] + c1 * h[1] + c0 * h[0];
   }
@@ -273,7 +281,10 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
   output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
   trackPeriod(time);
-  output_.wave_period = kalman ? kTwoPi / kalman_.model().omega : kTwoPi / omega0_;
+  // The tracked period is the zero-crossing one in both designs (the wave
+  // model's centre is wave_frequency_ratio times its frequency).
+  output_.wave_period =
+      kalman ? kTwoPi * options_.wave_frequency_ratio / kalman_.model().omega : kTwoPi / omega0_;
 
   block_sum_ += a * dt;
   block_bias_ += bias_ * dt;
@@ -381,19 +392,25 @@ void HeaveFilter::computeDelayed() {
   window_bias_ = mean_bias / static_cast<double>(n) + 8.0 * c2 / (span * span);
   have_window_bias_ = true;
   // The delayed heave's spectral moments, for the real-time wave model.
-  if (have_last_delayed_) {
+  // (rate and acceleration by differences at 20 Hz: 0.1 % low at 4 s).
+  if (delayed_history_ > 0) {
     const double step = at(centre).time - output_.delayed_time;
     if (step > 0.0) {
       const double rate = (output_.delayed_heave - last_delayed_) / step;
-      delayed_moment_time_ += step;
-      const double tau = std::min(delayed_moment_time_, options_.moment_time_constant);
-      dm0_ += step / tau * (output_.delayed_heave * output_.delayed_heave - dm0_);
-      dm2_ += step / tau * (rate * rate - dm2_);
-      if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
+      if (delayed_history_ > 1) {
+        const double accel = (rate - last_delayed_rate_) / step;
+        delayed_moment_time_ += step;
+        const double tau = std::min(delayed_moment_time_, options_.moment_time_constant);
+        dm0_ += step / tau * (output_.delayed_heave * output_.delayed_heave - dm0_);
+        dm2_ += step / tau * (rate * rate - dm2_);
+        dm4_ += step / tau * (accel * accel - dm4_);
+        if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
+      }
+      last_delayed_rate_ = rate;
     }
   }
   last_delayed_ = output_.delayed_heave;
-  have_last_delayed_ = true;
+  delayed_history_ = std::min(delayed_history_ + 1, 2);
   output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
   fitToDelayed(output_.delayed_heave);

@@ -74,14 +74,17 @@ struct HeaveOptions {
   double realtime_kalman = 1.0;
   // The wave model: natural frequency = wave_frequency_ratio * sqrt(m2 / m0),
   // the zero-crossing frequency of the delayed heave (of the real-time heave
-  // before the delayed one exists); each resonator's damping, and the spread
-  // of the two resonators about it (heave_wave_kalman.h).
+  // before the delayed one exists), and the spread of the two resonators
+  // about it (heave_wave_kalman.h).
   double wave_frequency_ratio = 1.0;
-  double wave_model_damping = 0.1;
+  // Each resonator's damping is wave_damping_per_width * eps (within
+  // [0.05, 0.5]), eps = sqrt(1 - m2^2 / (m0 m4)) the spectral width of the
+  // same heave: narrow for a swell (a sine: 0), 0.63 for the sim's JONSWAP.
+  double wave_damping_per_width = 0.4;
   double wave_model_spread = 0.0;
   double moment_time_constant = 100.0;  // s, memory of the spectral moments m0, m2
   double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
-  double accel_bias_walk = 1e-5;         // m/s^2/sqrt(s), the bias state's random walk
+  double accel_bias_walk = 1e-4;         // m/s^2/sqrt(s), the bias state's random walk
 };
 
 // Reads the `heave` mapping (unknown keys are an error naming the key).
@@ -129,7 +132,7 @@ class HeaveFilter {
   void blendCoefficients(double w, double g[3]) const;
   bool useKalman() const;
   WaveModel waveModel() const;
-  void updateMoments(double dt, double z, double rate);
+  void updateMoments(double dt, double z, double rate, double accel);
 
   HeaveOptions options_;
   HeaveOutput output_;
@@ -171,13 +174,13 @@ class HeaveFilter {
   std::size_t freeze_block_ = 0;     // first block whose snapshot used it
   // Oscillator Kalman filter and the spectral moments its model follows.
   WaveKalman kalman_;
-  double m0_ = 0.0, m2_ = 0.0;       // m^2, (m/s)^2: mean squares of heave and rate
+  double m0_ = 0.0, m2_ = 0.0, m4_ = 0.0;  // mean squares of heave, rate, acceleration
   double moment_time_ = 0.0;         // s accumulated in m0_, m2_
   bool moments_from_delayed_ = false;
   double delayed_moment_time_ = 0.0;  // s of delayed heave accumulated
-  double dm0_ = 0.0, dm2_ = 0.0;      // the delayed heave's moments
-  double last_delayed_ = 0.0;
-  bool have_last_delayed_ = false;
+  double dm0_ = 0.0, dm2_ = 0.0, dm4_ = 0.0;  // the delayed heave's moments
+  double last_delayed_ = 0.0, last_delayed_rate_ = 0.0;
+  int delayed_history_ = 0;           // delayed values seen (0, 1, 2+)
 };
 
 }  // namespace vn::nav

@@ -51,6 +51,7 @@ class WaveKalman {
 
   double heave() const { return model_.omega * x_(1); }
   double heaveRate() const { return model_.omega * x_(2); }
+  double waveAcceleration() const { return model_.omega * x_(3); }
   double bias() const { return x_(4); }
   double heaveSigma() const;
   const WaveModel& model() const { return model_; }
