@@ -1,6 +1,7 @@
 // HeaveFilter on synthetic signals with exact answers, and its options.
 #include "vn/nav/heave_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -80,7 +81,57 @@ TEST_P(HeaveSine, RealTimeHeaveWithinOneCentimetre) {
 // its 2 %.  Kept with the bounds, disabled so the suite stays green:
 // --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSine, ::testing::Values(4.0, 8.0));
+// At 15 s the delayed heave measures 0.86 cm (bound 0.5 cm: its window's
+// quadratic detrend takes part of a 15 s wave); the real-time heave meets
+// its bound (0.48 cm with the oscillator Kalman filter) and runs below.
 INSTANTIATE_TEST_SUITE_P(DISABLED_LongPeriod, HeaveSine, ::testing::Values(15.0));
+
+class HeaveSineLongPeriod : public ::testing::TestWithParam<double> {};
+
+TEST_P(HeaveSineLongPeriod, RealTimeHeaveWithinOneCentimetre) {
+  const SineScore s = sineRun(GetParam());
+  EXPECT_LT(s.realtime_rms, 0.01);
+}
+INSTANTIATE_TEST_SUITE_P(Periods, HeaveSineLongPeriod, ::testing::Values(15.0));
+
+// Register 116: a non-zero HeaveCutoffFreq is "used instead of the adaptive
+// cut-off frequency" whatever the design: the chain at that cut-off, the
+// same output bit for bit as with the chain chosen explicitly.
+TEST(HeaveFilter, FixedHeaveCutoffSelectsTheChainAtThatCutoff) {
+  HeaveOptions fixed;
+  fixed.heave_cutoff_freq = 0.1;
+  HeaveOptions chain = fixed;
+  chain.realtime_kalman = 0.0;
+  HeaveFilter a(fixed), b(chain), kalman(HeaveOptions{});
+  const double w = kTwoPi / 8.0, dt = 1.0 / 800.0;
+  double differs_from_kalman = 0.0;
+  for (int i = 1; i <= 800 * 120; ++i) {
+    const double t = i * dt;
+    const double acc = -w * w * std::cos(w * t) + 0.01;
+    a.update(t, dt, acc);
+    b.update(t, dt, acc);
+    kalman.update(t, dt, acc);
+    ASSERT_EQ(a.output().heave, b.output().heave) << i;
+    ASSERT_EQ(a.output().heave_rate, b.output().heave_rate) << i;
+    differs_from_kalman = std::max(differs_from_kalman, std::abs(a.output().heave - kalman.output().heave));
+  }
+  EXPECT_GT(differs_from_kalman, 1e-4);  // the default design is another filter
+  auto bad = heaveOptionsFromYaml(YAML::Load("{realtime_kalman: 0.5}"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("heave.realtime_kalman"), std::string::npos) << bad.message();
+}
+
+// The complementary chain stays selectable (realtime_kalman: 0) and keeps
+// meeting the pure-sine bound it met as the default.
+TEST(HeaveFilter, ComplementaryChainStillMeetsTheSineBound) {
+  HeaveOptions o;
+  o.realtime_kalman = 0.0;
+  for (const double period : {4.0, 8.0}) {
+    const SineScore s = runSine(o, 1.0, period, 0.02, 400.0, 200.0);
+    EXPECT_LT(s.realtime_rms, 0.01) << period;
+    EXPECT_NEAR(s.period, period, 0.02 * period);
+  }
+}
 
 }  // namespace
 }  // namespace vn::nav

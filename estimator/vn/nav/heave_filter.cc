@@ -251,11 +251,12 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   adaptive_cutoff_ += dt / kCutoffTimeConstant * (targetCutoff() - adaptive_cutoff_);
   const double wh = cutoff(options_.heave_cutoff_freq);
   const double wr = cutoff(options_.heave_rate_cutoff_freq);
-  step(heave_chain_, wh);
+  // The chain runs only when it is the design (the Kalman filter needs none).
+  const bool kalman = useKalman();
+  if (!kalman) step(heave_chain_, wh);
   if (!fitted_) blendCoefficients(wh, g_);
   const double* h = heave_chain_.x;
   const double c0 = g_[0] * wh * wh * wh, c1 = g_[1] * wh * wh, c2 = g_[2] * wh;
-  const bool kalman = useKalman();
   if (kalman) {
     kalman_.update(dt, accel_down);
     output_.heave = kalman_.heave();
