@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/allocation_counter.h"
+
 namespace vn::nav {
 namespace {
 
@@ -119,6 +121,27 @@ TEST(HeaveFilter, FixedHeaveCutoffSelectsTheChainAtThatCutoff) {
   auto bad = heaveOptionsFromYaml(YAML::Load("{realtime_kalman: 0.5}"));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.message().find("heave.realtime_kalman"), std::string::npos) << bad.message();
+}
+
+// Allocation-free after construction, in both designs, through the wave
+// model's changes (the tracked moments move every 20 Hz block), the delayed
+// window's recomputation and a gap that restarts the filter.
+TEST(HeaveFilter, UpdateIsAllocationFreeInBothDesigns) {
+  for (const double design : {1.0, 0.0}) {
+    HeaveOptions o;
+    o.realtime_kalman = design;
+    HeaveFilter f(o);
+    const double dt = 1.0 / 800.0;
+    double t = 0.0;
+    const long before = vn::test::allocations();
+    for (int i = 1; i <= 800 * 180; ++i) {
+      t += (i == 800 * 60) ? 2.0 : dt;
+      const double w = kTwoPi / (6.0 + 2.0 * std::sin(t / 50.0));
+      f.update(t, dt, -w * w * std::cos(w * t));
+    }
+    EXPECT_EQ(vn::test::allocations() - before, 0) << design;
+    EXPECT_TRUE(f.output().has_delayed) << design;
+  }
 }
 
 // The complementary chain stays selectable (realtime_kalman: 0) and keeps
