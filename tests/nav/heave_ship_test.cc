@@ -135,25 +135,24 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
 }
 
 // Measured with the default real-time design, the oscillator Kalman filter
-// (heave_wave_kalman.h: a double resonator at the delayed heave's
-// zero-crossing frequency, damping 0.4 x its spectral width), RMS 200-500 s
-// (noise-free input in brackets: the model's own distortion; the rest is
-// accelerometer noise and bias): Hs 0.5 m Tp 4 s 0.95 cm (0.67), Hs 2 m Tp 4 s
-// 1.88 cm (1.29), Hs 1 m Tp 6 s 1.73 cm (1.36), Hs 2 m Tp 8 s 3.47 cm (2.61),
-// Hs 0.5 m Tp 20 s 3.71 cm (3.33), limit 4 cm; Hs 5 m Tp 10 s 8.56 cm (6.50),
-// limit 10.  (The complementary chain, realtime_kalman: 0, measured 1.05,
-// 2.06, 1.91, 4.17, 6.42 and 9.09 cm.)
+// (heave_wave_kalman.h: a double resonator with two zeros at s = 0, at the
+// delayed heave's zero-crossing frequency, damping 0.4 x its spectral
+// width), RMS 200-500 s (noise-free input in brackets: the model's own
+// distortion; the rest is accelerometer noise and bias): Hs 0.5 m Tp 4 s
+// 0.74 cm (0.52), Hs 2 m Tp 4 s 1.37 cm (0.93), Hs 1 m Tp 6 s 1.36 cm (1.00),
+// Hs 2 m Tp 8 s 2.65 cm (1.96), Hs 0.5 m Tp 20 s 3.29 cm (2.99), limit 4 cm;
+// Hs 5 m Tp 10 s 5.42 cm (3.89), limit 10.  (One zero: 0.95, 1.88, 1.73,
+// 3.47, 3.71, 8.56 cm; the complementary chain, realtime_kalman: 0: 1.05,
+// 2.06, 1.91, 4.17, 6.42, 9.09 cm.)
 INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
                          ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
                                            Case{5.0, 10.0, 15}, Case{2.0, 8.0, 14}, Case{0.5, 20.0, 18}));
-// NOT MET, measured (noise-free in brackets): Hs 3 m Tp 14 s 8.80 cm (6.55,
-// limit 6), Hs 5 m Tp 20 s 13.2 cm (10.9, limit 10); the complementary chain
-// 13.9 and 20.8 cm.  Both parts are large: the model's distortion (the sea's
-// spectrum is not a double resonator: a zero at s = 0 lets the model keep
-// power as w^2 below the band, where the JONSWAP sea has none below 0.5 wp)
-// and accelerometer noise and in-run bias double integrated in the band.
-// Tried and worse: two resonators spread +-15 % (Hs 5 m Tp 20 s 27 cm),
-// damping 0.55 x width, the model centred at 0.85 or 1.15 x the
+// NOT MET, measured (noise-free in brackets): Hs 3 m Tp 14 s 7.13 cm (5.32,
+// limit 6), Hs 5 m Tp 20 s 13.8 cm (13.4, limit 10); with one zero 8.80 and
+// 13.2 cm, the complementary chain 13.9 and 20.8 cm.  At 20 s it is the
+// model's distortion: the sea's spectrum is not a double resonator.
+// Tried and worse (one zero): two resonators spread +-15 % (Hs 5 m Tp 20 s
+// 27 cm), damping 0.55 x width, the model centred at 0.85 or 1.15 x the
 // zero-crossing frequency, bias walk 1e-5 or 3e-4 m/s^2/sqrt(s).
 INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime,
                          ::testing::Values(Case{3.0, 14.0, 16}, Case{5.0, 20.0, 17}));

@@ -14,7 +14,8 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 
-// var z = (1 / 2 pi) int |w0 j w / D(j w)|^2 dw over all w (both signs):
+// var z = (1 / 2 pi) int |w0 j w / D(j w)|^2 dw over all w (both signs; for
+// two zeros |w0^2 (j w)^2 / (D(j w) (j w + w0))|^2):
 // (1 / pi) int_0^inf, by the midpoint rule on a fine grid.
 double heaveVarianceByIntegral(const WaveModel& m) {
   const double w1 = m.omega / (1.0 + m.spread), w2 = m.omega * (1.0 + m.spread);
@@ -26,7 +27,9 @@ double heaveVarianceByIntegral(const WaveModel& m) {
   double sum = 0.0;
   for (int i = 0; i < 400000; ++i) {
     const double w = (i + 0.5) * h;
-    sum += m.omega * m.omega * w * w / (mag2(w, w1) * mag2(w, w2)) * h;
+    const double num = m.zeros == 2 ? std::pow(m.omega * w, 4) / (w * w + m.omega * m.omega)
+                                    : m.omega * m.omega * w * w;
+    sum += num / (mag2(w, w1) * mag2(w, w2)) * h;
   }
   return sum / kTwoPi * 2.0;
 }
@@ -34,15 +37,17 @@ double heaveVarianceByIntegral(const WaveModel& m) {
 TEST(WaveKalman, ModelCovarianceMatchesTheSpectralIntegral) {
   for (const double omega : {0.3, 1.0, 1.6})
     for (const double damping : {0.05, 0.25})
-      for (const double spread : {0.0, 0.2}) {
-        WaveModel m;
-        m.omega = omega;
-        m.damping = damping;
-        m.spread = spread;
-        const double lyapunov = omega * omega * waveModelCovariance(m)(1, 1);
-        EXPECT_NEAR(lyapunov, heaveVarianceByIntegral(m), 1e-3 * lyapunov)
-            << omega << " " << damping << " " << spread;
-      }
+      for (const double spread : {0.0, 0.2})
+        for (const int zeros : {1, 2}) {
+          WaveModel m;
+          m.omega = omega;
+          m.damping = damping;
+          m.spread = spread;
+          m.zeros = zeros;
+          const double lyapunov = std::pow(omega, 2 * zeros) * waveModelCovariance(m)(zeros, zeros);
+          EXPECT_NEAR(lyapunov, heaveVarianceByIntegral(m), 1e-3 * lyapunov)
+              << omega << " " << damping << " " << spread << " " << zeros;
+        }
 }
 
 TEST(WaveKalman, ModelChangeKeepsHeaveAndRate) {
@@ -69,8 +74,9 @@ TEST(WaveKalman, ModelChangeKeepsHeaveAndRate) {
 struct SineResult {
   double rms = 0.0, bias = 0.0;
 };
-SineResult noisySine(double noise_scale) {
+SineResult noisySine(double noise_scale, int zeros = 1) {
   WaveModel m;
+  m.zeros = zeros;
   m.omega = kTwoPi / 10.0;
   m.damping = 0.1;
   m.heave_variance = 0.5;
@@ -89,27 +95,32 @@ SineResult noisySine(double noise_scale) {
     ++n;
   }
   const SineResult r{std::sqrt(se / n), k.bias()};
-  std::printf("[ HEAVE ] WaveKalman sine 1 m 10 s, noise x %.0f: heave RMS %.5f m, bias %.6f m/s^2 (true 0.02)\n",
-              noise_scale, r.rms, r.bias);
+  std::printf("[ HEAVE ] WaveKalman sine 1 m 10 s, %d zero(s), noise x %.0f: heave RMS %.5f m, bias %.6f m/s^2 "
+              "(true 0.02)\n", zeros, noise_scale, r.rms, r.bias);
   return r;
 }
 
 TEST(WaveKalman, NoiseFreeSineWithBiasWithinOneCentimetreAndTheBiasFound) {
-  const SineResult r = noisySine(0.0);
-  EXPECT_LT(r.rms, 0.01);
-  EXPECT_NEAR(r.bias, 0.02, 1e-3);
+  for (const int zeros : {1, 2}) {
+    const SineResult r = noisySine(0.0, zeros);
+    EXPECT_LT(r.rms, 0.01) << zeros;
+    EXPECT_NEAR(r.bias, 0.02, 1e-3) << zeros;
+  }
 }
 
-// NOT MET: with the VN-200's noise the error is 1.95 cm (measured; 0.42 cm
-// without noise, 5.75 cm at 3 x the noise: linear in it).  At this
-// signal-to-noise ratio the filter trusts the acceleration down to where the
-// model's acceleration power (w^6 below w0 for a zero of order one) meets
-// the noise, about 0.15 w0, and double-integrated noise there is amplified
-// (w0 / w)^4; a numerator s^2 (w^8) would move that to about 0.24 w0 (not done).
+// NOT MET: with the VN-200's noise the error is 1.95 cm with one zero and
+// 1.67 cm with two (measured; 0.42 / 0.37 cm without noise, 5.75 cm at 3 x
+// the noise with one zero: linear in it).  At this signal-to-noise ratio the
+// filter trusts the acceleration down to where the model's acceleration
+// power (w^6 below w0 for one zero, w^8 for two) meets the noise, and
+// double-integrated noise there is amplified (w0 / w)^4.  The ship seas
+// (heave_ship_test) have the sea's own spread; this is the pure-sine floor.
 TEST(WaveKalman, DISABLED_NoisySineWithBiasWithinOneCentimetre) {
-  const SineResult r = noisySine(1.0);
-  EXPECT_LT(r.rms, 0.01);
-  EXPECT_NEAR(r.bias, 0.02, 1e-3);
+  for (const int zeros : {1, 2}) {
+    const SineResult r = noisySine(1.0, zeros);
+    EXPECT_LT(r.rms, 0.01) << zeros;
+    EXPECT_NEAR(r.bias, 0.02, 1e-3) << zeros;
+  }
 }
 
 }  // namespace

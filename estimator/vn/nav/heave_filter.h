@@ -82,6 +82,7 @@ struct HeaveOptions {
   // same heave: narrow for a swell (a sine: 0), 0.63 for the sim's JONSWAP.
   double wave_damping_per_width = 0.4;
   double wave_model_spread = 0.0;
+  double wave_model_zeros = 2.0;  // 1 or 2 zeros at s = 0 in the model (heave_wave_kalman.h)
   double moment_time_constant = 100.0;  // s, memory of the spectral moments m0, m2
   double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
   double accel_bias_walk = 1e-4;         // m/s^2/sqrt(s), the bias state's random walk

@@ -28,6 +28,9 @@ namespace vn::nav {
 struct WaveModel {
   double omega = 1.0;              // rad/s, w0, the model's centre frequency
   double spread = 0.0;             // the two resonators at w0 / (1 + spread) and w0 (1 + spread)
+  // Zeros at s = 0: 1 as above; 2: z = w0^2 s^2 / (D(s) (s + w0)) u, power
+  // falling as w^4 below the band (five wave states).
+  int zeros = 1;
   double damping = 0.1;            // zeta of each resonator
   double heave_variance = 0.01;    // m^2, the model's steady-state heave variance (sets u's intensity)
   double noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white accelerometer noise
@@ -36,7 +39,8 @@ struct WaveModel {
 
 class WaveKalman {
  public:
-  static constexpr int kStates = 5;
+  static constexpr int kWaveStates = 5;  // at most; 4 used for zeros = 1
+  static constexpr int kStates = kWaveStates + 1;  // and the bias, last
   using Vector = Eigen::Matrix<double, kStates, 1>;
   using Matrix = Eigen::Matrix<double, kStates, kStates>;
 
@@ -49,10 +53,10 @@ class WaveKalman {
   // One sample of down acceleration `y` [m/s^2], `dt` [s] since the last.
   void update(double dt, double y);
 
-  double heave() const { return model_.omega * x_(1); }
-  double heaveRate() const { return model_.omega * x_(2); }
-  double waveAcceleration() const { return model_.omega * x_(3); }
-  double bias() const { return x_(4); }
+  double heave() const { return scale_ * x_(model_.zeros); }
+  double heaveRate() const { return scale_ * x_(model_.zeros + 1); }
+  double waveAcceleration() const { return scale_ * x_(model_.zeros + 2); }
+  double bias() const { return x_(kStates - 1); }
   double heaveSigma() const;
   const WaveModel& model() const { return model_; }
 
@@ -60,7 +64,9 @@ class WaveKalman {
   void discretise(double dt);
 
   WaveModel model_;
-  double a_[4] = {0.0, 0.0, 0.0, 0.0};  // D(s) = s^4 + a3 s^3 + a2 s^2 + a1 s + a0
+  int order_ = 4;                       // wave states in use: zeros + 3
+  double a_[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // denominator s^n + a_{n-1} s^(n-1) + ... + a0
+  double scale_ = 1.0;                  // w0^zeros: the outputs are scale_ times the states
   double q_ = 0.0;                      // intensity of u
   Vector x_ = Vector::Zero();
   Matrix p_ = Matrix::Zero();
@@ -70,9 +76,9 @@ class WaveKalman {
   double phi_dt_ = -1.0;  // dt the discretisation is for; < 0: stale
 };
 
-// The steady-state covariance of the wave part of `model` (4 x 4, of the
-// canonical states) for unit intensity of u: the solution of
-// F P + P F^T + e4 e4^T = 0.  Exposed for the tests.
-Eigen::Matrix4d waveModelCovariance(const WaveModel& model);
+// The steady-state covariance of the wave part of `model` (of the canonical
+// states; zeros + 3 of them, the rest zero) for unit intensity of u: the
+// solution of F P + P F^T + e_n e_n^T = 0.  Exposed for the tests.
+Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model);
 
 }  // namespace vn::nav
