@@ -10,8 +10,12 @@
 
 namespace {
 
+// state.range(0): the real-time design, 1 the oscillator Kalman filter (the
+// default), 0 the complementary chain.
 void BM_HeaveUpdate(benchmark::State& state) {
-  vn::nav::HeaveFilter f(vn::nav::HeaveOptions{});
+  vn::nav::HeaveOptions options;
+  options.realtime_kalman = static_cast<double>(state.range(0));
+  vn::nav::HeaveFilter f(options);
   const double dt = 1.0 / 800.0, w = 6.283185307179586 / 8.0;
   double t = 0.0;
   // Fill the delay line first so every sample pays the full cost.
@@ -26,7 +30,7 @@ void BM_HeaveUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_HeaveUpdate);
+BENCHMARK(BM_HeaveUpdate)->Arg(1)->Arg(0);
 
 void BM_AhrsPropagateAndUpdate(benchmark::State& state) {
   vn::nav::AhrsFilter ahrs(vn::nav::AhrsOptions{});

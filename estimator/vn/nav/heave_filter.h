@@ -5,6 +5,10 @@
 // estimate that is more accurate, each with the device time it refers to.
 // Parameters are those of the Heave Configuration register (116).
 //
+// Real time, default (realtime_kalman = 1): the oscillator Kalman filter of
+// heave_wave_kalman.h on a wave model whose frequency and width follow the
+// spectral moments of the delayed heave (see the options below).  With
+// realtime_kalman = 0, or a fixed heave_cutoff_freq (register 116):
 // Real time: the bias-removed acceleration drives one fifth-order chain
 // X = a / (s + w_c)^5; the heave is a fixed-pole filter on it,
 //   heave = N(s) X,  N(s) = s^3 + c2 s^2 + c1 s + c0,

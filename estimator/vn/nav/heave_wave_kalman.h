@@ -9,8 +9,12 @@
 // frequency (its power falls as w^2 below the wave band), and the relative
 // degree 3 makes the acceleration z'' a state: in the controllable canonical
 // form xi_1^(4) = -sum a_k xi_1^(k) + u, z = w0 xi_2, z' = w0 xi_3,
-// z'' = w0 xi_4.  A fifth state is the accelerometer bias (a random walk);
-// the measurement is y = z'' + b + n (white noise of the sensor's density).
+// z'' = w0 xi_4.  With zeros = 2 (HeaveFilter's default) the model is
+// z = w0^2 s^2 / (D(s) (s + w0)) u, five canonical states, z = w0^2 xi_3: its
+// power falls as w^4 below the band, so the filter stops trusting the
+// acceleration higher up (less double-integrated noise).  The last state is
+// the accelerometer bias (a random walk); the measurement is
+// y = z'' + b + n (white noise of the sensor's density).
 //
 // Where the wave model has no power the filter does not trust the
 // acceleration, so the double-integrated accelerometer noise below the wave
