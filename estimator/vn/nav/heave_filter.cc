@@ -22,6 +22,7 @@ constexpr double kMaxAcceleration = 1000.0;   // m/s^2: beyond any accelerometer
 constexpr double kMinWaveDamping = 0.05, kMaxWaveDamping = 0.5;  // of the wave model's resonators
 constexpr double kInitialBiasSigma = 0.05;    // m/s^2, bias + scale error x g, a factory-calibrated MEMS
 constexpr double kMomentPriorTime = 10.0;     // s the initial period and amplitude weigh in the moments
+constexpr std::size_t kModelBlocks = 20;  // blocks (1 s) between re-derivations of the wave model
 constexpr double kMinDelayedMomentTime = 30.0;  // s of delayed heave before its moments replace the real-time ones
 
 std::size_t windowFor(const HeaveOptions& o) {
@@ -309,7 +310,11 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   // keeps its own centre time, so the delayed stamp never assumes the step.
   if (block_time_ + 0.5 * dt >= kDecimatedStep) {
     pushDelayed(time - 0.5 * block_time_, block_sum_ / block_time_, block_bias_ / block_time_);
-    if (kalman) kalman_.setModel(waveModel());
+    // The model follows moments with a 100 s memory: re-deriving it (a 25x25
+    // Lyapunov solve and a matrix exponential) once a second instead of at
+    // every 20 Hz block costs nothing in accuracy and most of the filter's
+    // time (0.66 us per 800 Hz sample in vn-estimator --log).
+    if (kalman && blocks_ % kModelBlocks == 0) kalman_.setModel(waveModel());
     block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
     snapshot_taken_ = false;

@@ -159,7 +159,10 @@ void WaveKalman::update(double dt, double y) {
   const Vector k = ph / s;
   x_ += k * (y - (scale_ * x_(a) + x_(b)));
   p_ -= k * ph.transpose();
-  p_ = 0.5 * (p_ + p_.transpose());
+  // Pair by pair: p_ = 0.5 (p_ + p_^T) would read elements it has already
+  // overwritten (Eigen evaluates it in place: transpose aliasing).
+  for (int i = 1; i < kStates; ++i)
+    for (int j = 0; j < i; ++j) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
 }
 
 double WaveKalman::heaveSigma() const {
