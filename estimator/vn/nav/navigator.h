@@ -39,7 +39,7 @@ struct NavigatorOptions {
   double initial_gyro_scale_sigma = 1000.0; // ppm, gyro scale-factor uncertainty (1 sigma)
   double initial_gyro_misalignment_sigma = 0.1;  // deg, per cross-axis term (1 sigma)
   bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
-  double covariance_interval = 0.02;        // s between covariance propagations (and always before an update)
+  double covariance_interval = 0.04;        // s between covariance propagations (and always before an update)
 
   // GNSS.
   double gnss_position_sigma_floor = 0.1;   // m: the receiver's claimed sigma is never taken below this
