@@ -253,14 +253,21 @@ inline std::vector<std::string> simArgs(const std::string& port, int lcm_offset)
           "--duration", "300"};
 }
 
-// Waits until `path` exists (vn-sim creates the pty link at start).
-inline bool waitForPath(const std::string& path, std::chrono::milliseconds timeout) {
-  auto deadline = Clock::now() + timeout;
+// Polls `pred` every `poll` until it holds or `timeout` has passed.
+template <typename Pred>
+bool waitUntil(Pred pred, std::chrono::milliseconds timeout,
+               std::chrono::milliseconds poll = std::chrono::milliseconds(50)) {
+  const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
-    if (std::filesystem::exists(path)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (pred()) return true;
+    std::this_thread::sleep_for(poll);
   }
   return false;
+}
+
+// Waits until `path` exists (vn-sim creates the pty link at start).
+inline bool waitForPath(const std::string& path, std::chrono::milliseconds timeout) {
+  return waitUntil([&] { return std::filesystem::exists(path); }, timeout, std::chrono::milliseconds(20));
 }
 
 }  // namespace vn::driver::testing

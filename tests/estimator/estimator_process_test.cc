@@ -36,6 +36,7 @@ using vn::driver::testing::Clock;
 using vn::driver::testing::Process;
 using vn::driver::testing::uniqueLcm;
 using vn::driver::testing::uniquePath;
+using vn::driver::testing::waitUntil;
 using vn::driver::testing::waitForPath;
 
 const std::string kSim = VN_BINARY_DIR "/tools/vn-sim";
@@ -76,16 +77,6 @@ std::vector<std::uint8_t> bytesWithoutUtime(vn::ins_state_t m) {
   return b;
 }
 
-template <typename Pred>
-bool waitFor(Pred pred, std::chrono::milliseconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
-
 // vn-sim's drive with the white GNSS noise, vn-driver with its
 // default outputs (IMU 400 Hz, GNSS 5 Hz), vn-estimator live; the recorder
 // runs first and the estimator starts before the device streams, so the log
@@ -108,7 +99,7 @@ TEST(EstimatorProcess, LiveBehindDriverTracksTruthAndLogReplayIsBitIdentical) {
                      "--duration", "300", "--seed", "5"});
   ASSERT_TRUE(waitForPath(port, 10s));
   auto driver = std::make_unique<Process>(kDriver, std::vector<std::string>{"--port", port, "--lcm-url", url}, true);
-  ASSERT_TRUE(waitFor([&] { return recorder->count("INS_STATE") > 0; }, 30s)) << "no INS_STATE within 30 s";
+  ASSERT_TRUE(waitUntil([&] { return recorder->count("INS_STATE") > 0; }, 30s)) << "no INS_STATE within 30 s";
   // KMD then KAD as vnctl would send them to the driver (the estimator mirrors them).
   vn::reg_request_t req{};
   req.request_id = 1;
@@ -300,7 +291,7 @@ TEST(EstimatorProcess, OutputPrefixRenamesTheChannels) {
     bus.publish("VN200_IMU", &m);  // not the configured prefix: ignored
     bus.handleTimeout(5);
   }
-  waitFor([&] {
+  waitUntil([&] {
     bus.handleTimeout(20);
     return prefixed >= 20;
   }, 3s);

@@ -34,6 +34,7 @@ using vn::driver::testing::Clock;
 using vn::driver::testing::Process;
 using vn::driver::testing::uniqueLcm;
 using vn::driver::testing::uniquePath;
+using vn::driver::testing::waitUntil;
 
 const std::string kEstimator = VN_BINARY_DIR "/estimator/vn-estimator";
 const std::string kLogplayer = "/usr/bin/lcm-logplayer";
@@ -81,16 +82,6 @@ std::vector<std::uint8_t> encoded(const Msg& m) {
   return b;
 }
 
-template <typename Pred>
-bool waitFor(Pred pred, std::chrono::milliseconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
-
 // 6 s of vn-sim's static scenario published by the test at about real time
 // (every 800 Hz sample as one VN200_IMU, 5 Hz VN200_GNSS), the estimator live
 // with --record; then the record through both readers and lcm-logplayer.
@@ -134,7 +125,7 @@ TEST(EstimatorRecord, RecordIsReadTheSameByLcmAndTheVnReaderAndPlaysInLcmLogplay
     // the final record below.
     for (std::size_t i = 0; i < 20; ++i)
       bus.publish(inputs[i].first, inputs[i].second.data(), static_cast<unsigned>(inputs[i].second.size()));
-    waitFor([&] { return readWithVn(record).size() >= 20; }, 3s);
+    waitUntil([&] { return readWithVn(record).size() >= 20; }, 3s);
     std::this_thread::sleep_for(1500ms);  // more than one flush period after the last of them was handled
     early = readWithVn(record);
 
@@ -205,7 +196,7 @@ TEST(EstimatorRecord, RecordIsReadTheSameByLcmAndTheVnReaderAndPlaysInLcmLogplay
     ASSERT_TRUE(recorder->good());
     Process player(kLogplayer, {"--lcm-url=" + play_url, record});
     EXPECT_EQ(player.waitExit(60s), 0) << "lcm-logplayer did not play the record to its end";
-    waitFor([&] { return recorder->count("VN200_IMU") >= countChannel(by_lcm, "VN200_IMU"); }, 3s);
+    waitUntil([&] { return recorder->count("VN200_IMU") >= countChannel(by_lcm, "VN200_IMU"); }, 3s);
     std::this_thread::sleep_for(500ms);
     recorder->stop();
   }
