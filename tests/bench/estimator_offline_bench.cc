@@ -146,7 +146,7 @@ void logFile(benchmark::State& state) {
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
 
 // `--log` and `--log --out` with the covariance propagated every 40 ms / 100 ms
-// (navigator.covariance_interval; the default is 20 ms): the accuracy cost
+// (navigator.covariance_interval; the default is 40 ms): the accuracy cost
 // of the coarser step is in the README's speed section.
 void logFileCovarianceInterval(benchmark::State& state) {
   const Inputs& in = inputs();

@@ -53,21 +53,34 @@ const Recording& recording() {
   return r;
 }
 
-void BM_NavigatorOffline(benchmark::State& state) {
-  const Recording& rec = recording();
-  auto wmm = vn::nav::MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
+// The options of a run with `state.range(0)` IMU samples per covariance step.
+vn::nav::NavigatorOptions optionsFor(const benchmark::State& state) {
   vn::nav::NavigatorOptions o;
   o.decimal_year = 2026.0;
   o.covariance_interval = static_cast<double>(state.range(0)) / 800.0;
-  for (auto _ : state) {
-    auto nav = vn::nav::Navigator::create(o, &*wmm);
-    std::size_t g = 0;
-    for (std::size_t i = 0; i < rec.imu.size(); ++i) {
-      (*nav)->addImu(rec.imu[i]);
-      while (g < rec.gnss.size() && rec.gnss_after[g] == i) (*nav)->addGnss(rec.gnss[g++]);
-    }
-    benchmark::DoNotOptimize((*nav)->solution());
+  return o;
+}
+
+// One Navigator through the recording: each IMU sample, then the fixes due
+// after it, then after(i, navigator).
+template <typename AfterSample>
+void replay(const Recording& rec, const vn::nav::NavigatorOptions& o, const vn::nav::MagneticModel& wmm,
+            AfterSample after) {
+  auto nav = vn::nav::Navigator::create(o, &wmm);
+  std::size_t g = 0;
+  for (std::size_t i = 0; i < rec.imu.size(); ++i) {
+    (*nav)->addImu(rec.imu[i]);
+    while (g < rec.gnss.size() && rec.gnss_after[g] == i) (*nav)->addGnss(rec.gnss[g++]);
+    after(i, **nav);
   }
+  benchmark::DoNotOptimize((*nav)->solution());
+}
+
+void BM_NavigatorOffline(benchmark::State& state) {
+  const Recording& rec = recording();
+  auto wmm = vn::nav::MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
+  const vn::nav::NavigatorOptions o = optionsFor(state);
+  for (auto _ : state) replay(rec, o, *wmm, [](std::size_t, const vn::nav::Navigator&) {});
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * rec.imu.size()));
   state.counters["us_per_imu"] = benchmark::Counter(
       static_cast<double>(state.iterations() * rec.imu.size()),
@@ -75,31 +88,25 @@ void BM_NavigatorOffline(benchmark::State& state) {
   state.counters["x_realtime"] = benchmark::Counter(static_cast<double>(state.iterations()) * rec.duration,
                                                     benchmark::Counter::kIsRate);
 }
-// Argument: IMU samples per covariance propagation (16 = the default 20 ms).
+// Argument: IMU samples per covariance propagation (32 = the default 40 ms).
 BENCHMARK(BM_NavigatorOffline)->Arg(8)->Arg(16)->Arg(32)->Arg(80)->Unit(benchmark::kMillisecond);
 
 // Not a speed figure: what the covariance step interval costs in accuracy.
-// One run per interval (argument: IMU samples per step; 16 = the default
-// 20 ms), scored against the simulation's truth every 0.1 s after 60 s: RMS
+// One run per interval (argument: IMU samples per step; 32 = the default
+// 40 ms), scored against the simulation's truth every 0.1 s after 60 s: RMS
 // horizontal / vertical position, horizontal velocity, heading, pitch, roll.
 void BM_CovarianceIntervalAccuracy(benchmark::State& state) {
   const Recording& rec = recording();
   auto wmm = vn::nav::MagneticModel::load(std::string(VN_DATA_DIR) + "/wmm/WMM2025.COF");
-  vn::nav::NavigatorOptions o;
-  o.decimal_year = 2026.0;
-  o.covariance_interval = static_cast<double>(state.range(0)) / 800.0;
+  const vn::nav::NavigatorOptions o = optionsFor(state);
   double sum[6] = {0, 0, 0, 0, 0, 0};
   int n = 0;
   for (auto _ : state) {
-    auto nav = vn::nav::Navigator::create(o, &*wmm);
-    std::size_t g = 0;
-    for (std::size_t i = 0; i < rec.imu.size(); ++i) {
-      (*nav)->addImu(rec.imu[i]);
-      while (g < rec.gnss.size() && rec.gnss_after[g] == i) (*nav)->addGnss(rec.gnss[g++]);
+    replay(rec, o, *wmm, [&](std::size_t i, const vn::nav::Navigator& nav) {
       const vn::sim::TruthState& t = rec.truth[i];
-      if (t.time < 60.0 || i % 80 != 0) continue;
-      const vn::nav::NavSolution& sol = (*nav)->solution();
-      if (!sol.valid) continue;
+      if (t.time < 60.0 || i % 80 != 0) return;
+      const vn::nav::NavSolution& sol = nav.solution();
+      if (!sol.valid) return;
       const double r = 6378137.0;  // scale of the difference only
       const double dn = (sol.latitude - t.latitude) * r, de = (sol.longitude - t.longitude) * r * std::cos(t.latitude);
       Eigen::Quaterniond dq = t.q_nb.conjugate() * sol.q_nb;
@@ -113,7 +120,7 @@ void BM_CovarianceIntervalAccuracy(benchmark::State& state) {
       sum[4] += e_b.y() * e_b.y();
       sum[5] += e_b.x() * e_b.x();
       ++n;
-    }
+    });
   }
   const double deg = 180.0 / 3.14159265358979323846;
   auto rms = [&](int k) { return n > 0 ? std::sqrt(sum[k] / n) : 0.0; };
