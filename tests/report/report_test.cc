@@ -368,15 +368,20 @@ TEST(ReadLog, BadFilesSayWhatIsWrong) {
   EXPECT_NE(bad.message().find("LCM"), std::string::npos) << bad.message();
 }
 
-TEST(VnReportProgram, WritesPageAndPrintsAccuracy) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_prog";
+// vn-report on a fresh synthetic log in `dir` (emptied first), its page in
+// dir/rep; returns what it printed.
+std::string reportOnSyntheticLog(const fs::path& dir, int* status) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   writeSyntheticLog((dir / "drive.lcm").string());
+  return run("'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" + (dir / "rep").string() + "'",
+             status);
+}
+
+TEST(VnReportProgram, WritesPageAndPrintsAccuracy) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_prog";
   int status = -1;
-  const std::string out = run("'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" +
-                                  (dir / "rep").string() + "'",
-                              &status);
+  const std::string out = reportOnSyntheticLog(dir, &status);
   ASSERT_EQ(status, 0) << out;
   // 1 m north, nothing else: horizontal RMS and max 1 m, yaw 0.5 deg, all within 3 sigma = 6 m.
   EXPECT_NE(out.find("vn-estimator (INS_STATE)"), std::string::npos) << out;
@@ -405,13 +410,8 @@ TEST(VnReportProgram, WritesPageAndPrintsAccuracy) {
 // (the columns the health plot's fourth panel draws).
 TEST(VnReportProgram, ShowsTheDriversNotPublishedCounters) {
   const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_counters";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  writeSyntheticLog((dir / "drive.lcm").string());
   int status = -1;
-  const std::string out = run("'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" +
-                                  (dir / "rep").string() + "'",
-                              &status);
+  const std::string out = reportOnSyntheticLog(dir, &status);
   ASSERT_EQ(status, 0) << out;
   const std::string expected = "not published: unexpected 20 implausible 30 unframed 10 undecodable 1";
   EXPECT_NE(out.find("driver: link STREAMING"), std::string::npos) << out;
