@@ -46,7 +46,6 @@ class LcmTransport : public vn::driver::Transport {
     return lcm_.publish(channel, bytes.data(), static_cast<unsigned>(bytes.size())) == 0;
   }
   void poll(std::chrono::milliseconds timeout) override { lcm_.handleTimeout(static_cast<int>(timeout.count())); }
-  int fileno() const override { return lcm_.getFileno(); }
 
  private:
   void onRequest(const lcm::ReceiveBuffer*, const std::string&, const vn::reg_request_t* request) {
@@ -106,7 +105,7 @@ int main(int argc, char** argv) {
                "Publish <prefix>_TIME for every packet with a time field, not only for packets that make no "
                "IMU/GNSS/INS message (their time block is in those messages already)");
   app.add_flag("--realtime", realtime,
-               "Try to run the streaming thread SCHED_FIFO (priority 10; needs CAP_SYS_NICE or an rtprio limit); "
+               "Try to run the streaming threads SCHED_FIFO (priority 10; needs CAP_SYS_NICE or an rtprio limit); "
                "says so and carries on normally when the system refuses");
   app.add_option("--raw-log", raw_log, "Append every byte read from the port to this file (a raw capture)");
   auto* decode_opt = app.add_option("--decode", capture, "Decode this raw capture instead of running a port")
@@ -177,12 +176,13 @@ int main(int argc, char** argv) {
       spdlog::warn("receiving every LCM channel (costs CPU, works): {}", filtered.message());
   }
   if (realtime) {
-    // This thread only (set after LCM started its receive thread): the
+    // This thread (set after LCM started its receive thread) and the reader
+    // thread the runtime starts from it, which inherits the policy: the
     // serial read -> publish path, not the bus traffic LCM receives.
     sched_param param{};
     param.sched_priority = 10;
     if (::sched_setscheduler(0, SCHED_FIFO, &param) == 0)
-      spdlog::info("--realtime: streaming thread runs SCHED_FIFO priority 10");
+      spdlog::info("--realtime: streaming threads run SCHED_FIFO priority 10");
     else
       spdlog::warn("--realtime: SCHED_FIFO refused ({}); running at normal priority", std::strerror(errno));
   }

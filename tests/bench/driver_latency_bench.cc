@@ -18,7 +18,8 @@
 //           that is reported apart (handled_*), as it is the proxy's, not
 //           the driver's.
 // CPU = the driver's utime + stime (/proc/PID/stat) over the measured span;
-// wake-ups = its voluntary + involuntary context switches (/proc/PID/status).
+// wake-ups = its voluntary + involuntary context switches (/proc/PID/task/*/status,
+// every thread: the driver's reader thread and its main thread).
 //
 //   build/tests/driver_latency_bench      (env VN_LATENCY_SECONDS, default 20)
 //   VN_LATENCY_CALLGRIND=1 ...: the driver runs under valgrind --tool=callgrind,
@@ -121,14 +122,19 @@ long cpuTicks(pid_t pid) {
   return utime + stime;
 }
 
-// Voluntary + involuntary context switches of `pid`: one per wake-up at least.
+// Voluntary + involuntary context switches of every thread of `pid` (the
+// counts in /proc/PID/status are the main thread's alone; the driver's
+// reader thread is another task): one per wake-up at least.
 long contextSwitches(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
   long total = 0;
-  while (std::getline(in, line)) {
-    if (line.rfind("voluntary_ctxt_switches:", 0) == 0 || line.rfind("nonvoluntary_ctxt_switches:", 0) == 0)
-      total += std::stol(line.substr(line.find(':') + 1));
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    std::ifstream in(e.path() / "status");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("voluntary_ctxt_switches:", 0) == 0 || line.rfind("nonvoluntary_ctxt_switches:", 0) == 0)
+        total += std::stol(line.substr(line.find(':') + 1));
+    }
   }
   return total;
 }

@@ -9,6 +9,7 @@
 
 #include "vn/driver/message_builder.h"
 #include "vn/protocol/binary_output.h"
+#include "vn/protocol/stream_parser.h"
 
 namespace vn::driver {
 namespace {
@@ -51,6 +52,35 @@ void BM_DecodeImuPacket(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DecodeImuPacket);
+
+// What the driver does since session 5: the stream parser frames the packet
+// (header scan + CRC, once) and the decoder takes its verified header
+// (decodeVerifiedPacket) - against the parser followed by decodePacket,
+// which scans the header and checks the CRC a second time.  Per packet of
+// a stream of back-to-back IMU packets.
+void parseAndDecode(benchmark::State& state, bool verified) {
+  const auto packet = imuPacket();
+  std::vector<std::uint8_t> stream;
+  for (int i = 0; i < 64; ++i) stream.insert(stream.end(), packet.begin(), packet.end());
+  auto out = std::make_unique<bin::BinaryOutput>();
+  protocol::StreamParser parser;
+  std::int64_t decoded = 0;
+  for (auto _ : state) {
+    std::span<const std::uint8_t> rest(stream);
+    while (auto m = parser.next(rest)) {
+      const bool ok = verified ? bin::decodeVerifiedPacket(m->bytes, m->header, *out).ok()
+                               : bin::decodePacket(m->bytes, *out).ok();
+      decoded += ok ? 1 : 0;
+    }
+    benchmark::DoNotOptimize(out.get());
+  }
+  if (decoded == 0) state.SkipWithError("nothing decoded");
+  state.SetItemsProcessed(decoded);
+}
+void BM_ParseThenDecodePacket(benchmark::State& state) { parseAndDecode(state, false); }
+void BM_ParseThenDecodeVerifiedPacket(benchmark::State& state) { parseAndDecode(state, true); }
+BENCHMARK(BM_ParseThenDecodePacket);
+BENCHMARK(BM_ParseThenDecodeVerifiedPacket);
 
 void BM_BuildImuMessage(benchmark::State& state) {
   const auto packet = imuPacket();

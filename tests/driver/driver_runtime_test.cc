@@ -21,12 +21,16 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
+#include <sstream>
 #include <mutex>
 #include <thread>
 
 #include "sim_process.h"
+#include "vn/driver/device_session.h"
 #include "vn/driver/driver_config.h"
 #include "vn/protocol/binary_output.h"
+#include "vn/protocol/stream_parser.h"
 #include "vn/imu_t.hpp"
 #include "vn/reg_reply_t.hpp"
 
@@ -57,6 +61,12 @@ class Recorder : public Transport {
   // Room for a 10-minute soak: growing the vector would stall the driver's thread.
   Recorder() { imu_.reserve(300'000); }
   bool publish(const std::string& channel, std::span<const std::uint8_t> bytes) override {
+    // Checked outside mutex_: a second publish() while one is running.
+    if (in_publish_.exchange(true)) ++overlaps_;
+    struct Leave {
+      std::atomic<bool>& flag;
+      ~Leave() { flag = false; }
+    } leave{in_publish_};
     const int n = static_cast<int>(bytes.size());
     std::lock_guard lock(mutex_);
     if (channel.ends_with("_STATUS")) {
@@ -87,11 +97,7 @@ class Recorder : public Transport {
     return true;
   }
   void poll(std::chrono::milliseconds timeout) override {
-    if (pipe_[0] >= 0) {  // drain the wake-up bytes request() wrote
-      char sink[64];
-      while (::read(pipe_[0], sink, sizeof(sink)) > 0) {
-      }
-    }
+    ++polls_;
     std::unique_lock lock(mutex_);
     if (requests_.empty() && timeout.count() > 0) wakeup_.wait_for(lock, timeout);
     while (!requests_.empty()) {
@@ -103,22 +109,15 @@ class Recorder : public Transport {
     }
   }
   void bind(DriverRuntime* runtime) { runtime_ = runtime; }
-  // From now on fileno() is a pipe that request() writes to, as LCM's
-  // descriptor turns readable: the runtime's single-poll path.
-  void useDescriptor() {
-    ASSERT_EQ(::pipe2(pipe_, O_NONBLOCK | O_CLOEXEC), 0);
-  }
-  int fileno() const override { return pipe_[0]; }
-  ~Recorder() override {
-    for (int fd : pipe_)
-      if (fd >= 0) ::close(fd);
-  }
   void request(const reg_request_t& r) {
     std::lock_guard lock(mutex_);
     requests_.push_back(r);
     wakeup_.notify_all();
-    if (pipe_[1] >= 0) [[maybe_unused]] auto n = ::write(pipe_[1], "r", 1);
   }
+  // Calls of poll(): the runtime's own wake-ups, apart from the reader's.
+  std::size_t polls() const { return polls_.load(); }
+  // Publishes that overlapped another one (the runtime promises none).
+  int overlaps() const { return overlaps_.load(); }
   std::size_t timeCount() {
     std::lock_guard lock(mutex_);
     return time_messages_;
@@ -180,7 +179,9 @@ class Recorder : public Transport {
   std::map<std::int64_t, reg_reply_t> replies_;
   std::deque<reg_request_t> requests_;
   std::size_t time_messages_ = 0;
-  int pipe_[2] = {-1, -1};
+  std::atomic<std::size_t> polls_{0};
+  std::atomic<bool> in_publish_{false};
+  std::atomic<int> overlaps_{0};
   DriverRuntime* runtime_ = nullptr;
 };
 
@@ -328,15 +329,13 @@ TEST(DriverRuntime, TimeChannelCarriesTimeOnlyPacketsUnlessAskedForEveryPacket) 
   }
 }
 
-// Through Transport::fileno: the loop sleeps in one poll() on the port and
-// the descriptor, and a request is served while the stream goes on.
-TEST(DriverRuntime, RequestsWakeTheSinglePollThroughTheTransportDescriptor) {
-  const std::string port = testing::uniquePath("rt_fileno");
+// Requests are served on run()'s thread while the reader thread streams:
+// each answer is bounded by the device's, not by wake-up periods piling up.
+TEST(DriverRuntime, RequestsAreServedWhileTheReaderThreadStreams) {
+  const std::string port = testing::uniquePath("rt_reqs");
   Process sim(kSim, simArgs(port, 32));
   ASSERT_TRUE(testing::waitForPath(port, 10s));
   Recorder rec;
-  rec.useDescriptor();
-  ASSERT_GE(rec.fileno(), 0);
   RuntimeThread rt(optionsFor(port), rec);
   ASSERT_TRUE(rt.ok()) << rt.error();
   ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
@@ -349,7 +348,6 @@ TEST(DriverRuntime, RequestsWakeTheSinglePollThroughTheTransportDescriptor) {
     const auto asked = std::chrono::steady_clock::now();
     rec.request(r);
     ASSERT_TRUE(rec.awaitReply(id, 3s)) << "request " << id;
-    // Bounded by the device's answer, not by the 10 ms poll timeout piling up.
     EXPECT_LT(std::chrono::steady_clock::now() - asked, 1s);
     auto reply = rec.reply(id);
     ASSERT_TRUE(reply);
@@ -359,6 +357,107 @@ TEST(DriverRuntime, RequestsWakeTheSinglePollThroughTheTransportDescriptor) {
   }
   const std::size_t before = rec.imuCount();
   EXPECT_TRUE(rec.awaitImu(before + 200, 3s)) << "the stream goes on";
+  EXPECT_EQ(rec.overlaps(), 0) << "two publish() calls ran at once";
+}
+
+// A request that waits for its answer - Write Settings, which vn-sim
+// answers only when its flash write is done, 0.5 s later (manual 5.1.3:
+// ~500 ms) - waits on run()'s thread; meanwhile the reader thread keeps
+// publishing at the output's rate (400 Hz), and run()'s thread wakes at
+// most every 20 ms (Transport::poll), never per packet.
+TEST(DriverRuntime, ARequestWaitingForItsAnswerNeverStallsTheStream) {
+  const std::string port = testing::uniquePath("rt_wait");
+  Process sim(kSim, simArgs(port, 33));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  auto o = optionsFor(port);
+  o.allow_writes = true;
+  RuntimeThread rt(o, rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 100, 5s));
+  reg_request_t r{};
+  r.request_id = 7;
+  r.client = "test";
+  r.op = reg_request_t::OP_WRITE_SETTINGS;
+  const std::size_t polls0 = rec.polls();
+  const std::int64_t t0 = hostMicros();
+  const auto asked = std::chrono::steady_clock::now();
+  rec.request(r);
+  ASSERT_TRUE(rec.awaitReply(7, 10s));
+  const auto answered = std::chrono::steady_clock::now();
+  const std::int64_t t1 = hostMicros();
+  const std::size_t polls = rec.polls() - polls0;
+  auto reply = rec.reply(7);
+  ASSERT_TRUE(reply);
+  EXPECT_TRUE(reply->ok) << reply->message;
+  const double waited = std::chrono::duration<double>(answered - asked).count();
+  EXPECT_GE(waited, 0.45) << "vn-sim answers Write Settings after 0.5 s";
+  // The IMU samples published while the request waited: their host receive
+  // time lies inside the wait.  400 Hz; a stalled stream would publish none.
+  std::size_t during = 0;
+  for (const auto& x : rec.imu())
+    if (x.utime >= t0 && x.utime <= t1) ++during;
+  EXPECT_GT(static_cast<double>(during), 0.8 * 400 * waited) << "over " << waited << " s";
+  // Besides the wait for the answer, run()'s thread polled at most every 20 ms.
+  EXPECT_LT(static_cast<double>(polls), 60 * (waited + 0.2) + 5) << "over " << waited << " s";
+  EXPECT_EQ(rec.overlaps(), 0);
+}
+
+// stop is seen within the main thread's 20 ms and the reader's 100 ms VTIME
+// wake-up, also on a silent line (vn-sim's output paused).
+TEST(DriverRuntime, StopsPromptlyWhileStreaming) {
+  const std::string port = testing::uniquePath("rt_stop");
+  Process sim(kSim, simArgs(port, 34));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  RuntimeThread rt(optionsFor(port), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 100, 5s));
+  const auto asked = std::chrono::steady_clock::now();
+  rt.stop();
+  EXPECT_LT(std::chrono::steady_clock::now() - asked, 500ms);
+  EXPECT_EQ(rec.lastStatus().link_state, status_t::LINK_DISCONNECTED);
+}
+
+// --raw-log from the reader thread: every byte read lands in the capture, in
+// order, so the capture parses (with the library's StreamParser, as
+// `vn-driver --decode` does) into at least the IMU packets that were
+// published, each intact (CRC-verified), with the published TimeStartups among them.
+TEST(DriverRuntime, RawLogWrittenByTheReaderThreadHoldsEveryPublishedPacket) {
+  const std::string port = testing::uniquePath("rt_rawlog");
+  Process sim(kSim, simArgs(port, 35));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  Recorder rec;
+  std::ostringstream capture;
+  auto o = optionsFor(port);
+  o.raw_log = &capture;
+  {
+    RuntimeThread rt(o, rec);
+    ASSERT_TRUE(rt.ok()) << rt.error();
+    ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+    ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 400, 5s));
+  }  // stopped: the reader was joined and the log flushed
+  const std::string bytes = capture.str();
+  std::span<const std::uint8_t> rest(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  protocol::StreamParser parser;
+  std::set<std::int64_t> captured;
+  auto decoded = std::make_unique<protocol::binary::BinaryOutput>();
+  while (auto m = parser.next(rest)) {
+    if (m->kind != protocol::MessageKind::kBinary) continue;
+    if (!protocol::binary::decodePacket(m->bytes, *decoded).ok()) continue;
+    namespace bin = protocol::binary;
+    if (decoded->present.has(bin::Group::kCommon, bin::common::kTimeStartup) ||
+        decoded->present.has(bin::Group::kTime, bin::time::kTimeStartup))
+      captured.insert(static_cast<std::int64_t>(decoded->time.startup_ns));
+  }
+  const auto imu = rec.imu();
+  ASSERT_GE(imu.size(), 400u);
+  std::size_t missing = 0;
+  for (const auto& x : imu) missing += captured.count(x.startup_ns) == 0 ? 1 : 0;
+  EXPECT_EQ(missing, 0u) << "of " << imu.size() << " published IMU samples, not in the " << bytes.size()
+                         << "-byte capture";
 }
 
 TEST(DriverRuntime, ConnectsConfiguresAndStreamsInThatOrder) {

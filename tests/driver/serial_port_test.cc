@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <cstring>
 #include <string>
 
@@ -136,6 +137,64 @@ TEST(SerialPort, OtherEndClosingIsReportedAsLost) {
   pty.closeMaster();
   std::array<std::uint8_t, 16> in{};
   auto r = port->read(in, 500ms);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(port->lost());
+  EXPECT_NE(r.message().find(pty.path()), std::string::npos) << r.message();
+}
+
+
+// The reader thread's mode: read() itself waits (VMIN 0, VTIME 1) - a silent
+// line returns nothing after the 100 ms VTIME, never at once; bytes that are
+// there come back; writes still go out; the termios speed (here 128000
+// through termios2) is kept; 0 goes back to non-blocking.
+TEST(SerialPort, BlockingReadsWaitOneVtimeOnASilentLineAndKeepTheSpeed) {
+  PtyPair pty;
+  auto port = SerialPort::open(pty.path(), 921600);
+  ASSERT_TRUE(port.ok()) << port.message();
+  ASSERT_TRUE(port->setBaud(128000).ok());
+  ASSERT_TRUE(port->setBlockingReads(100ms).ok());
+  EXPECT_TRUE(port->blockingReads());
+  EXPECT_EQ(::fcntl(port->fd(), F_GETFL) & O_NONBLOCK, 0);
+  std::uint32_t kernel = 0;
+  ASSERT_EQ(readCustomBaud(port->fd(), kernel), 0);
+  EXPECT_EQ(kernel, 128000u) << "VMIN/VTIME set through termios must not drop the termios2 speed";
+
+  std::array<std::uint8_t, 16> in{};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto silent = port->readBlocking(in);
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  ASSERT_TRUE(silent.ok()) << silent.message();
+  EXPECT_EQ(*silent, 0u);
+  EXPECT_GE(waited, 80ms) << "VTIME 1 is 100 ms: the read must have slept in the kernel";
+  EXPECT_LT(waited, 2s);
+
+  ASSERT_EQ(::write(pty.master(), "abc", 3), 3);
+  auto got = port->readBlocking(in);
+  ASSERT_TRUE(got.ok()) << got.message();
+  ASSERT_EQ(*got, 3u);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(in.data()), 3), "abc");
+
+  ASSERT_TRUE(port->write(std::string_view("$VNRRG,01*72\r\n"), 500ms).ok());
+  std::array<char, 32> out{};
+  ASSERT_EQ(::read(pty.master(), out.data(), out.size()), 14);
+
+  ASSERT_TRUE(port->setBlockingReads(0ms).ok());
+  EXPECT_FALSE(port->blockingReads());
+  EXPECT_NE(::fcntl(port->fd(), F_GETFL) & O_NONBLOCK, 0);
+}
+
+// Unplugged while the reader sleeps in read(): the hang-up ends the read
+// with an error naming the port, and lost() says so (the runtime reconnects).
+TEST(SerialPort, OtherEndClosingEndsABlockingReadAsLost) {
+  PtyPair pty;
+  auto port = SerialPort::open(pty.path(), 115200);
+  ASSERT_TRUE(port.ok()) << port.message();
+  ASSERT_TRUE(port->setBlockingReads(100ms).ok());
+  pty.closeMaster();
+  std::array<std::uint8_t, 16> in{};
+  Result<std::size_t> r = std::size_t{0};
+  // A read that started before the hang-up may still end with nothing; the next one fails.
+  for (int i = 0; i < 3 && r.ok(); ++i) r = port->readBlocking(in);
   EXPECT_FALSE(r.ok());
   EXPECT_TRUE(port->lost());
   EXPECT_NE(r.message().find(pty.path()), std::string::npos) << r.message();

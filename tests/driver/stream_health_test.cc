@@ -16,6 +16,7 @@
 
 #include "../support/stream_samples.h"
 #include "vn/protocol/binary_layout.h"
+#include "vn/protocol/binary_output.h"
 #include "vn/protocol/stream_parser.h"
 
 namespace vn::driver {
@@ -76,6 +77,51 @@ TEST(PacketGate, TheSamePacketAtItsRightLengthIsPublishedOnlyForAConfiguredSelec
   std::vector<OutputRequest> other = timeStartupOutput();
   other[0].config.selection.set(bin::Group::kCommon, bin::common::kYawPitchRoll);
   EXPECT_EQ(gate.admit(timeStartupPacket(1'234'567'891), other, out), PacketVerdict::kUnexpected);
+}
+
+// The runtime hands the gate the parser's Message: its header, found while
+// framing, is the one the CRC was checked against, and the packet decodes
+// from it without a second scan - to the TimeStartup the bytes carry
+// (written by the fixture, little-endian, manual 4.2).
+TEST(PacketGate, AParsedPacketDecodesFromTheParsersHeaderToTheSameValue) {
+  Bytes stream = timeStartupPacket(0x0102030405060708ull);
+  const Bytes second = timeStartupPacket(42);
+  stream.insert(stream.end(), second.begin(), second.end());
+  protocol::StreamParser parser;
+  std::span<const std::uint8_t> rest(stream);
+  std::vector<std::uint64_t> seen;
+  while (auto m = parser.next(rest)) {
+    PacketGate gate;  // a fresh time line each: only the decode is under test
+    ASSERT_EQ(m->kind, protocol::MessageKind::kBinary);
+    EXPECT_EQ(m->header.header_size, 4u) << "sync, group byte, one field word";
+    EXPECT_TRUE(m->header.selection.has(bin::Group::kCommon, bin::common::kTimeStartup));
+    bin::BinaryOutput out;
+    ASSERT_EQ(gate.admit(*m, timeStartupOutput(), out), PacketVerdict::kPublish);
+    seen.push_back(out.time.startup_ns);
+  }
+  // The second packet completes only when the byte after it arrives (the
+  // framing rule) or the stream is known to end there: it may still be pending.
+  ASSERT_GE(seen.size(), 1u);
+  EXPECT_EQ(seen[0], 0x0102030405060708ull);
+  if (seen.size() > 1) {
+    EXPECT_EQ(seen[1], 42u);
+  }
+}
+
+// A header that is not the packet's is refused, never read past: here the
+// header of a 4-byte-header packet against a 5-byte buffer, and an empty one.
+TEST(PacketGate, AHeaderThatDoesNotFitThePacketIsRefusedNotReadPast) {
+  const Bytes packet = timeStartupPacket(7);
+  bin::HeaderInfo header;
+  header.header_size = 4;
+  header.selection.set(bin::Group::kCommon, bin::common::kTimeStartup);
+  bin::BinaryOutput out;
+  EXPECT_TRUE(bin::decodeVerifiedPacket(packet, header, out).ok());
+  EXPECT_FALSE(bin::decodeVerifiedPacket(std::span<const std::uint8_t>(packet).first(5), header, out).ok());
+  EXPECT_FALSE(bin::decodeVerifiedPacket(packet, bin::HeaderInfo{}, out).ok());
+  bin::HeaderInfo wider = header;  // announces a second field the payload does not carry
+  wider.selection.set(bin::Group::kCommon, bin::common::kTimeGps);
+  EXPECT_FALSE(bin::decodeVerifiedPacket(packet, wider, out).ok());
 }
 
 TEST(PacketGate, EachDroppedVerdictCountsInItsOwnMember) {

@@ -54,8 +54,57 @@ bool isRegisterCommand(ascii::CommandId id) {
 
 }  // namespace
 
+bool DeviceSession::takeResponse(const protocol::Message& m, const ascii::Command* expect,
+                                 std::string_view expect_header, Exchange& out) {
+  if (m.kind != protocol::MessageKind::kAsciiVn) return false;
+  std::string_view text = lineText(m);
+  std::string_view body = bodyOf(text);
+  std::string_view header = body.substr(0, body.find(','));
+  if (header != "VNERR" && header != expect_header) return false;
+  auto parsed = ascii::parseResponse(text);
+  if (parsed && parsed->kind == ascii::Response::Kind::kError) {
+    ++device_errors_;
+    out.outcome = Exchange::Outcome::kDeviceError;
+    out.error_number = parsed->error_number;
+    out.response = std::string(body);
+    out.message = "device answered $VNERR," + std::to_string(parsed->error_number) + " (" +
+                  std::string(protocol::errorName(parsed->error_number)) + ")";
+    return true;
+  }
+  bool matches = parsed && (!expect || parsed->command.id == expect->id) &&
+                 (!expect || !isRegisterCommand(expect->id) || parsed->command.register_id == expect->register_id);
+  if (matches) {
+    out.outcome = Exchange::Outcome::kOk;
+    out.response = std::string(body);
+    out.values.clear();
+    for (std::string_view v : parsed->command.values) out.values.emplace_back(v);
+    out.message = "ok";
+    return true;
+  }
+  if (!parsed && header == expect_header) {
+    out.outcome = Exchange::Outcome::kBadResponse;
+    out.response = std::string(body);
+    out.message = "response '" + std::string(body) + "' does not parse: " + parsed.message();
+    return true;
+  }
+  return false;
+}
+
 bool DeviceSession::awaitResponse(const ascii::Command* expect, std::string_view expect_header,
                                   Clock::time_point deadline, Exchange& out) {
+  if (reader_mode_) {
+    // The reader thread parses; exchangeLine registered what to wait for
+    // before writing the line.
+    std::unique_lock lock(sync_->mutex);
+    sync_->answered.wait_until(lock, deadline, [&] { return sync_->awaited->done || sync_->lost; });
+    if (sync_->awaited->done) return true;
+    if (sync_->lost) {
+      out.outcome = Exchange::Outcome::kLinkLost;
+      out.message = sync_->lost_message;
+      return true;
+    }
+    return false;
+  }
   while (true) {
     auto left = std::chrono::duration_cast<milliseconds>(deadline - Clock::now());
     if (left.count() < 0) return false;
@@ -70,42 +119,9 @@ bool DeviceSession::awaitResponse(const ascii::Command* expect, std::string_view
     bool done = false;
     while (auto m = parser_.next(rest)) {
       last_message_utime_ = hostMicros();
-      if (!done && m->kind == protocol::MessageKind::kAsciiVn) {
-        std::string_view text = lineText(*m);
-        std::string_view body = bodyOf(text);
-        std::string_view header = body.substr(0, body.find(','));
-        if (header == "VNERR" || header == expect_header) {
-          auto parsed = ascii::parseResponse(text);
-          if (parsed && parsed->kind == ascii::Response::Kind::kError) {
-            ++device_errors_;
-            out.outcome = Exchange::Outcome::kDeviceError;
-            out.error_number = parsed->error_number;
-            out.response = std::string(body);
-            out.message = "device answered $VNERR," + std::to_string(parsed->error_number) + " (" +
-                          std::string(protocol::errorName(parsed->error_number)) + ")";
-            done = true;
-            continue;
-          }
-          bool matches = parsed && (!expect || parsed->command.id == expect->id) &&
-                         (!expect || !isRegisterCommand(expect->id) ||
-                          parsed->command.register_id == expect->register_id);
-          if (matches) {
-            out.outcome = Exchange::Outcome::kOk;
-            out.response = std::string(body);
-            out.values.clear();
-            for (std::string_view v : parsed->command.values) out.values.emplace_back(v);
-            out.message = "ok";
-            done = true;
-            continue;
-          }
-          if (!parsed && header == expect_header) {
-            out.outcome = Exchange::Outcome::kBadResponse;
-            out.response = std::string(body);
-            out.message = "response '" + std::string(body) + "' does not parse: " + parsed.message();
-            done = true;
-            continue;
-          }
-        }
+      if (!done && takeResponse(*m, expect, expect_header, out)) {
+        done = true;
+        continue;
       }
       if (on_message_) on_message_(*m);
     }
@@ -122,12 +138,26 @@ Exchange DeviceSession::exchangeLine(std::string_view line, const ascii::Command
   for (int attempt = 0; attempt <= retries; ++attempt) {
     out.attempts = attempt + 1;
     out.sent_utime = hostMicros();
+    if (reader_mode_) {
+      // Registered before the write: the answer may be parsed before write() returns.
+      std::lock_guard lock(sync_->mutex);
+      sync_->awaited = Awaited{expect, header, &out, false};
+    }
     if (Status s = port_.write(line); !s) {
+      if (reader_mode_) {
+        std::lock_guard lock(sync_->mutex);
+        sync_->awaited.reset();
+      }
       out.outcome = port_.lost() ? Exchange::Outcome::kLinkLost : Exchange::Outcome::kTimeout;
       out.message = s.message();
       return out;
     }
-    if (awaitResponse(expect, header, Clock::now() + timeout, out)) {
+    const bool answered = awaitResponse(expect, header, Clock::now() + timeout, out);
+    if (reader_mode_) {
+      std::lock_guard lock(sync_->mutex);
+      sync_->awaited.reset();
+    }
+    if (answered) {
       if (out.outcome == Exchange::Outcome::kOk || out.outcome == Exchange::Outcome::kDeviceError ||
           out.outcome == Exchange::Outcome::kLinkLost)
         return out;
@@ -215,7 +245,12 @@ Result<std::uint32_t> DeviceSession::autobaud(std::uint32_t first) {
 
 Status DeviceSession::followBaud(std::uint32_t baud) {
   if (Status s = port_.setBaud(baud); !s) return s;
-  parser_.reset();
+  if (reader_mode_) {
+    std::lock_guard lock(sync_->mutex);  // the reader's parser
+    parser_.reset();
+  } else {
+    parser_.reset();
+  }
   Exchange check = readRegister(5);
   if (!check.ok()) return Status::Error("after switching to " + std::to_string(baud) + " baud: " + check.message);
   if (check.values.empty() || check.values[0] != std::to_string(baud))
@@ -296,27 +331,60 @@ Status DeviceSession::pump(milliseconds timeout) {
   return Status::Ok();
 }
 
-Status DeviceSession::pumpReady(short revents) {
-  auto n = port_.readReady(buffer_, revents);
-  if (!n) return n.status();
-  deliver(*n);
+Status DeviceSession::startReaderMode(milliseconds wake) {
+  if (wake.count() <= 0) return Status::Error("reader mode needs a wake-up period above 0 ms");
+  if (Status s = port_.setBlockingReads(wake); !s) return s;
+  std::lock_guard lock(sync_->mutex);
+  sync_->awaited.reset();
+  sync_->lost = false;
+  sync_->lost_message.clear();
+  reader_mode_ = true;
   return Status::Ok();
 }
 
-void DeviceSession::deliver(std::size_t n) {
-  if (n == 0) return;
+void DeviceSession::stopReaderMode() {
+  reader_mode_ = false;
+  // Back to poll-and-read; a port already lost keeps its error for the caller.
+  if (port_.isOpen() && !port_.lost()) [[maybe_unused]] Status s = port_.setBlockingReads(milliseconds(0));
+}
+
+Status DeviceSession::pumpBlocking() {
+  auto n = port_.readBlocking(buffer_);
+  std::unique_lock lock(sync_->mutex);
+  if (!n) {
+    sync_->lost = true;
+    sync_->lost_message = n.message();
+    lock.unlock();
+    sync_->answered.notify_all();
+    return n.status();
+  }
+  const bool answered = deliver(*n);
+  lock.unlock();
+  if (answered) sync_->answered.notify_all();
+  return Status::Ok();
+}
+
+bool DeviceSession::deliver(std::size_t n) {
+  if (n == 0) return false;
   std::span<const std::uint8_t> rest(buffer_.data(), n);
   if (on_raw_) on_raw_(rest);
   // One clock read per chunk: every message in it arrived by this instant.
   const std::int64_t now = hostMicros();
+  bool answered = false;
+  Awaited* awaited = reader_mode_ && sync_->awaited && !sync_->awaited->done ? &*sync_->awaited : nullptr;
   while (auto m = parser_.next(rest)) {
     last_message_utime_ = now;
     if (m->kind == protocol::MessageKind::kAsciiVn) {
+      if (awaited != nullptr && !awaited->done && takeResponse(*m, awaited->expect, awaited->header, *awaited->out)) {
+        awaited->done = answered = true;
+        continue;
+      }
       std::string_view body = bodyOf(lineText(*m));
       if (body.substr(0, 5) == "VNERR") ++device_errors_;
     }
     if (on_message_) on_message_(*m);
   }
+  return answered;
 }
 
 }  // namespace vn::driver

@@ -6,11 +6,23 @@
 // Messages that are not the awaited response (binary packets, async ASCII,
 // NMEA) are handed to the on_message callback, so streaming data is never
 // lost while a register request is in flight.
+//
+// Two ways to run it.  One thread (start-up): a command reads the port
+// itself until its response.  Reader mode (streaming, startReaderMode): one
+// thread, the reader, sleeps in readBlocking() inside pumpBlocking() and
+// parses; commands sent from another thread write their line and wait on a
+// condition variable until the reader has parsed the response and handed it
+// over, while every other message keeps going to the handler - a waiting
+// request never stalls the stream.  In reader mode the handlers run with
+// mutex() held; whoever shares state with them takes mutex() too.
 #pragma once
 #include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -105,17 +117,31 @@ class DeviceSession {
   Status writeOutputs(std::span<const OutputRequest> outputs);
 
   // Reads whatever arrived (up to `timeout`) and hands every message to the
-  // handler.  The streaming loop's step.  Error when the port was lost.
+  // handler (one thread; the streaming loop uses pumpBlocking).  Error when
+  // the port was lost.
   Status pump(std::chrono::milliseconds timeout);
-  // The same after the caller's own poll() reported `revents` for
-  // port().fd() (SerialPort::readReady): one read, no second poll.
-  Status pumpReady(short revents);
+
+  // Reader mode: blocking reads that wake at least every `wake` with
+  // nothing (SerialPort::setBlockingReads), command responses handed over
+  // from the reader.  Call before the reader thread starts.
+  Status startReaderMode(std::chrono::milliseconds wake);
+  // After the reader thread was joined: back to one thread, non-blocking.
+  void stopReaderMode();
+  bool readerMode() const { return reader_mode_; }
+  // The reader thread's step: one blocking read (returns after `wake` with
+  // nothing), then every message to the handlers - or to a waiting command -
+  // with mutex() held.  An error when the port was lost; a waiting command
+  // then ends as kLinkLost.
+  Status pumpBlocking();
+  // Held by pumpBlocking while it parses and hands over one read; see above.
+  std::mutex& mutex() { return sync_->mutex; }
 
   SerialPort& port() { return port_; }
   const protocol::StreamParser& parser() const { return parser_; }
   const SessionOptions& options() const { return options_; }
   std::uint64_t deviceErrors() const { return device_errors_; }
-  // Host time of the newest intact message [us], 0 if none yet.
+  // Host time of the newest intact message [us], 0 if none yet.  In reader
+  // mode (like parser() and deviceErrors()) read it with mutex() held.
   std::int64_t lastMessageUtime() const { return last_message_utime_; }
 
  private:
@@ -124,8 +150,28 @@ class DeviceSession {
   // Reads until a response matching `expect` (or any $VNERR) arrives, or the deadline.
   bool awaitResponse(const protocol::ascii::Command* expect, std::string_view expect_header,
                      std::chrono::steady_clock::time_point deadline, Exchange& out);
-  // Hands the `n` bytes read into buffer_ to the raw and message handlers.
-  void deliver(std::size_t n);
+  // Hands the `n` bytes read into buffer_ to the raw and message handlers
+  // (in reader mode: a response a command waits for to that command; true then).
+  bool deliver(std::size_t n);
+  // When `m` is the response to `expect` (or a $VNERR), fills `out` and
+  // returns true: the message is consumed.
+  bool takeResponse(const protocol::Message& m, const protocol::ascii::Command* expect,
+                    std::string_view expect_header, Exchange& out);
+
+  // What a command sent in reader mode waits for; guarded by sync_->mutex.
+  struct Awaited {
+    const protocol::ascii::Command* expect = nullptr;
+    std::string_view header;
+    Exchange* out = nullptr;
+    bool done = false;
+  };
+  struct Sync {
+    std::mutex mutex;
+    std::condition_variable answered;
+    std::optional<Awaited> awaited;
+    bool lost = false;  // the reader's read failed
+    std::string lost_message;
+  };
 
   SerialPort port_;
   SessionOptions options_;
@@ -135,6 +181,9 @@ class DeviceSession {
   std::array<std::uint8_t, 4096> buffer_{};
   std::uint64_t device_errors_ = 0;
   std::int64_t last_message_utime_ = 0;
+  bool reader_mode_ = false;
+  // Behind a pointer: the session stays movable.
+  std::unique_ptr<Sync> sync_ = std::make_unique<Sync>();
 };
 
 std::string_view outcomeName(Exchange::Outcome outcome);

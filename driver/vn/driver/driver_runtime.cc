@@ -1,12 +1,13 @@
 #include "vn/driver/driver_runtime.h"
 
-#include <poll.h>
+#include <pthread.h>
 
 #include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <optional>
 #include <string_view>
 #include <thread>
@@ -67,6 +68,16 @@ struct DriverRuntime::State {
   // A tool turned ASCII output on (register 6): its lines no longer mean a reset.
   bool ascii_output_expected = false;
   const std::atomic<bool>* stop = nullptr;
+  // While streaming: the session's mutex, held by the reader thread while it
+  // parses and publishes one read.  The main thread takes it for everything
+  // the reader also touches (status, outputs, the gate, publishing), so the
+  // Transport sees one publish at a time.  Null: no reader thread.
+  std::mutex* live = nullptr;
+  std::atomic<bool> reader_stop{false};
+
+  std::unique_lock<std::mutex> guard() const {
+    return live != nullptr ? std::unique_lock<std::mutex>(*live) : std::unique_lock<std::mutex>();
+  }
 
   bool stopping() const { return stop != nullptr && stop->load(std::memory_order_relaxed); }
 
@@ -112,8 +123,10 @@ struct DriverRuntime::State {
     }
     encodeAndPublish(reply_channel, reply);
   }
+  // On the main thread, without the lock: a command waits for the reader.
   void serve(DeviceSession* session) {
     while (auto reply = service.serveOne(session)) {
+      auto lock = guard();
       if (const int polled = service.takeSentBinaryPoll()) gate.plausibility().expectPolled(polled - 1);
       publishReply(*reply);
     }
@@ -122,7 +135,7 @@ struct DriverRuntime::State {
   void onBinary(const protocol::Message& m, std::int64_t now) {
     ++status.packets_binary;
     rates.count(packets_rate, now);
-    const PacketVerdict verdict = gate.admit(m.bytes, outputs, decoded);
+    const PacketVerdict verdict = gate.admit(m, outputs, decoded);
     if (verdict != PacketVerdict::kPublish) {
       countVerdict(verdict, status);
       return;
@@ -185,6 +198,8 @@ struct DriverRuntime::State {
   }
   void adoptWrite(int id, const std::vector<std::string>& values) {
     // What a tool changed becomes the configuration a reconfiguration re-applies.
+    // The reader reads outputs and ascii_output_expected.
+    auto lock = guard();
     if (id == 6) ascii_output_expected = !values.empty() && values[0].find_first_not_of("0 ") != std::string::npos;
     if (id == 5 && !values.empty()) options.config.baud = static_cast<std::uint32_t>(std::strtoul(values[0].c_str(), nullptr, 10));
     if (id >= 75 && id <= 77) {
@@ -200,50 +215,54 @@ struct DriverRuntime::State {
   }
 
   // Streams until the link is lost (true), or a reset or stall asks for a
-  // reconfiguration (false), or stop.
+  // reconfiguration (false), or stop.  A reader thread sleeps in read() on
+  // the port and parses, gates, builds and publishes each packet itself (one
+  // system call per wake-up); this thread waits for register requests in
+  // Transport::poll, serves them (their answers come from the reader),
+  // and publishes STATUS.
   bool stream(DeviceSession& session) {
     setLink(vn::status_t::LINK_STREAMING);
     reset_seen = false;
     const std::int64_t stall_us = std::int64_t{options.config.stall_timeout_ms} * 1000;
-    int request_fd = transport->fileno();
-    while (!stopping()) {
-      serve(&session);
-      Status pumped = Status::Ok();
-      if (request_fd >= 0) {
-        pollfd fds[2] = {{session.port().fd(), POLLIN, 0}, {request_fd, POLLIN, 0}};
-        const int ready = ::poll(fds, 2, 10);
-        if (ready > 0) {
-          if ((fds[1].revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
-            // A broken request descriptor would make every poll return at
-            // once: fall back to asking the transport between reads.
-            error("register request descriptor failed; polling the transport between reads instead");
-            request_fd = -1;
-          } else if ((fds[1].revents & POLLIN) != 0) {
-            transport->poll(0ms);
-          }
-          pumped = session.pumpReady(fds[0].revents);
-        } else if (ready < 0 && errno != EINTR) {
-          error(std::string("poll: ") + std::strerror(errno) + "; polling the transport between reads instead");
-          request_fd = -1;
+    if (Status s = session.startReaderMode(options.reader_wake); !s) {
+      error("cannot switch the port to blocking reads: " + s.message());
+      return true;
+    }
+    live = &session.mutex();
+    reader_stop = false;
+    std::atomic<bool> reader_failed{false};
+    Status reader_status = Status::Ok();  // written by the reader before reader_failed
+    std::thread reader([&] {
+      ::pthread_setname_np(::pthread_self(), "vn-reader");
+      while (!reader_stop.load(std::memory_order_relaxed)) {
+        Status pumped = session.pumpBlocking();
+        if (!pumped) {
+          reader_status = std::move(pumped);
+          reader_failed.store(true, std::memory_order_release);
+          return;
         }
-      } else {
-        transport->poll(0ms);
-        pumped = session.pump(10ms);
       }
-      if (!pumped) {
-        error(pumped.message());
-        return true;
+    });
+    bool lost = false;
+    while (!stopping()) {
+      transport->poll(20ms);
+      serve(&session);
+      auto lock = guard();
+      if (reader_failed.load(std::memory_order_acquire)) {
+        error(reader_status.message());
+        lost = true;
+        break;
       }
       status.baud = static_cast<std::int32_t>(session.port().baud());
       if (reset_seen) {
         error("device reset detected (ASCII async output is back); reconfiguring");
-        return false;
+        break;
       }
       const std::int64_t quiet = hostMicros() - std::max(session.lastMessageUtime(), status.last_packet_utime);
       if (quiet > stall_us) {
         setLink(vn::status_t::LINK_STALLED);
         error("no intact message for " + std::to_string(options.config.stall_timeout_ms) + " ms; reconfiguring");
-        return false;
+        break;
       }
       if (Clock::now() - last_status >= options.status_period) {
         rates.fill(hostMicros(), status);
@@ -251,7 +270,12 @@ struct DriverRuntime::State {
         publishStatus();
       }
     }
-    return false;
+    // The reader wakes within reader_wake even on a silent line.
+    reader_stop = true;
+    reader.join();
+    live = nullptr;
+    session.stopReaderMode();
+    return lost;
   }
 
   void run() {
@@ -376,7 +400,10 @@ const std::string& DriverRuntime::replyChannel() const { return s_->reply_channe
 const vn::status_t& DriverRuntime::status() const { return s_->status; }
 
 void DriverRuntime::submit(const vn::reg_request_t& request) {
-  if (auto full = s_->service.submit(request)) s_->publishReply(*full);
+  if (auto full = s_->service.submit(request)) {
+    auto lock = s_->guard();  // the reader may be publishing
+    s_->publishReply(*full);
+  }
 }
 
 void DriverRuntime::run(const std::atomic<bool>& stop) {

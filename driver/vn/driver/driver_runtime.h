@@ -12,10 +12,16 @@
 // - While streaming: every binary packet is decoded and published (one
 //   message per channel, docs/channels.md) with time.host_time_us mapped
 //   through the filtered clock offset (clock_offset.h); register requests are
-//   served one at a time between reads; STATUS goes out every status_period
-//   and on every link-state change.  The loop sleeps in one poll() on the
-//   port and the Transport's descriptor, and handles every complete packet
-//   of a read before sleeping again; nothing on the path allocates.
+//   served one at a time; STATUS goes out every status_period and on every
+//   link-state change.  Two threads: a reader thread sleeps in read() on the
+//   port (blocking, VTIME wake-up every reader_wake; no poll) and parses,
+//   decodes, gates, builds and publishes every packet of a read before
+//   sleeping again - one system call per wake-up, nothing allocated; the
+//   thread that called run() waits in Transport::poll for register requests,
+//   writes their commands and waits for the answers the reader hands over
+//   (the stream goes on meanwhile), publishes STATUS and watches for loss,
+//   stall and reset.  Publishing is serialised (the session's mutex), so a
+//   Transport never sees two publish() calls at once.
 // - Leaves STREAMING when the port is lost (-> reconnect), when no intact
 //   message came for stall_timeout_ms (-> STALLED, reconfigure) and when
 //   async ASCII output reappears (a device reset or factory restore: the
@@ -45,17 +51,14 @@ namespace vn::driver {
 class Transport {
  public:
   virtual ~Transport() = default;
-  // Publishes one encoded LCM message; false when it could not.
+  // Publishes one encoded LCM message; false when it could not.  Called
+  // from the reader thread (data) and from run()'s thread (STATUS, replies),
+  // never both at once.
   virtual bool publish(const std::string& channel, std::span<const std::uint8_t> bytes) = 0;
   // Waits at most `timeout` for incoming register requests and hands each to
-  // DriverRuntime::submit (with LCM: lcm.handleTimeout).  0: only what is there.
+  // DriverRuntime::submit (with LCM: lcm.handleTimeout).  0: only what is
+  // there.  Only ever called from run()'s thread.
   virtual void poll(std::chrono::milliseconds timeout) = 0;
-  // A descriptor that turns readable when requests are waiting (with LCM:
-  // lcm.getFileno()), or -1.  With one, the streaming loop sleeps in a
-  // single poll() on it and the serial port and calls poll(0) only when it
-  // is readable: one wake-up per serial chunk costs one poll and one read.
-  // Without one (the default) it calls poll(0) before every read.
-  virtual int fileno() const { return -1; }
 };
 
 // Reconnect waits: `initial`, doubling each time up to `max`.
@@ -92,6 +95,10 @@ struct DriverRuntimeOptions {
   // is already in each data message, and at 800 Hz the extra message per
   // packet doubled the publishing cost.  Default false.
   bool time_for_every_packet = false;
+  // While streaming the reader thread sleeps in read() at most this long
+  // with nothing (the tty's VTIME, 0.1 s steps): how soon it sees a stop or
+  // reconfiguration on a silent line.  Default 100 ms.
+  std::chrono::milliseconds reader_wake{100};
   // What happened (errors, reconfigurations), for the caller's log; the
   // last error is also in status().last_error.  Empty: nothing.
   std::function<void(const std::string&)> on_event;
@@ -114,11 +121,13 @@ class DriverRuntime {
   const std::string& replyChannel() const;
 
   // A register request from the bus: queued and answered on REG_REPLY when
-  // served (at once, refused, when the queue is full).
+  // served (at once, refused, when the queue is full).  Call it from run()'s
+  // thread, i.e. from Transport::poll, as LCM's handler does.
   void submit(const vn::reg_request_t& request);
 
   // Runs the state machine until `stop` reads true (checked at least every
-  // 20 ms), then publishes a last DISCONNECTED status.
+  // 20 ms; the reader thread then ends within reader_wake), then publishes a
+  // last DISCONNECTED status.
   void run(const std::atomic<bool>& stop);
 
   // The status as last published.

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 #include <utility>
 
@@ -69,7 +70,11 @@ Result<SerialPort> SerialPort::open(const std::string& path, std::uint32_t baud)
 }
 
 SerialPort::SerialPort(SerialPort&& other) noexcept
-    : fd_(std::exchange(other.fd_, -1)), path_(std::move(other.path_)), baud_(other.baud_), lost_(other.lost_) {}
+    : fd_(std::exchange(other.fd_, -1)),
+      path_(std::move(other.path_)),
+      baud_(other.baud_),
+      lost_(other.lost_.load()),
+      blocking_(other.blocking_) {}
 
 SerialPort& SerialPort::operator=(SerialPort&& other) noexcept {
   if (this != &other) {
@@ -77,7 +82,8 @@ SerialPort& SerialPort::operator=(SerialPort&& other) noexcept {
     fd_ = std::exchange(other.fd_, -1);
     path_ = std::move(other.path_);
     baud_ = other.baud_;
-    lost_ = other.lost_;
+    lost_ = other.lost_.load();
+    blocking_ = other.blocking_;
   }
   return *this;
 }
@@ -144,11 +150,66 @@ Result<std::size_t> SerialPort::readReady(std::span<std::uint8_t> out, short rev
   return static_cast<std::size_t>(n);
 }
 
+Status SerialPort::setBlockingReads(std::chrono::milliseconds wake) {
+  if (fd_ < 0) return Status::Error(path_ + ": port is closed");
+  termios tio{};
+  if (::tcgetattr(fd_, &tio) != 0) return fail("tcgetattr", errno);
+  const long tenths = wake.count() <= 0 ? 0 : std::min<long>(255, (static_cast<long>(wake.count()) + 99) / 100);
+  tio.c_cc[VMIN] = 0;
+  tio.c_cc[VTIME] = static_cast<cc_t>(tenths);
+  // TCSANOW: no output to wait for; the speed fields are what tcgetattr read.
+  if (::tcsetattr(fd_, TCSANOW, &tio) != 0) return fail("cannot set VMIN/VTIME (tcsetattr)", errno);
+  const int flags = ::fcntl(fd_, F_GETFL);
+  if (flags < 0) return fail("fcntl(F_GETFL)", errno);
+  const int wanted = tenths > 0 ? (flags & ~O_NONBLOCK) : (flags | O_NONBLOCK);
+  if (wanted != flags && ::fcntl(fd_, F_SETFL, wanted) != 0) return fail("fcntl(F_SETFL)", errno);
+  blocking_ = tenths > 0;
+  return Status::Ok();
+}
+
+Result<std::size_t> SerialPort::readBlocking(std::span<std::uint8_t> out) {
+  if (fd_ < 0) return Status::Error(path_ + ": port is closed");
+  const ssize_t n = ::read(fd_, out.data(), out.size());
+  if (n > 0) return static_cast<std::size_t>(n);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EINTR) return std::size_t{0};
+    return fail("read", errno);
+  }
+  // Nothing: VTIME passed in silence, or the line hung up (a hung-up tty
+  // reads 0 at once, every time).  Only here, never per packet, one poll
+  // tells them apart.
+  pollfd p{fd_, POLLIN, 0};
+  if (::poll(&p, 1, 0) < 0) return errno == EINTR ? Result<std::size_t>(std::size_t{0}) : fail("poll", errno);
+  if ((p.revents & (POLLERR | POLLNVAL | POLLHUP)) != 0) {
+    lost_ = true;
+    return Status::Error(path_ + ": the port hung up (device unplugged or its other end closed)");
+  }
+  return std::size_t{0};
+}
+
 Status SerialPort::write(std::span<const std::uint8_t> bytes, std::chrono::milliseconds timeout) {
   if (fd_ < 0) return Status::Error(path_ + ": port is closed");
   auto deadline = std::chrono::steady_clock::now() + timeout;
   std::size_t done = 0;
   while (done < bytes.size()) {
+    if (blocking_) {
+      // The descriptor blocks (reader-thread mode): write only once there is
+      // room, so a device that stops reading cannot hold this thread past the deadline.
+      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      pollfd p{fd_, POLLOUT, 0};
+      const int ready = ::poll(&p, 1, static_cast<int>(std::max<long>(0, left.count())));
+      if (ready < 0 && errno != EINTR) return fail("poll", errno);
+      if ((p.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
+        lost_ = true;
+        return Status::Error(path_ + ": the port hung up while writing");
+      }
+      if (ready <= 0) {
+        if (left.count() <= 0)
+          return Status::Error(path_ + ": write timed out with " + std::to_string(bytes.size() - done) +
+                               " bytes unsent (output buffer full; is the device reading?)");
+        continue;
+      }
+    }
     ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n > 0) {
       done += static_cast<std::size_t>(n);

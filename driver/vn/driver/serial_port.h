@@ -1,10 +1,11 @@
 // A serial port (a real tty or a vn-sim pty) opened raw, exclusive and
-// non-blocking.  Every error names the path and the errno text; lost() says
+// non-blocking (or, for a reader thread, blocking: setBlockingReads).  Every error names the path and the errno text; lost() says
 // whether the port itself went away (unplugged adapter, vn-sim gone), after
 // which the port must be closed and opened again.
 #pragma once
 #include <chrono>
 #include <cstddef>
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -50,8 +51,23 @@ class SerialPort {
   // the same errors and lost() as read().
   Result<std::size_t> readReady(std::span<std::uint8_t> out, short revents);
 
+  // Reader-thread mode.  `wake` > 0: clears O_NONBLOCK and sets VMIN 0 and
+  // VTIME to `wake` (in the tty's 0.1 s steps, rounded up, at most 25.5 s),
+  // so readBlocking() sleeps inside read() itself - one system call per
+  // wake-up, no poll - and returns with nothing after `wake` of silence
+  // (which is how the reader notices a stop request).  `wake` 0: back to
+  // non-blocking with VMIN = VTIME = 0.  The termios speed is kept.
+  Status setBlockingReads(std::chrono::milliseconds wake);
+  bool blockingReads() const { return blocking_; }
+  // One blocking read (setBlockingReads first): what arrived, 0 after the
+  // VTIME of silence.  A read that returns nothing early is looked at with a
+  // zero-timeout poll: a hang-up or end of file sets lost() as read() does.
+  Result<std::size_t> readBlocking(std::span<std::uint8_t> out);
+
   // Writes every byte, waiting (bounded by `timeout` in total) while the
-  // output buffer is full.
+  // output buffer is full.  May run on another thread than the reads (the
+  // register service's commands while the reader thread reads); with
+  // blocking reads each write first waits for POLLOUT, so the bound holds.
   Status write(std::span<const std::uint8_t> bytes, std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
   Status write(std::string_view text, std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
 
@@ -59,7 +75,7 @@ class SerialPort {
   void discardInput();
 
   bool isOpen() const { return fd_ >= 0; }
-  bool lost() const { return lost_; }
+  bool lost() const { return lost_.load(std::memory_order_relaxed); }
   int fd() const { return fd_; }
   const std::string& path() const { return path_; }
   void close();
@@ -70,7 +86,9 @@ class SerialPort {
   int fd_ = -1;
   std::string path_;
   std::uint32_t baud_ = 0;
-  bool lost_ = false;
+  // Set by the reader thread or the writing one: atomic.
+  std::atomic<bool> lost_{false};
+  bool blocking_ = false;
 };
 
 }  // namespace vn::driver

@@ -7,6 +7,19 @@ namespace vn::driver {
 PacketVerdict PacketGate::admit(std::span<const std::uint8_t> packet, std::span<const OutputRequest> outputs,
                                 protocol::binary::BinaryOutput& out) {
   if (!protocol::binary::decodePacket(packet, out).ok()) return PacketVerdict::kUndecodable;
+  return judge(outputs, out);
+}
+
+PacketVerdict PacketGate::admit(const protocol::Message& packet, std::span<const OutputRequest> outputs,
+                                protocol::binary::BinaryOutput& out) {
+  const bool decoded = packet.kind == protocol::MessageKind::kBinary && packet.header.header_size != 0
+                           ? protocol::binary::decodeVerifiedPacket(packet.bytes, packet.header, out).ok()
+                           : protocol::binary::decodePacket(packet.bytes, out).ok();
+  if (!decoded) return PacketVerdict::kUndecodable;
+  return judge(outputs, out);
+}
+
+PacketVerdict PacketGate::judge(std::span<const OutputRequest> outputs, const protocol::binary::BinaryOutput& out) {
   // Only the selections of registers 75-77 as the driver configured them
   // (or a tool changed them through it) are published: a sync byte inside
   // corrupted bytes passes the CRC-16 by chance once in 65536 candidates,

@@ -34,10 +34,16 @@ class PacketGate {
   // verdict but kPublish, `out` may be partly overwritten.
   PacketVerdict admit(std::span<const std::uint8_t> packet, std::span<const OutputRequest> outputs,
                       protocol::binary::BinaryOutput& out);
+  // The same for a binary packet the StreamParser verified: decoded with
+  // the parser's header (decodeVerifiedPacket), without scanning it again.
+  PacketVerdict admit(const protocol::Message& packet, std::span<const OutputRequest> outputs,
+                      protocol::binary::BinaryOutput& out);
 
   PlausibilityCheck& plausibility() { return plausibility_; }
 
  private:
+  // The configured-output match and plausibility of a decoded packet.
+  PacketVerdict judge(std::span<const OutputRequest> outputs, const protocol::binary::BinaryOutput& out);
   PlausibilityCheck plausibility_;
 };
 

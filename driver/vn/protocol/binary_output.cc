@@ -423,17 +423,25 @@ Status decodePacket(std::span<const std::uint8_t> packet, BinaryOutput& out) {
     return Status::Error("binary packet CRC is " + hex(sent, 4) + "; its bytes give " + hex(computed, 4));
   }
 
-  const std::size_t header = scan.header.header_size;
-  const std::span<const std::uint8_t> payload = packet.subspan(header, packet.size() - header - 2);
-  // The length now matches the size table, so every read stays inside the
-  // payload; the reader still checks bounds so that a decoder disagreeing
-  // with the table fails here instead of reading past the buffer.
+  return decodeVerifiedPacket(packet, scan.header, out);
+}
+
+Status decodeVerifiedPacket(std::span<const std::uint8_t> packet, const HeaderInfo& header, BinaryOutput& out) {
+  const std::size_t size = header.header_size;
+  if (size == 0 || size + 2 > packet.size())
+    return Status::Error("binary header of " + std::to_string(size) + " bytes does not fit a packet of " +
+                         std::to_string(packet.size()) + " bytes; expected the header the packet was verified with");
+  const std::span<const std::uint8_t> payload = packet.subspan(size, packet.size() - size - 2);
+  // The length matches the size table (checked by the caller's scan), so
+  // every read stays inside the payload; the reader still checks bounds so
+  // that a decoder disagreeing with the table - or a header that is not this
+  // packet's - fails here instead of reading past the buffer.
   Reader reader(payload);
-  forEachField(scan.header.selection, [&](Group g, int bit) { transferField(reader, out, g, bit); });
+  forEachField(header.selection, [&](Group g, int bit) { transferField(reader, out, g, bit); });
   if (reader.overrun() || reader.position() != payload.size())
     return Status::Error("binary decoder read " + std::to_string(reader.position()) + " payload bytes of " +
                          std::to_string(payload.size()) + " (decoder and size table disagree)");
-  out.present = scan.header.selection;
+  out.present = header.selection;
   return Status::Ok();
 }
 

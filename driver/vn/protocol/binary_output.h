@@ -137,6 +137,14 @@ std::size_t packetSize(const OutputSelection& selection, int elements = 0);
 // never reads outside `packet`.
 Status decodePacket(std::span<const std::uint8_t> packet, BinaryOutput& out);
 
+// decodePacket's last step alone, for a packet already framed and verified:
+// `packet` is the whole packet (sync byte through CRC) whose length and CRC
+// were checked against `header` (StreamParser's Message::header), so neither
+// is scanned a second time.  Decodes every field as decodePacket does; a
+// `header` that does not fit `packet` is refused (the payload reader checks
+// every bound), never read past.  Never allocates on success.
+Status decodeVerifiedPacket(std::span<const std::uint8_t> packet, const HeaderInfo& header, BinaryOutput& out);
+
 // Writes the packet the device would send for `selection` with the values of
 // `values` (sync, header, payload in group and bit order, CRC); the element
 // counts of SatInfo/RawMeas come from values.gnss.sat_info/raw_meas.num_sats.

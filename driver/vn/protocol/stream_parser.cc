@@ -123,6 +123,7 @@ StreamParser::Judgement StreamParser::judgeBinary(std::span<const std::uint8_t> 
   j.kind = MessageKind::kBinary;
   j.integrity = Integrity::kCrc16;
   j.length = scan.length;
+  j.header = scan.header;
   return j;
 }
 
@@ -238,7 +239,8 @@ Message StreamParser::take(const Judgement& j, const std::uint8_t* start) {
   stats_.bytes_in_messages += j.length;
   ++stats_.messages[static_cast<int>(j.kind)];
   discarding_ = false;
-  return Message{j.kind, j.integrity, std::span<const std::uint8_t>(start, j.length)};
+  return Message{j.kind, j.integrity, std::span<const std::uint8_t>(start, j.length),
+                 j.kind == MessageKind::kBinary ? j.header : binary::HeaderInfo{}};
 }
 
 bool StreamParser::isStart(std::uint8_t b) const {

@@ -56,6 +56,7 @@
 #include <span>
 #include <string_view>
 
+#include "vn/protocol/binary_layout.h"
 #include "vn/protocol/status.h"
 
 namespace vn::protocol {
@@ -83,6 +84,10 @@ struct Message {
   // The whole message: from the sync byte through the CRC, or from '$' / ':'
   // through "\r\n".  Valid until the next call to next() or reset().
   std::span<const std::uint8_t> bytes;
+  // kBinary: the header the parser sized the packet with and verified its
+  // CRC over, so binary::decodeVerifiedPacket can decode `bytes` without a
+  // second header scan and CRC.  Other kinds: header_size 0.
+  binary::HeaderInfo header{};
 };
 
 struct StreamParserOptions {
@@ -182,6 +187,7 @@ class StreamParser {
     MessageKind kind = MessageKind::kBinary;
     Integrity integrity = Integrity::kNone;
     std::size_t length = 0;  // kMessage: message length; kNeedMore: bytes worth waiting for
+    binary::HeaderInfo header{};  // kMessage, kBinary: the verified packet's header
   };
 
   // The judgement of the bytes starting at `bytes[0]` (a start byte); kNeedMore
