@@ -8,6 +8,7 @@
 
 #include "vn/driver/message_builder.h"
 #include "vn/protocol/binary_output.h"
+#include "vn/protocol/parsed_packet.h"
 
 namespace vn::driver {
 
@@ -61,7 +62,7 @@ struct CaptureDecoder::State {
   }
 
   void binary(const protocol::Message& m) {
-    const Status status = bin::decodePacket(m.bytes, decoded);
+    const Status status = protocol::decodeParsedPacket(m, decoded);
     if (!status.ok()) {
       ++stats.binary_decode_failures;
       if (text != nullptr && std::fprintf(text, "binary %zu bytes, not decodable: %s\n", m.bytes.size(),

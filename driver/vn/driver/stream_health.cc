@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "vn/protocol/parsed_packet.h"
+
 namespace vn::driver {
 
 PacketVerdict PacketGate::admit(std::span<const std::uint8_t> packet, std::span<const OutputRequest> outputs,
@@ -12,10 +14,7 @@ PacketVerdict PacketGate::admit(std::span<const std::uint8_t> packet, std::span<
 
 PacketVerdict PacketGate::admit(const protocol::Message& packet, std::span<const OutputRequest> outputs,
                                 protocol::binary::BinaryOutput& out) {
-  const bool decoded = packet.kind == protocol::MessageKind::kBinary && packet.header.header_size != 0
-                           ? protocol::binary::decodeVerifiedPacket(packet.bytes, packet.header, out).ok()
-                           : protocol::binary::decodePacket(packet.bytes, out).ok();
-  if (!decoded) return PacketVerdict::kUndecodable;
+  if (!protocol::decodeParsedPacket(packet, out).ok()) return PacketVerdict::kUndecodable;
   return judge(outputs, out);
 }
 
