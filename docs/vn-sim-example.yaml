@@ -69,3 +69,7 @@ gnss:
 # The device INS outputs: "navigator" (vn::nav::Navigator on the device's own increments,
 # magnetometer and GNSS fixes; the default) or "model" (truth plus modelled errors, onboard_nav.h).
 onboard_filter: navigator
+# Injected device faults (manual 3.7; `vn-sim --fault` adds to them): "hard:START" ($VNERR,01, restart
+# 50 ms later), "watchdog:START" (silence, restart 50 ms later, then $VNERR,0A), "error-overflow:START"
+# ($VNERR,FF), START in simulated seconds.  docs/manual-errata.md, "vn-sim device faults".
+faults: []

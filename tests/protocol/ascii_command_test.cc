@@ -153,7 +153,12 @@ TEST(AsciiCommand, ParseErrorsMapToDeviceErrorCodes) {
       {"VNERR,03", ErrorCode::kInvalidCommand},
       {"GPGGA,1", ErrorCode::kInvalidCommand},
       {"VNRRG", ErrorCode::kNotEnoughParameters},
-      {"VNRRG,8,1", ErrorCode::kTooManyParameters},
+      {"VNRRG,8,1", ErrorCode::kTooManyParameters},   // only registers 5-7 take a serial port
+      {"VNRRG,05,1,1", ErrorCode::kTooManyParameters},
+      {"VNRRG,05,3", ErrorCode::kInvalidParameter},     // ports are 1 and 2 (5.2.6)
+      {"VNRRG,06,0", ErrorCode::kInvalidParameter},
+      {"VNRRG,07,x", ErrorCode::kInvalidParameter},
+      {"VNRRG,200,1", ErrorCode::kInvalidRegister},
       {"VNRRG,x8", ErrorCode::kInvalidParameter},
       {"VNRRG,", ErrorCode::kInvalidParameter},
       {"VNRRG,-1", ErrorCode::kInvalidParameter},
@@ -193,6 +198,27 @@ TEST(AsciiCommand, ParseErrorsMapToDeviceErrorCodes) {
   EXPECT_EQ(parseCommand("$VNRRG,8*4A").errorCode(), ErrorCode::kInvalidChecksum);
   EXPECT_EQ(parseCommand("VNRRG,8*4B").errorCode(), ErrorCode::kInvalidCommand);
   EXPECT_EQ(parseCommand(hold(std::string(300, 'A'))).errorCode(), ErrorCode::kSerialBufferOverflow);
+}
+
+TEST(AsciiCommand, ReadOfRegisters5To7TakesTheSerialPort) {
+  // 5.2.6-5.2.8: registers 5, 6 and 7 take the serial port as an optional
+  // parameter; on a read it names the port whose value is read (errata).
+  for (const char* body : {"VNRRG,05,2", "VNRRG,06,1", "VNRRG,7,2"}) {
+    char cs[4];
+    std::snprintf(cs, sizeof cs, "%02X", xorOf(body));
+    const std::string_view text = hold(std::string("$") + body + "*" + cs + "\r\n");
+    auto c = parseCommand(text);
+    ASSERT_TRUE(c.ok()) << text << ": " << c.message();
+    EXPECT_EQ(c->id, CommandId::kReadRegister);
+    EXPECT_EQ(c->port, body[std::string_view(body).size() - 1] - '0') << text;
+    EXPECT_TRUE(c->values.empty());
+    EXPECT_EQ(format(*c, Checksum::k8Bit), text) << "re-formatted byte for byte";
+  }
+  EXPECT_EQ(parseCommand("$VNRRG,5*46")->port, 0) << "5.1.1's example names no port";
+  EXPECT_EQ(format(readRegister(5, 2), Checksum::kBypass8), "$VNRRG,05,2*XX\r\n");
+  char buf[64];
+  EXPECT_FALSE(formatCommand(readRegister(8, 1), Checksum::k8Bit, buf).ok()) << "register 8 has no serial port";
+  EXPECT_FALSE(formatCommand(readRegister(5, 3), Checksum::k8Bit, buf).ok()) << "there is no port 3";
 }
 
 TEST(AsciiCommand, FormatRefusesInvalidCommands) {

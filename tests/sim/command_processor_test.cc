@@ -90,6 +90,23 @@ TEST_F(Device, ReadRegisterExample511) {
   EXPECT_EQ(send("$VNRRG,5*46\r\n").text, "$VNRRG,5,9600*65\r\n");
 }
 
+TEST_F(Device, ReadNamingASerialPortAnswersForThatPortAndNamesIt) {
+  // 5.1.1's example, then the same read naming a port (5.2.6: the response
+  // includes the port when the command gave it).
+  setRegister(5, "9600");
+  EXPECT_EQ(send("$VNRRG,5*46\r\n").text, "$VNRRG,5,9600*65\r\n");
+  EXPECT_EQ(send("$VNRRG,5,1*XX\r\n").text, with8("VNRRG,5,9600,1"));
+  EXPECT_EQ(send("$VNRRG,5,2*XX\r\n").text, with8("VNRRG,5,115200,2")) << "port 2 keeps the factory baud";
+  setRegister(6, "0");
+  EXPECT_EQ(send("$VNRRG,06,1*XX\r\n").text, with8("VNRRG,06,0,1"));
+  EXPECT_EQ(send("$VNRRG,06,2*XX\r\n").text, with8("VNRRG,06,22,2"));
+  setRegister(7, "10", SerialPort::kTwo);
+  EXPECT_EQ(send("$VNRRG,07,2*XX\r\n").text, with8("VNRRG,07,10,2"));
+  EXPECT_EQ(send("$VNRRG,07*XX\r\n").text, with8("VNRRG,07,40")) << "this port's own";
+  EXPECT_EQ(send("$VNRRG,05,0*XX\r\n").text, with8("VNERR,07"));
+  EXPECT_EQ(errors(ErrorCode::kTooManyParameters), 0u);
+}
+
 TEST_F(Device, WriteRegisterExample512EchoesAndSwitchesBaudAfterTheReply) {
   setRegister(6, "0");  // the factory INS output at 40 Hz would not fit 9600 baud
   auto e = send("$VNWRG,5,9600*60\r\n");
@@ -243,7 +260,7 @@ TEST_F(Device, EveryErrorAHostCanProvoke) {
   EXPECT_EQ(send("$VNRRG*XX\r\n").text, with8("VNERR,05"));
   EXPECT_EQ(send("$VNWRG,5*XX\r\n").text, with8("VNERR,05"));
   EXPECT_EQ(send("$VNWRG,23,1,0,0*XX\r\n").text, with8("VNERR,05"));
-  EXPECT_EQ(send("$VNRRG,5,1*XX\r\n").text, with8("VNERR,06"));
+  EXPECT_EQ(send("$VNRRG,8,1*XX\r\n").text, with8("VNERR,06"));  // only 5-7 take a serial port
   EXPECT_EQ(send("$VNWNV,1*XX\r\n").text, with8("VNERR,06"));
   EXPECT_EQ(send("$VNWRG,7,40,1,1*XX\r\n").text, with8("VNERR,06"));
   EXPECT_EQ(send("$VNWRG,5,12345*XX\r\n").text, with8("VNERR,07"));
@@ -415,6 +432,42 @@ TEST_F(Device, ADollarLineLeavesThePrompt) {
   auto e = send("$VNCMD*XX\r\n$VNRRG,5*XX\r\n");
   EXPECT_EQ(e.text, with8("VNCMD") + with8("VNRRG,5,115200"));
   EXPECT_EQ(e.effects.at(1).command_prompt, std::optional<bool>(false));
+}
+
+// ---- errors the device raises itself (device_fault.h) ----------------------
+
+TEST_F(Device, DeviceRaisedErrorsAreSentAsErrorModeSaysAndCounted) {
+  // 3.7's codes no host can provoke, as two hex digits (5.2.10, errata).
+  EXPECT_EQ(processor.raiseError(ErrorCode::kHardFault, buffer).text, with8("VNERR,01"));
+  EXPECT_EQ(processor.raiseError(ErrorCode::kWatchdogReset, buffer).text, with8("VNERR,0A"));
+  EXPECT_EQ(processor.raiseError(ErrorCode::kErrorBufferOverflow, buffer).text, with8("VNERR,FF"));
+  ASSERT_EQ(send("$VNWRG,30,0,0,0,0,1,0,0*XX\r\n").text, with8("VNWRG,30,0,0,0,0,1,0,0"));
+  EXPECT_EQ(processor.raiseError(ErrorCode::kHardFault, buffer).text, "") << "ErrorMode 0 sends nothing";
+  EXPECT_EQ(errors(ErrorCode::kHardFault), 2u) << "but counts (5.2.10)";
+  EXPECT_EQ(errors(ErrorCode::kWatchdogReset), 1u);
+  EXPECT_EQ(errors(ErrorCode::kErrorBufferOverflow), 1u);
+  ASSERT_EQ(send("$VNWRG,30,0,0,0,0,1,0,2*XX\r\n").text, with8("VNWRG,30,0,0,0,0,1,0,2"));
+  const Answer a = processor.raiseError(ErrorCode::kErrorBufferOverflow, buffer);
+  EXPECT_EQ(a.text, with8("VNERR,FF"));
+  EXPECT_TRUE(a.effects.async_output_disabled);
+  EXPECT_EQ(registers.get(6, SerialPort::kOne).integer(0), 0) << "ErrorMode 2 turns this port's ADOR off";
+}
+
+TEST_F(Device, ARestartedProcessorKeepsTheRestartCausesOnly) {
+  (void)processor.raiseError(ErrorCode::kHardFault, buffer);
+  (void)processor.raiseError(ErrorCode::kWatchdogReset, buffer);
+  (void)processor.raiseError(ErrorCode::kWatchdogReset, buffer);
+  ASSERT_EQ(send("$VNXYZ*XX\r\n").text, with8("VNERR,04"));
+  CommandProcessor restarted(registers, SerialPort::kOne);
+  restarted.inheritRestartCauses(processor);
+  EXPECT_EQ(restarted.errorCounts()[static_cast<std::size_t>(ErrorCode::kInvalidCommand)], 0u);
+  // The counters of the prompt's system errors screen (5.5.4).
+  restarted.feed("$VNCMD*XX\r\nsystem errors\r\n");
+  std::string screen;
+  while (auto answer = restarted.next(0.0, buffer)) screen += answer->text;
+  EXPECT_NE(screen.find("Hard Fault Exceptions      : 1\r\n"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("Input Error - Watchdog Reset     : 2\r\n"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("Invalid Commands            : 0\r\n"), std::string::npos) << screen;
 }
 
 }  // namespace

@@ -280,9 +280,21 @@ TEST_F(ManualDevice, VnSimKnowsEveryCommandTheManualNames) {
 // 5.1.1: a read is the register ID alone.  The optional serial port of
 // registers 5-7 (5.2.6-5.2.8) is described for writes; a read with it is
 // Too Many Parameters (06) here (errata, a gap in docs/manual-coverage.md).
-TEST_F(ManualDevice, AReadTakesTheRegisterIdAlone) {
-  EXPECT_EQ(send(with8("VNRRG,05,2")), with8("VNERR,06"));
-  EXPECT_EQ(send(with8("VNRRG,06,1")), with8("VNERR,06"));
+TEST_F(ManualDevice, OnlyRegisters5To7TakeASerialPortOnARead) {
+  // 5.2.6-5.2.8: registers 5, 6 and 7 take an optional serial port, and "the
+  // response ... will include the serial port parameter if the optional
+  // parameter is provided"; a read naming it answers for that port (errata).
+  // Port 2 at the factory defaults of 5.4: 115200, INS_LLA (22), 40 Hz.
+  EXPECT_EQ(send(with8("VNRRG,05,2")), with8("VNRRG,05,115200,2"));
+  EXPECT_EQ(send(with8("VNRRG,06,2")), with8("VNRRG,06,22,2"));
+  EXPECT_EQ(send(with8("VNRRG,07,2")), with8("VNRRG,07,40,2"));
+  EXPECT_EQ(send(with8("VNRRG,05,1")), with8("VNRRG,05,115200,1"));
+  // Every other register takes the ID alone (5.1.1).
+  for (const protocol::RegisterSpec& spec : protocol::allRegisters()) {
+    if (spec.id >= 5 && spec.id <= 7) continue;
+    EXPECT_EQ(send(with8("VNRRG," + std::to_string(spec.id) + ",2")), with8("VNERR,06")) << "register " << int{spec.id};
+  }
+  EXPECT_EQ(send(with8("VNRRG,05,3")), with8("VNERR,07")) << "there is no port 3";
   EXPECT_EQ(send(with8("VNRRG")), with8("VNERR,05"));
   EXPECT_EQ(send(with8("VNWRG,05,115200,2")), with8("VNWRG,05,115200,2")) << "a write takes it";
 }

@@ -244,6 +244,8 @@ TEST(VnSimProcess, BadFlagsExitNonZeroWithAMessage) {
   EXPECT_EQ(bad_scenario.waitExit(5s), 1);
   SimProcess bad_config({"--port", uniquePath("badcfg"), "--config", "/nonexistent.yaml"});
   EXPECT_EQ(bad_config.waitExit(5s), 1);
+  SimProcess bad_fault({"--port", uniquePath("badfault"), "--fault", "meltdown:3"});
+  EXPECT_EQ(bad_fault.waitExit(5s), 1);
 }
 
 }  // namespace

@@ -27,6 +27,20 @@ std::int64_t nowMicros() {
       .count();
 }
 
+// Parses every value of a repeatable flag into `out`; false (logged) at the first bad one.
+template <typename Parse, typename T>
+bool appendParsed(const char* flag, const std::vector<std::string>& texts, Parse parse, std::vector<T>& out) {
+  for (const auto& text : texts) {
+    auto parsed = parse(text);
+    if (!parsed) {
+      spdlog::error("{} {}: {}", flag, text, parsed.message());
+      return false;
+    }
+    out.push_back(*parsed);
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,7 +57,7 @@ int main(int argc, char** argv) {
   double wave_height = 0, wave_period = 0;
   long long seed = -1;
   int truth_divisor = 8;
-  std::vector<std::string> outages, unplugs;
+  std::vector<std::string> outages, unplugs, faults;
   options.data_dir = VN_DATA_DIR;
 
   app.add_option("--port", options.port_path, "Path of the symlink to serial port 1's pty")->capture_default_str();
@@ -68,6 +82,11 @@ int main(int argc, char** argv) {
   app.add_option("--wave-period", wave_period, "ship: peak period Tp [s]")->check(CLI::PositiveNumber);
   app.add_option("--gnss-outage", outages, "START:DURATION in seconds; repeatable");
   app.add_option("--unplug", unplugs, "START:DURATION in simulated seconds: the cable of port 1 pulled; repeatable");
+  app.add_option("--fault", faults,
+                 "KIND:START in simulated seconds, repeatable: a device fault of manual 3.7. hard = $VNERR,01 then a "
+                 "restart 50 ms later (settings from NVM, as after a reset); watchdog = output stops, the watchdog "
+                 "restarts the unit 50 ms later and it sends $VNERR,0A; error-overflow = $VNERR,FF (no restart). "
+                 "Added to the YAML's faults list");
   app.add_option("--corrupt", options.corrupt_rate,
                  "Per-byte fault rate of the output lines: each byte flipped, dropped or duplicated with this "
                  "probability each (robustness tests)")
@@ -105,14 +124,9 @@ int main(int argc, char** argv) {
   if (seed >= 0) config->scenario_options.seed = static_cast<std::uint64_t>(seed);
   if (wave_height > 0) config->ship.significant_wave_height = wave_height;
   if (wave_period > 0) config->ship.peak_period = wave_period;
-  for (const auto& text : outages) {
-    auto outage = vn::sim::parseGnssOutage(text);
-    if (!outage) {
-      spdlog::error("--gnss-outage {}: {}", text, outage.message());
-      return 1;
-    }
-    config->gnss.outages.push_back(*outage);
-  }
+  if (!appendParsed("--gnss-outage", outages, vn::sim::parseGnssOutage, config->gnss.outages) ||
+      !appendParsed("--fault", faults, vn::sim::parseDeviceFault, config->faults))
+    return 1;
 
   for (const auto& text : unplugs) {
     double start = 0, length = 0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <string>
 
+#include "vn/protocol/register_catalogue.h"
+
 namespace vn::protocol::ascii {
 namespace {
 
@@ -60,6 +62,26 @@ std::optional<ParseResult<T>> parseRegisterId(std::string_view text, std::string
   return std::nullopt;
 }
 
+// A read's serial-port parameter: only registers whose last field is the
+// optional serial port (5, 6, 7) take it.
+template <typename T>
+std::optional<ParseResult<T>> parseReadPort(std::string_view text, Command& command) {
+  const RegisterSpec* spec = findRegister(command.register_id);
+  // Built only on an error: a good read allocates nothing.
+  auto reg = [&] { return "VNRRG register " + std::to_string(command.register_id); };
+  if (spec == nullptr) return fail<T>(ErrorCode::kInvalidRegister, reg() + " does not exist");
+  if (spec->fields.empty() || !spec->fields.back().optional) {
+    return fail<T>(ErrorCode::kTooManyParameters,
+                   reg() + " takes the register id alone (a serial port only for registers 5, 6 and 7)");
+  }
+  std::uint64_t port = 0;
+  if (!parseUnsigned(text, 2, port) || port < 1) {
+    return fail<T>(ErrorCode::kInvalidParameter, reg() + " serial port " + quoted(text) + " must be 1 or 2");
+  }
+  command.port = static_cast<std::uint8_t>(port);
+  return std::nullopt;
+}
+
 // The parameters after the header, shared by commands and replies.  A reply
 // to RRG carries values (a command must not); everything else is the same.
 template <typename T>
@@ -88,8 +110,9 @@ std::optional<ParseResult<T>> parseParameters(CommandId id, const FieldList& fie
     case Parameters::kRegister:
     case Parameters::kRegisterValues: {
       const bool with_values = c.parameters == Parameters::kRegisterValues || is_reply;
-      if (auto e = with_values ? count_error(2, FieldList::kCapacity) : count_error(1, 1)) return e;
+      if (auto e = with_values ? count_error(2, FieldList::kCapacity) : count_error(1, 2)) return e;
       if (auto e = parseRegisterId<T>(fields[0], c.header, command)) return e;
+      if (!with_values && fields.size() == 2) return parseReadPort<T>(fields[1], command);
       for (std::string_view v : fields.from(1)) command.values.push_back(v);
       return std::nullopt;
     }
@@ -119,6 +142,8 @@ void writeCommand(LineWriter& w, const Command& command, bool is_reply) {
       w.fieldUnsigned(command.register_id, command.register_digits);
       if (c.parameters == Parameters::kRegisterValues || is_reply) {
         for (std::string_view v : command.values) w.field(v);
+      } else if (command.port != 0) {
+        w.fieldUnsigned(command.port);
       }
       break;
     case Parameters::kArgument: w.fieldUnsigned(command.argument); break;
@@ -139,10 +164,11 @@ std::optional<CommandId> commandFromHeader(std::string_view header) {
   return std::nullopt;
 }
 
-Command readRegister(std::uint8_t register_id) {
+Command readRegister(std::uint8_t register_id, std::uint8_t port) {
   Command c;
   c.id = CommandId::kReadRegister;
   c.register_id = register_id;
+  c.port = port;
   return c;
 }
 
@@ -183,6 +209,13 @@ Result<std::string_view> formatCommand(const Command& command, Checksum checksum
   const Parameters p = info(command.id).parameters;
   if (p == Parameters::kRegisterValues && command.values.empty()) {
     return Status::Error("VNWRG needs at least one value after the register id");
+  }
+  if (p == Parameters::kRegister && command.port != 0) {
+    const RegisterSpec* spec = findRegister(command.register_id);
+    if (command.port > 2 || spec == nullptr || spec->fields.empty() || !spec->fields.back().optional) {
+      return Status::Error("VNRRG," + std::to_string(command.register_id) + " with serial port " +
+                           std::to_string(command.port) + ": only registers 5, 6 and 7 take a port, 1 or 2");
+    }
   }
   if (p == Parameters::kArgument) {
     const ArgumentRange r = argumentRange(command.id);

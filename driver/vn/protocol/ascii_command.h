@@ -22,7 +22,7 @@
 namespace vn::protocol::ascii {
 
 enum class CommandId : std::uint8_t {
-  kReadRegister,                  // $VNRRG,<reg>                 5.1.1
+  kReadRegister,                  // $VNRRG,<reg>[,<port>]        5.1.1
   kWriteRegister,                 // $VNWRG,<reg>,<values...>     5.1.2
   kWriteSettings,                 // $VNWNV                       5.1.3
   kRestoreFactorySettings,        // $VNRFS                       5.1.4
@@ -51,7 +51,7 @@ std::optional<CommandId> commandFromHeader(std::string_view header);
 // What a command carries besides its header.
 enum class Parameters : std::uint8_t {
   kNone,      // WNV RFS RST FWU CMD SGB SFB
-  kRegister,  // RRG: the register id
+  kRegister,  // RRG: the register id (and, for registers 5-7, the optional serial port)
   kRegisterValues,  // WRG: the register id and one or more values
   kArgument,  // ASY BOM KMD KAD: one small number
 };
@@ -70,12 +70,17 @@ struct Command {
   // "08"; a parse keeps what it read so a re-format is byte-exact.
   std::uint8_t register_digits = 2;
   std::uint8_t argument = 0;         // ASY, BOM, KMD, KAD
+  // RRG of a register with the optional serial-port parameter (5, 6, 7):
+  // the port to read (1, 2); 0 = not given, the port the command came in on.
+  // The reply then carries the port too (5.2.6-5.2.8; docs/manual-errata.md).
+  std::uint8_t port = 0;
   FieldList values;                  // WRG (and register replies): the register's fields as text
 
   friend bool operator==(const Command&, const Command&) = default;
 };
 
-Command readRegister(std::uint8_t register_id);
+// `port` 1 or 2 reads another port's register 5, 6 or 7; 0 leaves it out.
+Command readRegister(std::uint8_t register_id, std::uint8_t port = 0);
 Command writeRegister(std::uint8_t register_id, std::initializer_list<std::string_view> values);
 // A command of kind kNone or kArgument.
 Command simpleCommand(CommandId id, std::uint8_t argument = 0);
@@ -84,7 +89,10 @@ Command simpleCommand(CommandId id, std::uint8_t argument = 0);
 // is Invalid Command, a missing parameter Not Enough Parameters, an extra one
 // Too Many Parameters, a non-number or out-of-range argument Invalid
 // Parameter, a register id above 255 Invalid Register (whether a register
-// exists or may be written is the register catalogue's to say).
+// exists or may be written is the register catalogue's to say).  A read's
+// second parameter is the serial port of registers 5, 6 and 7 (1 or 2, else
+// Invalid Parameter); after any other register it is Too Many Parameters, and
+// after an ID the catalogue lacks Invalid Register.
 ParseResult<Command> parseCommand(const Line& line);
 ParseResult<Command> parseCommand(std::string_view text, const ParseOptions& options = ParseOptions::fromHost());
 template <typename S>  // the values would dangle: parse a string that outlives the result

@@ -228,6 +228,19 @@ void CommandProcessor::answerError(ErrorCode code, std::span<char> out, Answer& 
   }
 }
 
+Answer CommandProcessor::raiseError(ErrorCode code, std::span<char> out) {
+  Answer answer;
+  answerError(code, out, answer);
+  return answer;
+}
+
+void CommandProcessor::inheritRestartCauses(const CommandProcessor& before) {
+  for (ErrorCode cause : {ErrorCode::kHardFault, ErrorCode::kWatchdogReset}) {
+    const auto i = static_cast<std::size_t>(cause);
+    errors_[i] = before.errors_[i];
+  }
+}
+
 void CommandProcessor::echo(const ascii::Command& command, std::span<char> out, Answer& answer) {
   auto text = ascii::formatResponse(ascii::reply(command), responseChecksum(), out);
   if (text) answer.text = *text;
@@ -319,11 +332,15 @@ void CommandProcessor::readRegister(const ascii::Command& command, std::span<cha
       }
     }
   }
-  auto value = registers_.read(id, port_);
+  // A read naming a serial port (registers 5-7) answers for that port and
+  // names it, as a write's reply does (docs/manual-errata.md).
+  const SerialPort target = command.port == 0 ? port_ : command.port == 2 ? SerialPort::kTwo : SerialPort::kOne;
+  auto value = registers_.read(id, target);
   if (!value) {
     answerError(value.code(), out, answer);
     return;
   }
+  if (command.port != 0 && value->resize(spec->maxFields())) value->setInteger(value->size() - 1, command.port);
   std::array<char, 1024> scratch{};
   const std::size_t n = protocol::formatAsciiFields(*value, scratch);
   ascii::Command reply = command;

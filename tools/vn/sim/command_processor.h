@@ -134,6 +134,16 @@ class CommandProcessor {
   // may clear them by constructing a new processor).
   void powerCycle();
 
+  // An error the device raised itself, not an answer to a host line (a hard
+  // fault, a watchdog reset, an error buffer overflow: device_fault.h):
+  // counted, and sent as `$VNERR,<code>` as register 30's ErrorMode says
+  // (0 nothing, 2 also this port's ADOR off).  `out` as for next().
+  Answer raiseError(protocol::ErrorCode code, std::span<char> out);
+  // A restarted device's processor keeps the counts of restart causes (hard
+  // faults, watchdog resets) of the one before: they say why it restarted
+  // (docs/manual-errata.md, "vn-sim device faults").  The others start at 0.
+  void inheritRestartCauses(const CommandProcessor& before);
+
   // Errors by code (index = the $VNERR number), counted whether or not
   // ErrorMode sends them.
   const ErrorCounts& errorCounts() const { return errors_; }

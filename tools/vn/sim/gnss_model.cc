@@ -8,23 +8,13 @@
 #include "vn/sim/yaml_options.h"
 
 namespace vn::sim {
-namespace {
-
-bool parseDouble(std::string_view s, double& out) {
-  if (s.empty()) return false;
-  const char* end = s.data() + s.size();
-  auto [ptr, ec] = std::from_chars(s.data(), end, out);
-  return ec == std::errc() && ptr == end && std::isfinite(out);
-}
-
-}  // namespace
 
 Result<GnssOutage> parseGnssOutage(const std::string& text) {
   const auto colon = text.find(':');
   GnssOutage o;
   if (colon == std::string::npos ||
-      !parseDouble(std::string_view(text).substr(0, colon), o.start) ||
-      !parseDouble(std::string_view(text).substr(colon + 1), o.duration)) {
+      !yaml::parseFiniteDouble(std::string_view(text).substr(0, colon), o.start) ||
+      !yaml::parseFiniteDouble(std::string_view(text).substr(colon + 1), o.duration)) {
     return Status::Error("outage '" + text + "': expected start:duration in seconds, e.g. 120:30");
   }
   if (o.start < 0.0 || o.duration <= 0.0) {
@@ -57,21 +47,9 @@ Result<GnssOptions> gnssOptionsFromYaml(const YAML::Node& node, const std::strin
   if (Status s = yaml::readInteger(node, path, "fix_type", o.fix_type, 2, 4); !s.ok()) return s;
   if (Status s = yaml::readInteger(node, path, "num_sats", o.num_sats, 4, 60); !s.ok()) return s;
   if (Status s = yaml::readVector3(node, path, "antenna_offset", o.antenna_offset); !s.ok()) return s;
-  if (const YAML::Node list = yaml::child(node, "outages"); !list.IsNull()) {
-    const std::string where = yaml::join(path, "outages");
-    if (!list.IsSequence()) {
-      return Status::Error(where + ": expected a sequence of \"start:duration\" strings");
-    }
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (!list[i].IsScalar()) {
-        return Status::Error(where + "[" + std::to_string(i) +
-                             "]: expected a \"start:duration\" string");
-      }
-      auto outage = parseGnssOutage(list[i].Scalar());
-      if (!outage) return Status::Error(where + "[" + std::to_string(i) + "]: " + outage.message());
-      o.outages.push_back(*outage);
-    }
-  }
+  if (Status s = yaml::readParsedList(node, path, "outages", "\"start:duration\"", parseGnssOutage, o.outages);
+      !s.ok())
+    return s;
   if (Status s = validate(o); !s.ok()) return Status::Error(path + "." + s.message());
   return o;
 }

@@ -149,7 +149,7 @@ Status readScenario(const YAML::Node& node, SimConfig& c) {
 
 Result<SimConfig> simConfigFromYaml(const YAML::Node& doc) {
   SimConfig c;
-  if (Status s = yaml::checkKeys(doc, "", {"seed", "scenario", "imu", "mag", "baro", "gnss", "onboard_filter"});
+  if (Status s = yaml::checkKeys(doc, "", {"seed", "scenario", "imu", "mag", "baro", "gnss", "onboard_filter", "faults"});
       !s.ok())
     return s;
   if (const YAML::Node seed = yaml::child(doc, "seed"); !seed.IsNull()) {
@@ -180,6 +180,8 @@ Result<SimConfig> simConfigFromYaml(const YAML::Node& doc) {
       return Status::Error("onboard_filter: expected model or navigator, got '" + v + "'");
     c.onboard_navigator = v == "navigator";
   }
+  if (Status s = yaml::readParsedList(doc, "", "faults", "\"kind:start\"", parseDeviceFault, c.faults); !s.ok())
+    return s;
   return c;
 }
 

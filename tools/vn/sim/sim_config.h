@@ -16,6 +16,7 @@
 //     replay:      {imu: path, gnss: path}
 //   imu:  see imu_error_model.h     mag: mag_model.h
 //   baro: baro_model.h              gnss: gnss_model.h
+//   faults: ["hard:120", "watchdog:300", "error-overflow:400"]   # device_fault.h
 //
 // Angles are in degrees, as everywhere in the YAML.
 #pragma once
@@ -23,12 +24,14 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "vn/protocol/status.h"
 #include "vn/sim/baro_model.h"
 #include "vn/sim/calibration_scenario.h"
+#include "vn/sim/device_fault.h"
 #include "vn/sim/drive_scenario.h"
 #include "vn/sim/flight_scenario.h"
 #include "vn/sim/gnss_model.h"
@@ -57,6 +60,8 @@ struct SimConfig {
   // filter on the device's own sensors, as the NavFilter is) or from the truth plus modelled errors
   // ("model"; onboard_nav.h).
   bool onboard_navigator = true;
+  // Injected device faults, in the order given (vn-sim --fault appends to them).
+  std::vector<DeviceFault> faults;
 };
 
 Result<SimConfig> simConfigFromYaml(const YAML::Node& document);

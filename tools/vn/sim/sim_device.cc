@@ -46,7 +46,11 @@ SimDevice::SimDevice(const SimConfig& config, const SimDeviceOptions& options, P
       options_(options),
       physics_(std::make_unique<PhysicsSimulation>(std::move(physics))),
       port_outputs_(std::make_unique<PortOutputs>()),
-      clock_(kImuRate, options.speed) {}
+      clock_(kImuRate, options.speed),
+      faults_(config.faults) {
+  std::stable_sort(faults_.begin(), faults_.end(),
+                   [](const DeviceFault& a, const DeviceFault& b) { return a.start < b.start; });
+}
 
 void SimDevice::unplug(SerialPort p) {
   Port& port = this->port(p);
@@ -79,10 +83,58 @@ void SimDevice::powerOn() {
     if (!port.link) continue;
     port.link->clearOutput();
     port.link->switchBaudAfterQueued(registerBaud(registers_, p));
-    port.commands = std::make_unique<CommandProcessor>(registers_, p, outputs_.get());
+    auto restarted = std::make_unique<CommandProcessor>(registers_, p, outputs_.get());
+    if (port.commands) restarted->inheritRestartCauses(*port.commands);
+    port.commands = std::move(restarted);
     port.commands->setSnapshot(&snapshot_);
   }
   ++resets_;
+}
+
+void SimDevice::runFaults(double now) {
+  if (restart_at_ >= 0 && now >= restart_at_ - 1e-9) {
+    restart_at_ = -1.0;
+    powerOn();
+    if (boot_error_) raiseError(*boot_error_, now);
+    boot_error_.reset();
+  }
+  // A fault due while the device restarts happens once it runs again.
+  while (restart_at_ < 0 && next_fault_ < faults_.size() && faults_[next_fault_].start <= now + 1e-9) {
+    const DeviceFault& fault = faults_[next_fault_++];
+    if (!faultRestarts(fault.kind)) {
+      raiseError(faultErrorCode(fault.kind), now);
+      continue;
+    }
+    // The firmware abandons what it was sending (a message may be cut
+    // short: the manual's "discontinuity in the serial output").  A hard
+    // fault handler still reports itself; a hung processor cannot, so the
+    // watchdog reset is reported by the restarted unit.
+    for (auto& port : ports_)
+      if (port.link) port.link->clearOutput();
+    if (fault.kind == FaultKind::kHardFault) raiseError(faultErrorCode(fault.kind), now);
+    else boot_error_ = faultErrorCode(fault.kind);
+    restart_at_ = now + kFaultRestartDelay;
+  }
+}
+
+void SimDevice::raiseError(protocol::ErrorCode code, double now) {
+  for (SerialPort p : {SerialPort::kOne, SerialPort::kTwo}) {
+    Port& port = this->port(p);
+    if (!port.link || !port.commands) continue;
+    const Answer answer = port.commands->raiseError(code, answer_buffer_);
+    if (!answer.text.empty()) port.link->send(answer.text);
+    apply(p, answer.effects, now);
+  }
+}
+
+void SimDevice::discardHost(SerialPort p) {
+  Port& port = this->port(p);
+  if (port.link) (void)port.link->receive(io_buffer_);
+}
+
+ErrorCounts SimDevice::errorCounts(SerialPort p) const {
+  const Port& port = ports_[p == SerialPort::kOne ? 0 : 1];
+  return port.commands ? port.commands->errorCounts() : ErrorCounts{};
 }
 
 bool SimDevice::step() {
@@ -98,13 +150,18 @@ bool SimDevice::step() {
       std::fprintf(stderr, "vn-sim: replug failed: %s\n", s.message().c_str());
     }
   }
-  for (SerialPort p : {SerialPort::kOne, SerialPort::kTwo}) serviceHost(p, now);
+  runFaults(now);
+  const bool running = !restarting();
+  for (SerialPort p : {SerialPort::kOne, SerialPort::kTwo}) running ? serviceHost(p, now) : discardHost(p);
 
+  // The world moves on while the device restarts; the device model does not.
   const PhysicsSample& sample = physics_->step();
-  model_->step(sample, registers_, snapshot_);
-  model_->updateRegisters(snapshot_, registers_);
   port_outputs_->clear();
-  outputs_->tick(snapshot_, registers_, *port_outputs_);
+  if (running) {
+    model_->step(sample, registers_, snapshot_);
+    model_->updateRegisters(snapshot_, registers_);
+    outputs_->tick(snapshot_, registers_, *port_outputs_);
+  }
   for (SerialPort p : {SerialPort::kOne, SerialPort::kTwo}) {
     Port& port = this->port(p);
     if (!port.link) continue;

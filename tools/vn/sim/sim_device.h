@@ -14,6 +14,7 @@
 
 #include "vn/protocol/status.h"
 #include "vn/sim/command_processor.h"
+#include "vn/sim/device_fault.h"
 #include "vn/sim/device_model.h"
 #include "vn/sim/output_generator.h"
 #include "vn/sim/physics.h"
@@ -69,8 +70,15 @@ class SimDevice {
   const DeviceSnapshot& snapshot() const { return snapshot_; }
   const RegisterFile& registers() const { return registers_; }
   const PhysicsSimulation& physics() const { return *physics_; }
+  // Power-ons so far: start-up, every reset, restore and fault restart.
   std::uint64_t resets() const { return resets_; }
   LinkStats linkStats(SerialPort port) const;
+  // A port's error counters as its `system errors` screen shows them; all 0
+  // for a port that is not connected.
+  ErrorCounts errorCounts(SerialPort port) const;
+  // Between a hard fault or watchdog reset and the restart
+  // (config.faults, device_fault.h): nothing runs, nothing is sent.
+  bool restarting() const { return restart_at_ >= 0; }
 
   // The cable: unplug() removes the pty and its link (as /dev/ttyUSB0
   // vanishes), replug() creates a new one at the same path.
@@ -89,6 +97,12 @@ class SimDevice {
   void serviceHost(SerialPort p, double now);
   void apply(SerialPort p, const CommandEffects& effects, double now);
   void powerOn();  // reset: registers from NVM, model and outputs re-initialised
+  // Starts the faults due at `now` and restarts the device when one is over.
+  void runFaults(double now);
+  // Sends a device-raised error on every connected port.
+  void raiseError(protocol::ErrorCode code, double now);
+  // What the host sent while the processor was not running: lost.
+  void discardHost(SerialPort p);
 
   SimConfig config_;
   SimDeviceOptions options_;
@@ -104,6 +118,10 @@ class SimDevice {
   std::array<std::uint8_t, 16384> io_buffer_{};
   std::uint64_t resets_ = 0;
   bool unplugged_ = false;
+  std::vector<DeviceFault> faults_;  // config.faults by start time
+  std::size_t next_fault_ = 0;
+  double restart_at_ = -1.0;         // >= 0 while a fault's restart is pending
+  std::optional<protocol::ErrorCode> boot_error_;  // reported by the restarted unit (watchdog)
 };
 
 }  // namespace vn::sim

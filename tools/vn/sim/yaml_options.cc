@@ -1,5 +1,6 @@
 #include "vn/sim/yaml_options.h"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -66,6 +67,27 @@ YAML::Node child(const YAML::Node& map, const char* key) {
   if (!map.IsDefined() || !map.IsMap()) return YAML::Node();
   const YAML::Node node = map[key];
   return node.IsDefined() ? node : YAML::Node();
+}
+
+Status readStringList(const YAML::Node& map, const std::string& path, const char* key, std::string_view form,
+                      const std::function<Status(const std::string&)>& take) {
+  const YAML::Node list = child(map, key);
+  if (list.IsNull()) return Status::Ok();
+  const std::string where = join(path, key);
+  if (!list.IsSequence()) return typeError(where, list, "a sequence of " + std::string(form) + " strings");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item = where + "[" + std::to_string(i) + "]";
+    if (!list[i].IsScalar()) return typeError(item, list[i], "a " + std::string(form) + " string");
+    if (Status s = take(list[i].Scalar()); !s.ok()) return Status::Error(item + ": " + s.message());
+  }
+  return Status::Ok();
+}
+
+bool parseFiniteDouble(std::string_view text, double& out) {
+  if (text.empty()) return false;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, out);
+  return ec == std::errc() && ptr == end && std::isfinite(out);
 }
 
 std::string join(const std::string& path, std::string_view key) {

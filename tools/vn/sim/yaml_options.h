@@ -4,10 +4,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -38,6 +40,27 @@ Status readMatrix3(const YAML::Node& map, const std::string& path, const char* k
                    Eigen::Matrix3d& out);
 Status readOptionalMatrix3(const YAML::Node& map, const std::string& path, const char* key,
                            std::optional<Eigen::Matrix3d>& out);
+
+// map[key] when present: a sequence of strings such as ["120:30", "400:10"]
+// (`form` names one, e.g. "\"start:duration\""), each handed to `take`; its
+// error comes back prefixed with key[i].
+Status readStringList(const YAML::Node& map, const std::string& path, const char* key, std::string_view form,
+                      const std::function<Status(const std::string&)>& take);
+
+// The same, each string parsed by `parse` (returning a Result<T>) into `out`.
+template <typename T, typename Parse>
+Status readParsedList(const YAML::Node& map, const std::string& path, const char* key, std::string_view form,
+                      Parse parse, std::vector<T>& out) {
+  return readStringList(map, path, key, form, [&](const std::string& text) -> Status {
+    auto parsed = parse(text);
+    if (!parsed) return parsed.status();
+    out.push_back(*parsed);
+    return Status::Ok();
+  });
+}
+
+// The whole of `text` as a finite decimal number (flag and list values such as "120:30").
+bool parseFiniteDouble(std::string_view text, double& out);
 
 // map[key], or a null node when map is absent, not a mapping or lacks the key.
 // (yaml-cpp throws on any use of the "zombie" node a missing key returns.)
