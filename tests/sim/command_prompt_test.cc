@@ -111,6 +111,39 @@ TEST_F(Prompt, ImuMeasPrintsTheSnapshot) {
   }
 }
 
+TEST_F(Prompt, GnssMeasIsTheManualsScreen) {
+  // 7.5.3's values in the snapshot; its MSL altitude gives the geoid (-25.278 m).
+  DeviceSnapshot snapshot;
+  auto& g = snapshot.out.gnss;
+  g.week = 2093;
+  g.tow_ns = 241971399966000;
+  g.sat_info.num_sats = 27;
+  g.num_sats = 16;
+  g.pos_lla = {32.89197160, -96.70375440, 164.956};
+  snapshot.geoid_undulation = 164.956 - 190.234;
+  g.pos_u = {1.51f, 1.43f, 3.68f};
+  g.vel_u = 0.15f;
+  g.time_u = 15e-9f;
+  g.dop.pdop = 1.60f;
+  g.dop.hdop = 0.81f;
+  g.dop.vdop = 1.38f;
+  g.dop.ndop = 0.54f;
+  g.dop.edop = 0.60f;
+  g.dop.gdop = 1.92f;
+  g.dop.tdop = 1.06f;
+  processor.setSnapshot(&snapshot);
+  // The manual's Vel Acc line has three accuracies (00.11 00.11 00.17); the
+  // device's outputs carry one, VelU, printed for each axis (errata).
+  EXPECT_EQ(type("gnss meas"),
+            screen({"", "----- Gps Measurement -----", "Gnss Solution:",
+                    "Week:Tow      : 2093:241971.399966 (wk:s)", "Sats visible  : 27", "Sats used     : 16",
+                    "Latitude       : +32.89197160 deg", "Longitude      : -096.70375440 deg",
+                    "Altitude (WGS84) : +00164.956 m", "Altitude (MSL)   : +00190.234 m",
+                    "Pos Acc        : 01.51 01.43 03.68 m", "Vel Acc        : 00.15 00.15 00.15 m/s",
+                    "Speed Acc      : 00.15 m/s", "Time Acc        : 15 ns", "P/H/V DOPs     : 01.60 00.81 01.38",
+                    "N/E/G/T DOPs   : 00.54 00.60 01.92 01.06"}));
+}
+
 TEST_F(Prompt, RefmodelInfoIsTheManualsScreen) {
   setRegister(83, "0,0,0,0,1000,0,0,0,0");  // the screen's settings
   EXPECT_EQ(type("refmodel info"),

@@ -280,8 +280,13 @@ void gnssMeas(Screen& s, const PromptContext& c) {
   s.line("Latitude       : %+012.8f deg", g.pos_lla.x());
   s.line("Longitude      : %+013.8f deg", g.pos_lla.y());
   s.line("Altitude (WGS84) : %+010.3f m", g.pos_lla.z());
+  s.line("Altitude (MSL)   : %+010.3f m", g.pos_lla.z() - (c.snapshot ? c.snapshot->geoid_undulation : 0.0));
   s.line("Pos Acc        : %05.2f %05.2f %05.2f m", static_cast<double>(g.pos_u.x()),
          static_cast<double>(g.pos_u.y()), static_cast<double>(g.pos_u.z()));
+  // The outputs carry one velocity accuracy (VelU); vn-sim's GNSS velocity
+  // noise is the same on every axis (errata).
+  const double vel_u = static_cast<double>(g.vel_u);
+  s.line("Vel Acc        : %05.2f %05.2f %05.2f m/s", vel_u, vel_u, vel_u);
   s.line("Speed Acc      : %05.2f m/s", static_cast<double>(g.vel_u));
   s.line("Time Acc        : %.0f ns", static_cast<double>(g.time_u) * 1e9);
   s.line("P/H/V DOPs     : %05.2f %05.2f %05.2f", static_cast<double>(g.dop.pdop), static_cast<double>(g.dop.hdop),
