@@ -48,7 +48,9 @@ class FaultRig {
         kDriver, std::vector<std::string>{"--port", port_, "--lcm-url", testing::uniqueLcm(offset)}, false);
   }
   ~FaultRig() {
-    if (driver_) EXPECT_EQ(driver_->stop(), 0) << "vn-driver exits 0 on SIGTERM";
+    if (driver_) {
+      EXPECT_EQ(driver_->stop(), 0) << "vn-driver exits 0 on SIGTERM";
+    }
     sim_.reset();
     std::filesystem::remove(nvm_);
   }

@@ -126,6 +126,12 @@ class FaultRig {
       }
     }
   }
+  void hostBaud(speed_t speed) {
+    termios tio{};
+    ::tcgetattr(host_, &tio);
+    ::cfsetspeed(&tio, speed);
+    ::tcsetattr(host_, TCSANOW, &tio);
+  }
   void hostSends(const std::string& bytes) { ASSERT_EQ(::write(host_, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size())); }
   // Everything the host received, and when each byte came [s simulated].
   const std::string& text() const { return text_; }
@@ -179,6 +185,37 @@ TEST(SimDeviceFault, HardFaultSendsError01ThenRestartsAfter50MsWithTheStoredSett
   EXPECT_EQ(after.rfind("$VNINS,", 0), 0u) << "the factory output resumes: " << after.substr(0, 40);
   EXPECT_LT(rig.device().snapshot().out.time.startup_ns, 600'000'000u) << "TimeStartup restarted";
   EXPECT_EQ(rig.device().errorCounts(SerialPort::kOne)[static_cast<std::size_t>(ErrorCode::kHardFault)], 1u);
+}
+
+TEST(SimDeviceFault, TheRestartedUnitIsBackAtItsStoredBaud) {
+  FaultRig rig("baud", {{FaultKind::kHardFault, 1.0}});
+  ASSERT_TRUE(rig.ok());
+  rig.runUntil(0.2);
+  rig.hostSends("$VNWRG,05,921600*XX\r\n");
+  rig.runUntil(0.3);
+  ASSERT_NE(rig.text().find(with8("VNWRG,05,921600")), std::string::npos);
+  rig.hostBaud(B921600);
+  rig.runUntil(0.9);
+  EXPECT_GE(count(rig.since(0.35), "$VNINS,"), 20u) << "the host follows the unit to 921600";
+  rig.runUntil(1.5);
+  EXPECT_EQ(rig.device().registers().get(5).integer(0), 115200);
+  EXPECT_NE(rig.since(0.9).find(with8("VNERR,01")), std::string::npos) << "sent at 921600, before the restart";
+  EXPECT_EQ(count(rig.since(1.0 + kFaultRestartDelay), "$VNINS,"), 0u)
+      << "at 921600 the host reads none of the restarted unit's 115200 output, not even its first message";
+  // The same after $VNRST (manual 5.1.5): its reply at 921600, then nothing
+  // the host can read.
+  rig.hostBaud(B115200);
+  rig.hostSends("$VNWRG,05,921600*XX\r\n");
+  rig.runUntil(1.6);
+  rig.hostBaud(B921600);
+  rig.runUntil(1.8);
+  rig.hostSends("$VNRST*XX\r\n");
+  rig.runUntil(2.2);
+  const std::string reset = rig.since(1.8);
+  const auto reply = reset.find(with8("VNRST"));
+  ASSERT_NE(reply, std::string::npos) << "the reply leaves at the old baud";
+  EXPECT_EQ(count(reset.substr(reply), "$VNINS,"), 0u) << "the reset unit is at 115200 at once";
+  EXPECT_EQ(rig.device().resets(), 3u);
 }
 
 TEST(SimDeviceFault, WatchdogResetSilencesTheUnitAndTheRestartedUnitSends0A) {

@@ -28,6 +28,8 @@ void SerialLink::switchBaudAfterQueued(int baud) { pending_baud_ = std::make_pai
 void SerialLink::clearOutput() {
   bytes_queued_ -= queue_.size();
   queue_.clear();
+  // A switch waiting for bytes that are gone happens now.
+  if (pending_baud_ && pending_baud_->first > bytes_queued_) pending_baud_->first = bytes_queued_;
 }
 
 bool SerialLink::hostBaudMatches() const { return port_.hostBaud() == baud_; }
@@ -111,6 +113,9 @@ void SerialLink::undeliver(std::uint64_t lost, double now) {
 void SerialLink::flush(double now) {
   drainHost(now);
   if (host_.empty() && port_.hostOpen()) overrunning_ = false;  // a closed port is one long overrun
+  // A switch whose earlier bytes have all left applies to everything queued
+  // after it (a reset's first message goes out at the stored baud).
+  applyPendingBaud();
   bool matches = hostBaudMatches();
   while (!queue_.empty()) {
     std::size_t n = std::min(pacer_.allowance(now), queue_.size());
