@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 
@@ -104,6 +105,8 @@ TEST(DriverDeviceFault, HardFaultMidStreamIsReportedAndTheDeviceIsConfiguredAgai
   // outputs off): the driver must find it and configure it again.
   auto again = rig.awaitFullStream(30s);
   ASSERT_TRUE(again) << "not streaming at the configured rate after the restart";
+  std::printf("full stream again %.1f s after the status that carried the error (wall clock)\n",
+              static_cast<double>(again->utime - seen->utime) * 1e-6);
 }
 
 TEST(DriverDeviceFault, WatchdogResetIsReportedByTheRestartedUnitAndStreamingResumes) {
@@ -117,6 +120,8 @@ TEST(DriverDeviceFault, WatchdogResetIsReportedByTheRestartedUnitAndStreamingRes
   EXPECT_EQ(seen->last_device_error_name, "Watchdog Reset");
   auto again = rig.awaitFullStream(30s);
   ASSERT_TRUE(again) << "not streaming at the configured rate after the restart";
+  std::printf("full stream again %.1f s after the status that carried the error (wall clock)\n",
+              static_cast<double>(again->utime - seen->utime) * 1e-6);
 }
 
 TEST(DriverDeviceFault, ErrorBufferOverflowIsReportedAndStreamingGoesOn) {

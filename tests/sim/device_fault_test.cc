@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -179,6 +180,7 @@ TEST(SimDeviceFault, HardFaultSendsError01ThenRestartsAfter50MsWithTheStoredSett
   // The silence: from the error's last byte to the first byte after it.
   ASSERT_GT(rig.text().size(), at + error.size());
   const double silence = rig.arrival(at + error.size()) - rig.arrival(at + error.size() - 1);
+  std::printf("silence on the line after $VNERR,01: %.2f ms (simulated)\n", silence * 1e3);
   EXPECT_GE(silence, kFaultRestartDelay - 3 * kTick) << "restarts 50 ms after the fault (line lookahead 2 ms)";
   EXPECT_LE(silence, kFaultRestartDelay + 1.0 / 40 + 3 * kTick) << "and outputs again within one 40 Hz period";
   const std::string after = rig.text().substr(at + error.size());
