@@ -65,20 +65,6 @@ TEST(DeviceFault, ParsesEveryKindAndNamesWhatIsWrong) {
   }
 }
 
-TEST(DeviceFault, TheYamlListsThemAndNamesABadEntry) {
-  auto c = simConfigFromYamlText("faults: [\"hard:2\", \"error-overflow:5.5\"]\n");
-  ASSERT_TRUE(c.ok()) << c.message();
-  ASSERT_EQ(c->faults.size(), 2u);
-  EXPECT_EQ(c->faults[1], (DeviceFault{FaultKind::kErrorBufferOverflow, 5.5}));
-  EXPECT_TRUE(simConfigFromYamlText("{}")->faults.empty());
-  auto bad = simConfigFromYamlText("faults: [\"hard:2\", \"soft:3\"]\n");
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.message().find("faults[1]"), std::string::npos) << bad.message();
-  auto scalar = simConfigFromYamlText("faults: hard:2\n");
-  ASSERT_FALSE(scalar.ok());
-  EXPECT_NE(scalar.message().find("faults"), std::string::npos) << scalar.message();
-}
-
 // vn-sim in this process on a pty of its own, and a host on the other end
 // at 115200 baud (the factory rate) that records when each byte arrived.
 class FaultRig {

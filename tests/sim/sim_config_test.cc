@@ -117,6 +117,17 @@ namespace {
 
 // The documented example lists every key with its default: it must parse and
 // agree with the compiled defaults.
+TEST(SimConfig, FaultsListTheDeviceFaultsAndNameABadEntry) {
+  auto c = simConfigFromYamlText("faults: [\"hard:2\", \"error-overflow:5.5\"]\n");
+  ASSERT_TRUE(c.ok()) << c.message();
+  ASSERT_EQ(c->faults.size(), 2u);
+  EXPECT_EQ(c->faults[0], (DeviceFault{FaultKind::kHardFault, 2.0}));
+  EXPECT_EQ(c->faults[1], (DeviceFault{FaultKind::kErrorBufferOverflow, 5.5}));
+  EXPECT_TRUE(simConfigFromYamlText("{}")->faults.empty());
+  expectError("faults: [\"hard:2\", \"soft:3\"]\n", "faults[1]", "hard, watchdog or error-overflow");
+  expectError("faults: hard:2\n", "faults", "sequence");
+}
+
 TEST(SimConfig, DocumentedExampleParsesToTheDefaults) {
   auto c = loadSimConfig(std::string(VN_SOURCE_DIR) + "/docs/vn-sim-example.yaml");
   ASSERT_TRUE(c.ok()) << c.message();
@@ -127,6 +138,7 @@ TEST(SimConfig, DocumentedExampleParsesToTheDefaults) {
   EXPECT_EQ(c->imu.accel.temperature_sigma, d.imu.accel.temperature_sigma);
   EXPECT_EQ(c->mag.soft_iron, d.mag.soft_iron);
   EXPECT_EQ(c->mag.hard_iron, d.mag.hard_iron);
+  EXPECT_TRUE(c->faults.empty()) << "the example lists faults: []";
   EXPECT_EQ(c->gnss.position_correlation_time, d.gnss.position_correlation_time);
   EXPECT_EQ(c->ship.roll_period, d.ship.roll_period);
   EXPECT_EQ(c->drive.max_lateral_accel, d.drive.max_lateral_accel);
