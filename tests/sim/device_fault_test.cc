@@ -65,8 +65,25 @@ TEST(DeviceFault, ParsesEveryKindAndNamesWhatIsWrong) {
   }
 }
 
-// vn-sim in this process on a pty of its own, and a host on the other end
-// at 115200 baud (the factory rate) that records when each byte arrived.
+// vn-sim in this process on ptys of its own, and a host on the other end of
+// each serial port at 115200 baud (the factory rate); port 1's records when
+// each byte arrived.
+void setSpeed(int fd, speed_t speed) {
+  termios tio{};
+  ::tcgetattr(fd, &tio);
+  ::cfmakeraw(&tio);
+  ::cfsetspeed(&tio, speed);
+  ::tcsetattr(fd, TCSANOW, &tio);
+}
+
+// Opens a serial port as a host program does: raw, at 115200 baud.
+int openHost(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+  EXPECT_GE(fd, 0) << path;
+  if (fd >= 0) setSpeed(fd, B115200);
+  return fd;
+}
+
 class FaultRig {
  public:
   FaultRig(const std::string& tag, std::vector<DeviceFault> faults, const std::string& nvm_text = "")
@@ -79,26 +96,23 @@ class FaultRig {
     config->faults = std::move(faults);
     SimDeviceOptions options;
     options.port_path = path_;
+    options.port2_path = path_ + "_2";
     options.nvm_path = nvm_;
     options.data_dir = VN_DATA_DIR;
     options.speed = 0;
     auto device = SimDevice::create(*config, options);
     EXPECT_TRUE(device.ok()) << device.message();
     if (device) device_ = std::move(*device);
-    host_ = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-    EXPECT_GE(host_, 0) << path_;
-    termios tio{};
-    ::tcgetattr(host_, &tio);
-    ::cfmakeraw(&tio);
-    ::cfsetspeed(&tio, B115200);
-    ::tcsetattr(host_, TCSANOW, &tio);
+    host_ = openHost(path_);
+    host2_ = openHost(options.port2_path);
   }
   ~FaultRig() {
-    if (host_ >= 0) ::close(host_);
+    for (int fd : {host_, host2_})
+      if (fd >= 0) ::close(fd);
     device_.reset();
     std::filesystem::remove(nvm_);
   }
-  bool ok() const { return device_ && host_ >= 0; }
+  bool ok() const { return device_ && host_ >= 0 && host2_ >= 0; }
   SimDevice& device() { return *device_; }
 
   // Steps the device until simulated time `t`, reading the host end after
@@ -111,17 +125,14 @@ class FaultRig {
         text_.append(buf, static_cast<std::size_t>(n));
         arrived_.insert(arrived_.end(), static_cast<std::size_t>(n), device_->simTime());
       }
+      while ((n = ::read(host2_, buf, sizeof buf)) > 0) text2_.append(buf, static_cast<std::size_t>(n));
     }
   }
-  void hostBaud(speed_t speed) {
-    termios tio{};
-    ::tcgetattr(host_, &tio);
-    ::cfsetspeed(&tio, speed);
-    ::tcsetattr(host_, TCSANOW, &tio);
-  }
+  void hostBaud(speed_t speed) { setSpeed(host_, speed); }
   void hostSends(const std::string& bytes) { ASSERT_EQ(::write(host_, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size())); }
   // Everything the host received, and when each byte came [s simulated].
   const std::string& text() const { return text_; }
+  const std::string& port2Text() const { return text2_; }
   double arrival(std::size_t i) const { return arrived_.at(i); }
   // The text received after simulated time t.
   std::string since(double t) const {
@@ -133,8 +144,8 @@ class FaultRig {
  private:
   std::string path_, nvm_;
   std::unique_ptr<SimDevice> device_;
-  int host_ = -1;
-  std::string text_;
+  int host_ = -1, host2_ = -1;
+  std::string text_, text2_;
   std::vector<double> arrived_;
 };
 
@@ -173,6 +184,11 @@ TEST(SimDeviceFault, HardFaultSendsError01ThenRestartsAfter50MsWithTheStoredSett
   EXPECT_EQ(after.rfind("$VNINS,", 0), 0u) << "the factory output resumes: " << after.substr(0, 40);
   EXPECT_LT(rig.device().snapshot().out.time.startup_ns, 600'000'000u) << "TimeStartup restarted";
   EXPECT_EQ(rig.device().errorCounts(SerialPort::kOne)[static_cast<std::size_t>(ErrorCode::kHardFault)], 1u);
+  // The fault is the unit's: port 2 gets the error, and its output resumes after it.
+  const auto at2 = rig.port2Text().find(error);
+  ASSERT_NE(at2, std::string::npos) << "no $VNERR,01 on port 2";
+  EXPECT_EQ(rig.port2Text().substr(at2 + error.size()).rfind("$VNINS,", 0), 0u);
+  EXPECT_EQ(rig.device().errorCounts(SerialPort::kTwo)[static_cast<std::size_t>(ErrorCode::kHardFault)], 1u);
 }
 
 TEST(SimDeviceFault, TheRestartedUnitIsBackAtItsStoredBaud) {
@@ -218,6 +234,7 @@ TEST(SimDeviceFault, WatchdogResetSilencesTheUnitAndTheRestartedUnitSends0A) {
   const std::string after = rig.since(1.0 + 3 * kTick);
   EXPECT_EQ(after.rfind(with8("VNERR,0A"), 0), 0u) << "the restarted unit reports the reset first: "
                                                       << after.substr(0, 40);
+  EXPECT_EQ(count(rig.port2Text(), with8("VNERR,0A")), 1u) << "on port 2 too";
   rig.hostSends("$VNCMD*XX\r\nsystem errors\r\n");
   rig.runUntil(1.6);
   EXPECT_NE(rig.text().find("Input Error - Watchdog Reset     : 1\r\n"), std::string::npos) << rig.since(1.3);
