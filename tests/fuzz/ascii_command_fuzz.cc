@@ -63,7 +63,7 @@ std::vector<std::vector<std::uint8_t>> vnFuzzSeeds() {
       "$VNRRG,8*4B\r\n",         "$VNRRG,08,-114.314,+000.058,-001.773*5F\r\n", "$VNWRG,5,9600*60\r\n",
       "$VNWNV*57\r\n",           "$VNRFS*5F\r\n",  "$VNRST*4D\r\n",  "$VNASY,0*XX\r\n", "$VNBOM,1*XX\r\n",
       "$VNKMD,1*XX\r\n",         "$VNKAD,0*XX\r\n", "$VNSGB*XX\r\n", "$VNSFB*4F\r\n",  "$VNERR,03*72\r\n",
-      "$VNWRG,75,1,160,1D,0001,000C,8006,0001,0014*XX\r\n", "$VNRRG,1*XX", "$VNRRG,02,3*9472\r\n",
+      "$VNWRG,75,1,160,1D,0001,000C,8006,0001,0014*XX\r\n", "$VNRRG,1*XX", "$VNRRG,02,3*9472\r\n", "$VNRRG,05,2*XX\r\n",
       "$VNYPR,+010.071,+000.278,-002.026,T1162704,S0000*50\r\n", "$VNRRG,*", "$VN*", "$",
   };
   std::vector<std::vector<std::uint8_t>> seeds;

@@ -19,6 +19,7 @@ namespace {
 
 TEST(AsciiAllocation, ParsingGoodLinesAllocatesNothing) {
   constexpr std::string_view kCommand = "$VNWRG,75,1,160,1D,0001,000C,8006,0001,0014*XX\r\n";
+  constexpr std::string_view kPortRead = "$VNRRG,05,2*XX\r\n";  // a read naming the serial port
   constexpr std::string_view kReply = "$VNRRG,08,-114.314,+000.058,-001.773*5F\r\n";
   constexpr std::string_view kError = "$VNERR,03*72\r\n";
   constexpr std::string_view kYpr = "$VNYPR,+010.071,+000.278,-002.026,T1162704,S0000*50\r\n";
@@ -34,6 +35,7 @@ TEST(AsciiAllocation, ParsingGoodLinesAllocatesNothing) {
   for (int i = 0; i < 100; ++i) {
     ok &= parseLine(kReply).ok();
     ok &= parseCommand(kCommand).ok();
+    ok &= parseCommand(kPortRead).ok();
     ok &= parseResponse(kReply).ok();
     ok &= parseResponse(kError).ok();
     auto ypr = parseAsync(kYpr);
@@ -43,6 +45,7 @@ TEST(AsciiAllocation, ParsingGoodLinesAllocatesNothing) {
     if (gps.ok()) ok &= formatAsync(*gps, out).ok();
     if (ypr.ok()) ok &= formatAsync(*ypr, out).ok();
     ok &= formatCommand(readRegister(8), Checksum::kCrc16, out).ok();
+    ok &= formatCommand(readRegister(5, 2), Checksum::k8Bit, out).ok();
   }
   const long after = vn::test::allocations();
   EXPECT_TRUE(ok);
