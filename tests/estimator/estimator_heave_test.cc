@@ -20,6 +20,24 @@ struct PipelineHeaveScore {
   double realtime = NAN, delayed = NAN, amplitude = 0.0;
 };
 
+// RMS of the delayed heave against the truth, split at a delayed time, to
+// tell the first delayed outputs after start-up from the rest.
+struct DelayedRms {
+  double split = 0.0;
+  double sum[2] = {0.0, 0.0};
+  std::size_t n[2] = {0, 0};
+  void add(double delayed_time, double error) {
+    const int i = delayed_time < split ? 0 : 1;
+    sum[i] += error * error;
+    ++n[i];
+  }
+  double rms(int i) const { return n[i] ? std::sqrt(sum[i] / static_cast<double>(n[i])) : NAN; }
+  double all() const {
+    const std::size_t total = n[0] + n[1];
+    return total ? std::sqrt((sum[0] + sum[1]) / static_cast<double>(total)) : NAN;
+  }
+};
+
 // Runs the ship through the pipeline and scores HEAVE; every assertion that
 // holds whichever target is met is made here.
 void runShipThroughThePipeline(PipelineHeaveScore& score) {
@@ -38,8 +56,19 @@ void runShipThroughThePipeline(PipelineHeaveScore& score) {
   // time (the first sample is at 1/800 s, not 0: indexing by push order read
   // one past the end and scored the heave against garbage).
   std::vector<double> true_heave;
-  // For attribution: the same heave filter fed with the TRUE down acceleration.
-  nav::HeaveFilter reference(p.config().heave);
+  // For attribution: the same heave filter fed with the TRUE down acceleration,
+  // and with the measured specific force resolved by the TRUE attitude (what
+  // heave_ship_test feeds it), scored like the pipeline (output after 150 s).
+  nav::HeaveFilter reference(p.config().heave), true_attitude(p.config().heave);
+  DelayedRms delayed_ref{175.0}, delayed_true_attitude{175.0}, delayed_pipeline{175.0};
+  double last_ref = -1.0, last_true_attitude = -1.0, first_delayed_time = NAN;
+  const auto scoreInProcess = [&](const nav::HeaveFilter& f, double now, double& last, DelayedRms& rms) {
+    const nav::HeaveOutput& o = f.output();
+    if (now < 150.0 || !o.has_delayed || o.delayed_time == last) return;
+    last = o.delayed_time;
+    const auto k = static_cast<std::size_t>(std::llround(o.delayed_time * 800.0));
+    if (k < true_heave.size() && std::isfinite(true_heave[k])) rms.add(o.delayed_time, o.delayed_heave - true_heave[k]);
+  };
   double sum_ref = 0, accel_diff_sum = 0, accel_diff_sq = 0;
   std::size_t accel_n = 0;
   std::size_t n_ref = 0;
@@ -61,6 +90,10 @@ void runShipThroughThePipeline(PipelineHeaveScore& score) {
     }
     if (s.imu.dt <= 0.0) continue;
     reference.update(s.truth.truth.time, s.imu.dt, s.truth.truth.acceleration_ned.z());
+    true_attitude.update(s.truth.truth.time, s.imu.dt,
+                         (s.truth.truth.q_nb * s.imu.accel).z() + s.truth.truth.gravity_ned.z());
+    scoreInProcess(reference, s.truth.truth.time, last_ref, delayed_ref);
+    scoreInProcess(true_attitude, s.truth.truth.time, last_true_attitude, delayed_true_attitude);
     if (s.truth.truth.time >= 150.0 && reference.output().valid) {
       const double e = reference.output().heave - s.truth.truth.heave;
       sum_ref += e * e;
@@ -92,6 +125,9 @@ void runShipThroughThePipeline(PipelineHeaveScore& score) {
       ASSERT_TRUE(std::isfinite(d)) << "no truth at the delayed time stamp";
       sum_delayed += d * d;
       ++n_delayed;
+      const double delayed_time = static_cast<double>(h.delayed_time_startup_ns - testing::kBootOffsetNs) * 1e-9;
+      if (!std::isfinite(first_delayed_time)) first_delayed_time = delayed_time;
+      delayed_pipeline.add(delayed_time, d);
     }
   }
   const double amplitude = config.ship.significant_wave_height / 2.0;
@@ -103,6 +139,12 @@ void runShipThroughThePipeline(PipelineHeaveScore& score) {
               heave_msgs, n_rt, rt, delayed, n_delayed, n_ref ? std::sqrt(sum_ref / static_cast<double>(n_ref)) : NAN,
               accel_n ? accel_diff_sum / static_cast<double>(accel_n) : NAN,
               accel_n ? std::sqrt(accel_diff_sq / static_cast<double>(accel_n)) : NAN);
+  std::printf("delayed heave RMS (delayed times before / from 175 s, all; scored from output time 150 s): "
+              "pipeline %.4f / %.4f, %.4f m (first delayed time %.1f s); true attitude, measured IMU "
+              "%.4f / %.4f, %.4f m; true acceleration %.4f / %.4f, %.4f m\n",
+              delayed_pipeline.rms(0), delayed_pipeline.rms(1), delayed_pipeline.all(), first_delayed_time,
+              delayed_true_attitude.rms(0), delayed_true_attitude.rms(1), delayed_true_attitude.all(),
+              delayed_ref.rms(0), delayed_ref.rms(1), delayed_ref.all());
   EXPECT_GT(heave_msgs, 200000u) << "HEAVE with every INS_STATE";
   ASSERT_GT(n_rt, 100000u) << "a valid heave after 150 s (needs the real HeaveFilter and Navigator)";
   ASSERT_GT(n_delayed, 50000u) << "delayed heave after 150 s";

@@ -42,6 +42,7 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"heave_cutoff_freq", &o.heave_cutoff_freq, 0.0, 100.0},
                                 {"heave_rate_cutoff_freq", &o.heave_rate_cutoff_freq, 0.0, 100.0},
                                 {"delay", &o.delay, 0.0, 1000.0},
+                                {"delayed_wiener", &o.delayed_wiener, 0.0, 1.0},
                                 {"adaptive_cutoff_ratio", &o.adaptive_cutoff_ratio, 0.0, 10.0},
                                 {"min_cutoff_freq", &o.min_cutoff_freq, 0.0, 100.0},
                                 {"bias_time_constant", &o.bias_time_constant, 0.0, 1e6},
@@ -80,6 +81,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.heave_rate_cutoff_freq must be >= 0 rad/s (0: adaptive)");
   if (!finite(o.delay) || o.delay < 5.0 || o.delay > 300.0)
     return Status::Error("heave.delay must be within [5, 300] s (the manual's is 50)");
+  if (o.delayed_wiener != 0.0 && o.delayed_wiener != 1.0)
+    return Status::Error("heave.delayed_wiener must be 0 (quadratic detrend) or 1 (Wiener smoother)");
   if (!finite(o.adaptive_cutoff_ratio) || o.adaptive_cutoff_ratio <= 0.0 || o.adaptive_cutoff_ratio > 1.0)
     return Status::Error("heave.adaptive_cutoff_ratio must be within (0, 1]");
   if (!finite(o.min_cutoff_freq) || o.min_cutoff_freq < 0.0)
@@ -116,6 +119,12 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   // The delayed heave refers to the window's centre block, (window - 1) / 2
   // blocks before the newest: a snapshot must live that long.
   snapshots_.assign((window - 1) / 2 + 2, Snapshot{});
+  DelayedWienerOptions wiener;
+  wiener.step = kDecimatedStep;
+  wiener.noise_density = options_.accel_noise_density;
+  wiener.bias_walk = options_.accel_bias_walk;
+  wiener.cutoff_freq = options_.delayed_heave_cutoff_freq;
+  wiener_.configure(window, wiener);
   reset();
 }
 
@@ -132,6 +141,7 @@ void HeaveFilter::reset() {
   was_positive_ = false;
   block_sum_ = block_time_ = block_bias_ = 0.0;
   ring_head_ = ring_count_ = 0;
+  if (enabled_) wiener_.reset();
   window_bias_ = 0.0;
   have_window_bias_ = false;
   blocks_ = 0;
@@ -345,10 +355,48 @@ void HeaveFilter::pushDelayed(double time, double accel, double bias) {
   ring_[ring_head_] = Block{time, accel, bias};
   ring_head_ = (ring_head_ + 1) % ring_.size();
   ring_count_ = std::min(ring_count_ + 1, ring_.size());
+  if (options_.delayed_wiener != 0.0) wiener_.push(accel);
   if (ring_count_ == ring_.size()) computeDelayed();
 }
 
 void HeaveFilter::computeDelayed() {
+  const std::size_t n = ring_.size();
+  const auto at = [this, n](std::size_t i) -> const Block& { return ring_[(ring_head_ + i) % n]; };
+  const std::size_t centre = (n - 1) / 2;
+  // The detrend is the delayed heave of delayed_wiener = 0, and the bias of
+  // the real-time chains whenever one runs.
+  const bool wiener = options_.delayed_wiener != 0.0;
+  if (!wiener || !useKalman() || options_.heave_rate_cutoff_freq > 0.0) {
+    const double detrended = detrendDelayed();
+    if (!wiener) output_.delayed_heave = detrended;
+  }
+  if (wiener) output_.delayed_heave = wiener_.centre();
+  // The delayed heave's spectral moments, for the real-time wave model.
+  // (rate and acceleration by differences at 20 Hz: 0.1 % low at 4 s).
+  if (delayed_history_ > 0) {
+    const double step = at(centre).time - output_.delayed_time;
+    if (step > 0.0) {
+      const double rate = (output_.delayed_heave - last_delayed_) / step;
+      if (delayed_history_ > 1) {
+        const double accel = (rate - last_delayed_rate_) / step;
+        delayed_moment_time_ += step;
+        const double tau = std::min(delayed_moment_time_, options_.moment_time_constant);
+        dm0_ += step / tau * (output_.delayed_heave * output_.delayed_heave - dm0_);
+        dm2_ += step / tau * (rate * rate - dm2_);
+        dm4_ += step / tau * (accel * accel - dm4_);
+        if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
+      }
+      last_delayed_rate_ = rate;
+    }
+  }
+  last_delayed_ = output_.delayed_heave;
+  delayed_history_ = std::min(delayed_history_ + 1, 2);
+  output_.delayed_time = at(centre).time;
+  output_.has_delayed = true;
+  fitToDelayed(output_.delayed_heave);
+}
+
+double HeaveFilter::detrendDelayed() {
   const std::size_t n = ring_.size();
   const auto at = [this, n](std::size_t i) -> const Block& { return ring_[(ring_head_ + i) % n]; };
   // Double integration (trapezoidal, on the blocks' own times) of the window,
@@ -393,7 +441,7 @@ void HeaveFilter::computeDelayed() {
   const double c0 = det3(b[0], s[1], s[2], b[1], s[2], s[3], b[2], s[3], s[4]) / d;
   const double c1 = det3(s[0], b[0], s[2], s[1], b[1], s[3], s[2], b[2], s[4]) / d;
   const double c2 = det3(s[0], s[1], b[0], s[1], s[2], b[1], s[2], s[3], b[2]) / d;
-  output_.delayed_heave = work_[centre] - (c0 + tc * (c1 + tc * c2));
+  const double detrended = work_[centre] - (c0 + tc * (c1 + tc * c2));
   // The quadratic's t^2 term is the bias left in the window (z = b tau^2 / 2,
   // tau = (t + 1) span / 2): with the mean of the running estimate removed
   // from the ring, the window's bias for the real-time chains.
@@ -401,29 +449,7 @@ void HeaveFilter::computeDelayed() {
   for (std::size_t i = 0; i < n; ++i) mean_bias += at(i).bias;
   window_bias_ = mean_bias / static_cast<double>(n) + 8.0 * c2 / (span * span);
   have_window_bias_ = true;
-  // The delayed heave's spectral moments, for the real-time wave model.
-  // (rate and acceleration by differences at 20 Hz: 0.1 % low at 4 s).
-  if (delayed_history_ > 0) {
-    const double step = at(centre).time - output_.delayed_time;
-    if (step > 0.0) {
-      const double rate = (output_.delayed_heave - last_delayed_) / step;
-      if (delayed_history_ > 1) {
-        const double accel = (rate - last_delayed_rate_) / step;
-        delayed_moment_time_ += step;
-        const double tau = std::min(delayed_moment_time_, options_.moment_time_constant);
-        dm0_ += step / tau * (output_.delayed_heave * output_.delayed_heave - dm0_);
-        dm2_ += step / tau * (rate * rate - dm2_);
-        dm4_ += step / tau * (accel * accel - dm4_);
-        if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
-      }
-      last_delayed_rate_ = rate;
-    }
-  }
-  last_delayed_ = output_.delayed_heave;
-  delayed_history_ = std::min(delayed_history_ + 1, 2);
-  output_.delayed_time = at(centre).time;
-  output_.has_delayed = true;
-  fitToDelayed(output_.delayed_heave);
+  return detrended;
 }
 
 void HeaveFilter::fitToDelayed(double delayed_heave) {

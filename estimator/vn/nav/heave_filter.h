@@ -30,18 +30,24 @@
 // The bias is removed before the chain: a running mean at first, then the
 // bias the delayed window's detrend finds (a bias left in the chain would
 // ring through the slow (s + w_c)^5 transient at every retune of w_c).
-// Delayed: the mean-removed acceleration, decimated to 20 Hz, is integrated
-// twice over a window of 2 x delay seconds and detrended by a Hann-tapered
-// least-squares quadratic (the unknown initial heave, rate and residual
-// bias); the value at the window centre is the delayed heave (zero phase).
-// Its effective cut-off is set by the window (about 2 pi / (2 delay) =
-// 0.063 rad/s for 50 s, near register 116's 0.08 rad/s DelayedHeaveCutoffFreq,
-// which is validated but not otherwise used yet).
+// Delayed (delayed_wiener = 1, default, session 6): the mean-removed
+// acceleration, decimated to 20 Hz, over a window of 2 x delay seconds, goes
+// through the Wiener smoother of heave_delayed_wiener.h (the double
+// integration weighted by the window's own signal-to-noise ratio, frequency
+// by frequency); the value at the window centre is the delayed heave (zero
+// phase).  Register 116's DelayedHeaveCutoffFreq is that filter's high-pass
+// cut-off (-3 dB).  With delayed_wiener = 0 (sessions 3-5): the window is
+// integrated twice and detrended by a Hann-tapered least-squares quadratic
+// (the unknown initial heave, rate and residual bias), the cut-off set by
+// the window alone (about 2 pi / (2 delay)); DelayedHeaveCutoffFreq unused.
+// The detrend's quadratic also gives the real-time chain its bias, so it is
+// still computed when the chain runs.
 #pragma once
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "vn/nav/heave_delayed_wiener.h"
 #include "vn/nav/heave_wave_kalman.h"
 #include "vn/nav/status.h"
 
@@ -57,11 +63,14 @@ struct HeaveOptions {
   double initial_wave_amplitude = 0.05;   // m, amplitude assumed at start
   double max_wave_period = 20.0;          // s, longest period the tracker accepts
   double min_wave_amplitude = 0.05;       // m, smaller oscillations do not retune the period
-  double delayed_heave_cutoff_freq = 0.08;  // rad/s (see above: the window sets the cut-off)
+  double delayed_heave_cutoff_freq = 0.08;  // rad/s, -3 dB of the delayed heave's high-pass (see above)
   double heave_cutoff_freq = 0.0;         // rad/s, fixed real-time cut-off; 0: adaptive
   double heave_rate_cutoff_freq = 0.0;    // rad/s, fixed cut-off for the rate; 0: adaptive
   // Not in register 116: the manual's "50 seconds old".
   double delay = 50.0;                    // s, of the delayed heave
+  // Delayed design: 1 the Wiener smoother (heave_delayed_wiener.h), 0 the
+  // quadratic detrend of the double integral (sessions 3-5).
+  double delayed_wiener = 1.0;
   // Adaptive cut-off = ratio * w0 with ratio = adaptive_cutoff_ratio (A^2 w0^3)^(-1/9)
   // (A the RMS heave in m, w0 in rad/s; within [0.1, 0.5]), never below min_cutoff_freq
   // (below it accelerometer noise, double integrated, dominates).
@@ -133,6 +142,7 @@ class HeaveFilter {
   void trackPeriod(double time);
   void pushDelayed(double time, double accel, double bias);
   void computeDelayed();
+  double detrendDelayed();  // the quadratic detrend's centre value; sets window_bias_
   void fitToDelayed(double delayed_heave);
   void blendCoefficients(double w, double g[3]) const;
   bool useKalman() const;
@@ -166,6 +176,7 @@ class HeaveFilter {
   std::vector<Block> ring_;     // decimated mean-removed acceleration
   std::size_t ring_head_ = 0, ring_count_ = 0;
   std::vector<double> work_;
+  DelayedWiener wiener_;        // the default delayed design, on the same blocks
   // Fit of the real-time coefficients g (normalised c) to the delayed heave.
   std::vector<Snapshot> snapshots_;  // by block number modulo its size
   std::size_t blocks_ = 0;           // blocks closed since (re)start

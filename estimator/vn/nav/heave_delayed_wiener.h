@@ -1,0 +1,79 @@
+// The delayed heave as a Wiener smoother over the delay window.
+//
+// The window holds the decimated, mean-removed vertical acceleration
+// a = z'' + n + b (n the accelerometer's white noise, b its slowly wandering
+// bias).  The heave at the window's centre is estimated by one symmetric
+// (zero-phase) FIR filter over the whole window,
+//   z_c = sum_k c_k a_(c + k),   C(w) = -G(w) HP(w) / w^2,
+// the double integration -1/w^2 weighted, frequency by frequency, by the
+// Wiener gain G = S_wave / (S_wave + S_noise) (non-causal Wiener smoother).
+// S_wave + S_noise is the window's own spectrum (a Hann-tapered periodogram
+// of the window with its weighted line removed, smoothed over a few bins);
+// S_noise is the accelerometer's white noise (accel_noise_density, or the
+// level the spectrum shows at 6-9.5 Hz where no sea has power, if higher)
+// plus the bias random walk's 2 q^2 / w^2.  So the double-integrated noise
+// outside the wave band, which a plain double integration with a detrend
+// passes from ~0.06 rad/s up (the floor of the small short seas), is
+// rejected, and inside the band (signal-to-noise 1e4-1e6 for any sea the
+// tracker accepts) the weighting is exactly the double integration.
+// HP is a fourth-order Butterworth high-pass magnitude at register 116's
+// DelayedHeaveCutoffFreq, 1 / sqrt(1 + (w_c / w)^8): the delayed heave
+// filter's cut-off (-3 dB there).  The block mean's sinc(w h / 2) is divided
+// out.  The weights are re-derived every `redesign_samples` samples (two FFTs
+// of twice the window), tapered at the ends of the window (Tukey) and made to
+// sum to zero (no response to a constant bias; a linear drift has none by
+// symmetry).  Applying them costs one dot product of half the window.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace vn::nav {
+
+struct DelayedWienerOptions {
+  double step = 0.05;               // s between window samples (the decimated rate)
+  // m/s^2/sqrt(Hz), white; the sample sigma is density / sqrt(step), the
+  // convention of HeaveOptions::accel_noise_density and vn-sim.
+  double noise_density = 1.37e-3;
+  double bias_walk = 1e-4;          // m/s^2/sqrt(s), of the bias
+  double cutoff_freq = 0.08;        // rad/s, -3 dB of the high-pass (register 116)
+  std::size_t redesign_samples = 100;  // samples between re-derivations of the weights (5 s)
+};
+
+class DelayedWiener {
+ public:
+  // `window` samples (odd, >= 5; the estimate is at the centre one).  All
+  // buffers are allocated here; nothing allocates afterwards.
+  void configure(std::size_t window, const DelayedWienerOptions& options);
+  void reset();
+  // One sample; when the window is full the weights are (re-)derived at once
+  // and then every redesign_samples samples.
+  void push(double accel);
+  bool full() const { return count_ == window_; }
+  // The estimate at the centre sample [m, the double integral's sign]; 0
+  // until the window is full.
+  double centre() const;
+  // The designed filter's frequency response at w [rad/s] (s^2), for tests.
+  double response(double omega) const;
+
+ private:
+  void design();
+  void periodogram(const double* x, int power, double* out);  // into out[0 .. fft_size_ / 2]
+  void fft(double* re, double* im) const;  // in place, forward, size fft_size_
+
+  DelayedWienerOptions options_;
+  std::size_t window_ = 0, half_ = 0, fft_size_ = 0;
+  // The window twice over (each sample written at i and i + window), so the
+  // newest `window_` samples are always contiguous from head_.
+  std::vector<double> samples_;
+  std::size_t head_ = 0, count_ = 0, since_design_ = 0;
+  bool designed_ = false;
+  int dilate_bins_ = 3, gain_smooth_bins_ = 3;
+  std::vector<double> weights_;  // c on the window, oldest first
+  std::vector<double> band_;     // b_0 .. b_half, the band-pass on the double integral
+  // Design work: FFT buffers, twiddles, bit reversal, periodogram, tapers.
+  std::vector<double> re_, im_, cos_, sin_, spectrum_, smoothed_, hann_, edge_taper_, detrended_;
+  std::vector<std::size_t> reversed_;
+};
+
+}  // namespace vn::nav
