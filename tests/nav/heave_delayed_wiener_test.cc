@@ -131,9 +131,5 @@ TEST(HeaveOptions, DelayedWienerIsZeroOrOne) {
   EXPECT_NE(bad.message().find("heave.delayed_wiener"), std::string::npos) << bad.message();
 }
 
-TEST(DelayedWiener, DebugResponse) {
-  const DelayedWiener f = filled(0.8, 2.0, 40, 1.37e-3, 1);
-  for (double w = 0.05; w < 1.2; w += 0.05) std::printf("w %.2f resp %.4f ideal %.4f\n", w, f.response(w), -1/(w*w));
-}
 }  // namespace
 }  // namespace vn::nav

@@ -157,14 +157,19 @@ INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
 INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime,
                          ::testing::Values(Case{3.0, 14.0, 16}, Case{5.0, 20.0, 17}));
 
+// Delayed heave, default design (delayed_wiener: 1, heave_delayed_wiener.h:
+// the double integral through a band-pass from the window's own spectrum),
+// RMS of the delayed heave at delayed times 200-450 s, measured: Hs 0.5 m
+// Tp 4 s 0.07 cm, Hs 2 m Tp 4 s 0.15 cm, Hs 1 m Tp 6 s 0.13 cm, Hs 2 m Tp 8 s
+// 0.47 cm, Hs 3 m Tp 14 s 1.48 cm (limit 2.25), Hs 0.5 m Tp 20 s 1.14 cm,
+// limit 1.5 cm; Hs 5 m Tp 10 s 0.72 cm, Hs 5 m Tp 20 s 1.52 cm, limit 3.75.
+// (The quadratic detrend of sessions 3-5, delayed_wiener: 0: 1.505, 1.30,
+// 0.82, 1.14, 1.85, 1.26, 1.62, 2.22 cm: double-integrated accelerometer
+// noise from ~0.06 rad/s up was its floor on the small short sea.)
 INSTANTIATE_TEST_SUITE_P(WavePeriodsAndHeights, HeaveShip,
-                         ::testing::Values(Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
+                         ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
                                            Case{2.0, 8.0, 14}, Case{5.0, 10.0, 15}, Case{3.0, 14.0, 16},
                                            Case{5.0, 20.0, 17}, Case{0.5, 20.0, 18}));
-// NOT MET by a hair: small short waves, where accelerometer noise double
-// integrated over the window is the floor: delayed RMS measured 1.505 cm
-// against 1.5 cm.  Disabled with the bound unchanged.
-INSTANTIATE_TEST_SUITE_P(DISABLED_SmallShortWaves, HeaveShip, ::testing::Values(Case{0.5, 4.0, 11}));
 
 }  // namespace
 }  // namespace vn::nav

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstdlib>
 
 namespace vn::nav {
 namespace {
@@ -12,8 +11,15 @@ constexpr double kPi = 3.141592653589793;
 // Periodogram bins (of the FFT, twice the window) averaged each side by a
 // triangular kernel: the Hann main lobe is +-4 such bins wide already.
 constexpr int kSmoothBins = 3;
-// Share of each half of the weights in the cosine roll-off to zero.
-constexpr double kEdgeTaper = 0.3;
+// Share of each half of the band-pass in the cosine roll-off to zero: 1 is
+// a Hann taper over the whole window (measured against a Tukey 0.3 on the
+// ship seas: 3 m / 14 s 1.54 against 2.25 cm, 5 m / 20 s 1.53 against
+// 5.3 cm; the same on the short seas).
+constexpr double kEdgeTaper = 1.0;
+// The Wiener gain is widened to the largest within +-kDilateBins FFT bins
+// and then smoothed by a triangle of +-kGainSmoothBins (0.03 rad/s a bin at
+// 50 s delay); 2 and 2 measured best of 1-5 on the ship seas.
+constexpr int kDilateBins = 2, kGainSmoothBins = 2;
 // The band where the white-noise level is read (share of the Nyquist frequency).
 constexpr double kNoiseBandLow = 0.6, kNoiseBandHigh = 0.95;
 // The noise is subtracted this many times over: a smoothed periodogram of
@@ -56,15 +62,8 @@ void DelayedWiener::configure(std::size_t window, const DelayedWienerOptions& op
     const double s = std::sin(kPi * static_cast<double>(i) / static_cast<double>(window_ - 1));
     hann_[i] = s * s;
   }
-  const auto env = [](const char* name, double fallback) {
-    const char* v = std::getenv(name);
-    return v ? std::atof(v) : fallback;
-  };
-  dilate_bins_ = static_cast<int>(env("VN_WD", 3));
-  gain_smooth_bins_ = static_cast<int>(env("VN_WS", 3));
-  const double edge = env("VN_WE", kEdgeTaper);
   edge_taper_.resize(half_ + 1);
-  const double flat = (1.0 - edge) * static_cast<double>(half_);
+  const double flat = (1.0 - kEdgeTaper) * static_cast<double>(half_);
   for (std::size_t k = 0; k <= half_; ++k) {
     const double x = static_cast<double>(k);
     edge_taper_[k] =
@@ -223,14 +222,14 @@ void DelayedWiener::design() {
   };
   for (std::size_t m = 0; m <= bins; ++m) {
     double g = 0.0;
-    for (int j = -dilate_bins_; j <= dilate_bins_; ++j)
+    for (int j = -kDilateBins; j <= kDilateBins; ++j)
       g = std::max(g, spectrum_[clampBin(static_cast<std::ptrdiff_t>(m) + j)]);
     smoothed_[m] = g;
   }
   for (std::size_t m = 0; m <= bins; ++m) {
     double g = 0.0, wsum = 0.0;
-    for (int j = -gain_smooth_bins_; j <= gain_smooth_bins_; ++j) {
-      const double w = static_cast<double>(gain_smooth_bins_ + 1 - std::abs(j));
+    for (int j = -kGainSmoothBins; j <= kGainSmoothBins; ++j) {
+      const double w = static_cast<double>(kGainSmoothBins + 1 - std::abs(j));
       g += w * smoothed_[clampBin(static_cast<std::ptrdiff_t>(m) + j)];
       wsum += w;
     }

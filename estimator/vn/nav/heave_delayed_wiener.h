@@ -68,7 +68,6 @@ class DelayedWiener {
   std::vector<double> samples_;
   std::size_t head_ = 0, count_ = 0, since_design_ = 0;
   bool designed_ = false;
-  int dilate_bins_ = 3, gain_smooth_bins_ = 3;
   std::vector<double> weights_;  // c on the window, oldest first
   std::vector<double> band_;     // b_0 .. b_half, the band-pass on the double integral
   // Design work: FFT buffers, twiddles, bit reversal, periodogram, tapers.

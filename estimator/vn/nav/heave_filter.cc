@@ -355,7 +355,10 @@ void HeaveFilter::pushDelayed(double time, double accel, double bias) {
   ring_[ring_head_] = Block{time, accel, bias};
   ring_head_ = (ring_head_ + 1) % ring_.size();
   ring_count_ = std::min(ring_count_ + 1, ring_.size());
-  if (options_.delayed_wiener != 0.0) wiener_.push(accel);
+  // The smoother is blind to a constant and a linear drift by itself; the
+  // running mean is added back, since its ripple at the wave frequency
+  // (amplitude 1 / (w tau) of the wave's: 0.6 % at 8 s) would be heave error.
+  if (options_.delayed_wiener != 0.0) wiener_.push(accel + bias);
   if (ring_count_ == ring_.size()) computeDelayed();
 }
 
