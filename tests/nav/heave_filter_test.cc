@@ -75,18 +75,12 @@ TEST_P(HeaveSine, RealTimeHeaveWithinOneCentimetre) {
   EXPECT_LT(s.realtime_rms, 0.01);
 }
 
-// NOT MET at 15 s (measured, defaults, RMS 200-400 s): real time 1.19 cm
-// (0.95 cm with a fixed cut-off ratio of 0.18, which in turn loses on the
-// ship cases; 3.7 cm with the cut-off clamped at 0.06 rad/s and moving at
-// every crossing), delayed 8.6 mm (window 100 s = 6.7 periods; the taper's
-// leakage grows with period / window); the tracked period 14.96 s is within
-// its 2 %.  Kept with the bounds, disabled so the suite stays green:
-// --gtest_also_run_disabled_tests.
+// At 15 s (measured, defaults, RMS 200-400 s): delayed 0.69 mm with the
+// Wiener smoother (session 6; the quadratic detrend of sessions 3-5 gave
+// 8.6 mm against the 5 mm bound: its window's detrend takes part of a 15 s
+// wave), real time 4.4 mm, tracked period 14.90 s (within its 2 %).
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSine, ::testing::Values(4.0, 8.0));
-// At 15 s the delayed heave measures 0.86 cm (bound 0.5 cm: its window's
-// quadratic detrend takes part of a 15 s wave); the real-time heave meets
-// its bound (0.48 cm with the oscillator Kalman filter) and runs below.
-INSTANTIATE_TEST_SUITE_P(DISABLED_LongPeriod, HeaveSine, ::testing::Values(15.0));
+INSTANTIATE_TEST_SUITE_P(LongPeriod, HeaveSine, ::testing::Values(15.0));
 
 class HeaveSineLongPeriod : public ::testing::TestWithParam<double> {};
 
