@@ -169,10 +169,22 @@ TEST(EstimatorHeave, ShipRealTimeHeaveFromTheEstimatedAttitudeMeetsTheIssueTarge
   EXPECT_LE(score.realtime, std::max(0.04, 0.04 * score.amplitude)) << "real-time heave RMS error [m]";
 }
 
-// NOT MET, measured: delayed 0.0186 m against 0.015 m (Hs 2 m Tp 8 s, seed 4,
-// RMS 150-300 s; heave_ship_test's Hs 2 m Tp 8 s case with the true attitude
-// gives 1.14 cm on its own sea).  Disabled with the bound unchanged.
-TEST(EstimatorHeave, DISABLED_ShipDelayedHeaveFromTheEstimatedAttitudeMeetsTheIssueTarget) {
+// Measured (Hs 2 m Tp 8 s, seed 4, RMS 150-300 s): delayed 0.0033 m with the
+// Wiener smoother (session 6; limit 0.015).  The quadratic detrend of
+// sessions 3-5 gave 0.0186 m, and the test's own attribution (printed) says
+// why, with that design: split at delayed time 175 s, the pipeline
+// 0.0244 / 0.0096 m, the same filter on the measured IMU resolved by the
+// TRUE attitude 0.0192 / 0.0072 m, on the true acceleration 0.0067 /
+// 0.0025 m.  So most of it was the first delayed outputs after start-up
+// (delayed times 100-175 s, 0.0067 m even on the true acceleration: the
+// detrend's own start-up, consistent with the young running mean it sees
+// as bias rippling at the wave frequency, 1 / (w tau) of the wave), the rest the
+// accelerometer noise the detrend passes (heave_ship_test's own 2 m / 8 s
+// sea, seed 14, scored 200-450 s: 1.14 cm) and the estimated attitude
+// (0.0186 against 0.0145 m with the true one).  With the Wiener smoother:
+// pipeline 0.0042 / 0.0021 m, true attitude 0.0023 / 0.0018 m, true
+// acceleration 0.0004 / 0.0003 m.
+TEST(EstimatorHeave, ShipDelayedHeaveFromTheEstimatedAttitudeMeetsTheIssueTarget) {
   PipelineHeaveScore score;
   runShipThroughThePipeline(score);
   if (HasFatalFailure()) return;
