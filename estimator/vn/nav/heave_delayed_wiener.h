@@ -1,28 +1,30 @@
 // The delayed heave as a Wiener smoother over the delay window.
 //
-// The window holds the decimated, mean-removed vertical acceleration
-// a = z'' + n + b (n the accelerometer's white noise, b its slowly wandering
-// bias).  The heave at the window's centre is estimated by one symmetric
-// (zero-phase) FIR filter over the whole window,
-//   z_c = sum_k c_k a_(c + k),   C(w) = -G(w) HP(w) / w^2,
-// the double integration -1/w^2 weighted, frequency by frequency, by the
-// Wiener gain G = S_wave / (S_wave + S_noise) (non-causal Wiener smoother).
-// S_wave + S_noise is the window's own spectrum (a Hann-tapered periodogram
-// of the window with its weighted line removed, smoothed over a few bins);
-// S_noise is the accelerometer's white noise (accel_noise_density, or the
-// level the spectrum shows at 6-9.5 Hz where no sea has power, if higher)
-// plus the bias random walk's 2 q^2 / w^2.  So the double-integrated noise
-// outside the wave band, which a plain double integration with a detrend
-// passes from ~0.06 rad/s up (the floor of the small short seas), is
-// rejected, and inside the band (signal-to-noise 1e4-1e6 for any sea the
-// tracker accepts) the weighting is exactly the double integration.
-// HP is a fourth-order Butterworth high-pass magnitude at register 116's
-// DelayedHeaveCutoffFreq, 1 / sqrt(1 + (w_c / w)^8): the delayed heave
-// filter's cut-off (-3 dB there).  The block mean's sinc(w h / 2) is divided
-// out.  The weights are re-derived every `redesign_samples` samples (two FFTs
-// of twice the window), tapered at the ends of the window (Tukey) and made to
-// sum to zero (no response to a constant bias; a linear drift has none by
-// symmetry).  Applying them costs one dot product of half the window.
+// The window holds the decimated vertical acceleration a = z'' + n + b (n the
+// accelerometer's white noise, b its slowly wandering bias).  The heave at
+// the window's centre is a zero-phase band-pass B applied to the window's
+// trapezoidal double integral,
+//   z_c = sum_k b_k Z(a)_(c + k),   B(w) = G(w) HP(w) <= 1,
+// folded into one weight vector on a (a dot product per sample).  G is the
+// Wiener gain S_wave / (S_wave + S_noise) of the non-causal smoother, from
+// the window's own spectrum P = S_wave + S_noise (the lower, per bin, of a
+// Hann and a Hann^2 periodogram of the window with its weighted line
+// removed): G = 1 - 3 S_noise / P, at least 0, widened and smoothed by a few
+// bins so the truncated weights reproduce 1 on the signal's bins.  S_noise is
+// the accelerometer's white noise (noise_density, or the level the spectrum
+// shows at 6-9.5 Hz where no sea has power, if higher) plus the bias random
+// walk's 2 q^2 / w^2.  So the double-integrated noise outside the wave band,
+// which a double integration with a detrend passes from ~0.06 rad/s up (the
+// floor of the small short seas), is rejected, and inside the band
+// (signal-to-noise 1e4-1e6 for any sea the tracker accepts) the weighting is
+// the double integration.  HP is a fourth-order Butterworth high-pass
+// magnitude at register 116's DelayedHeaveCutoffFreq, 1 / sqrt(1 + (w_c / w)^8):
+// the delayed heave filter's cut-off (-3 dB there).  The block mean's
+// sinc(w h / 2) is divided out.  b is Hann-tapered to the window and made
+// blind to 1 and tau^2 about the centre (tau and tau^3 by symmetry): the
+// double integral's unknown start heave and rate, a constant bias and its
+// linear drift contribute nothing.  The weights are re-derived every
+// `redesign_samples` samples (three FFTs of twice the window, O(n) else).
 #pragma once
 
 #include <cstddef>
