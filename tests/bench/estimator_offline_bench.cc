@@ -7,7 +7,9 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <fcntl.h>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -223,6 +225,44 @@ void logFileWithOutput(benchmark::State& state) {
                                                      benchmark::Counter::kIsRate);
 }
 BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
+
+// What writing logFileWithOutput's output costs on its own: the same bytes
+// (one run's output log, read into memory first), handed to the kernel in
+// the writer's 128 KiB blocks into a truncated file, as LcmLogWriter does.
+// CPU time here is almost all the kernel's (page cache).
+void writeOutputBytesOnly(benchmark::State& state) {
+  const Inputs& in = inputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const std::string made = in.log_path + ".made";
+  {
+    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
+    if (!vn::estimator::processLog(in.log_path, made, vn::estimator::channelNames("VN200", ""), **pipeline)) {
+      state.SkipWithError("processLog failed");
+      return;
+    }
+  }
+  std::vector<std::uint8_t> bytes;
+  {
+    const int fd = ::open(made.c_str(), O_RDONLY);
+    std::uint8_t block[65536];
+    for (ssize_t n; fd >= 0 && (n = ::read(fd, block, sizeof block)) > 0;) bytes.insert(bytes.end(), block, block + n);
+    if (fd >= 0) ::close(fd);
+  }
+  std::remove(made.c_str());
+  const std::string out = in.log_path + ".bytes";
+  for (auto _ : state) {
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    for (std::size_t done = 0; fd >= 0 && done < bytes.size();) {
+      const ssize_t n = ::write(fd, bytes.data() + done, std::min(vn::lcmlog::kDefaultBufferBytes, bytes.size() - done));
+      if (n <= 0) break;
+      done += static_cast<std::size_t>(n);
+    }
+    if (fd < 0 || ::close(fd) != 0) state.SkipWithError("writing failed");
+  }
+  std::remove(out.c_str());
+  state.counters["MB"] = static_cast<double>(bytes.size()) / 1e6;
+}
+BENCHMARK(writeOutputBytesOnly)->Unit(benchmark::kMillisecond);
 
 // `--log IN --out OUT` with output_divisor 8 (INS_STATE and HEAVE at 100 Hz,
 // the heave filter still at 800 Hz): the solution is assembled only for the

@@ -202,7 +202,7 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
     // Only the down acceleration: the full solution is assembled only for
     // the samples that are published (output_divisor); on those the heave
     // input is taken from it.
-    if (publishing) (void)navigator_->solution();
+    if (publishing && ins_state_wanted_) (void)navigator_->solution();
     double down = 0.0;
     if (navigator_->linearAccelerationDown(down) && std::isfinite(down)) {
       heave_.update(sample->time, sample->dt, down);
@@ -216,8 +216,11 @@ EstimatorPipeline::Output EstimatorPipeline::process(const nav::ImuSample& imu, 
   ++output_counter_;
   if (!publishing) return out;
   output_counter_ = 0;
-  const nav::NavSolution& solution = navigator_->solution();
-  if (solution.valid || config_.publish_invalid) {
+  if (!ins_state_wanted_ && navigator_->solutionCertainlyFinite()) {
+    // A valid solution (certainly finite implies valid) that the guard below would pass.
+    out.ins_state = true;
+    ++stats_.ins_state_outputs;
+  } else if (const nav::NavSolution& solution = navigator_->solution(); solution.valid || config_.publish_invalid) {
     toMessage(solution, utime, stamp, ins_state_);
     if (allFinite(ins_state_)) {
       out.ins_state = true;

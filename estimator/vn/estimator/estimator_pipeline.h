@@ -101,6 +101,15 @@ class EstimatorPipeline {
   // `packet_time_ns`: device time the fix arrived (for the time-base check).
   void addGnssSample(const nav::GnssSample& gnss, std::int64_t packet_time_ns);
 
+  // False: the caller never reads insState() (an offline run that writes
+  // no log, the i2Nav front end, which reads solution()).  addImu then
+  // returns and counts the same outputs and applies the same non-finite
+  // guard, but fills no INS_STATE, and where the navigator can tell that its
+  // solution is finite (Navigator::solutionCertainlyFinite) the guard does
+  // not assemble it.  Default true.
+  void setInsStateWanted(bool wanted) { ins_state_wanted_ = wanted; }
+  bool insStateWanted() const { return ins_state_wanted_; }
+
   const vn::ins_state_t& insState() const { return ins_state_; }
   const vn::heave_t& heave() const { return heave_msg_; }
   const nav::NavSolution& solution() const { return navigator_->solution(); }
@@ -126,6 +135,7 @@ class EstimatorPipeline {
   std::unique_ptr<nav::Navigator> navigator_;
   nav::HeaveFilter heave_;
   bool heave_fed_ = false;
+  bool ins_state_wanted_ = true;
   bool kmd_ = false, kad_ = false;
 
   bool have_imu_ = false;

@@ -35,6 +35,21 @@ std::int64_t nanosFromSeconds(double seconds) { return static_cast<std::int64_t>
 
 namespace {
 
+// EstimatorPipeline::setInsStateWanted for one run, then as it was.
+class WantedInsState {
+ public:
+  WantedInsState(EstimatorPipeline& pipeline, bool wanted) : pipeline_(pipeline), before_(pipeline.insStateWanted()) {
+    pipeline_.setInsStateWanted(wanted);
+  }
+  ~WantedInsState() { pipeline_.setInsStateWanted(before_); }
+  WantedInsState(const WantedInsState&) = delete;
+  WantedInsState& operator=(const WantedInsState&) = delete;
+
+ private:
+  EstimatorPipeline& pipeline_;
+  bool before_;
+};
+
 bool finiteSolution(const nav::NavSolution& s) {
   return s.q_nb.coeffs().allFinite() && std::isfinite(s.latitude) && std::isfinite(s.longitude) &&
          std::isfinite(s.height) && s.velocity_ned.allFinite() && s.position_sigma.allFinite() &&
@@ -71,6 +86,8 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
     out = std::move(*created);
   }
   LogProcessingStats stats;
+  // Without an output log nobody reads the INS_STATE messages.
+  const WantedInsState wanted(pipeline, out != nullptr);
   vn::imu_t imu;
   vn::gnss_t gnss;
   vn::reg_request_t request;
@@ -125,6 +142,7 @@ Result<I2navProcessingStats> processI2navImpl(const std::vector<nav::ImuSample>&
                                               std::ostream* nav_out, const nav::RtsSmoother* smoother,
                                               SmoothingStats* smoothing) {
   I2navProcessingStats stats;
+  const WantedInsState wanted(pipeline, false);  // the .nav line comes from solution()
   std::size_t next_gnss = 0;
   const int week = pipeline.config().i2nav_gps_week;
   nav::NavSolution solution;
@@ -138,7 +156,7 @@ Result<I2navProcessingStats> processI2navImpl(const std::vector<nav::ImuSample>&
     stamp.time_startup_ns = nanosFromSeconds(sample.time);
     ++stats.imu;
     const auto result = pipeline.addImuSample(sample, stamp, stamp.time_startup_ns / 1000);
-    if (!result.ins_state || !pipeline.solution().valid || nav_out == nullptr) continue;
+    if (!result.ins_state || nav_out == nullptr || !pipeline.solution().valid) continue;
     const nav::NavSolution* out = &pipeline.solution();
     if (smoother != nullptr) {
       solution = pipeline.solution();

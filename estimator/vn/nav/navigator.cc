@@ -2,6 +2,7 @@
 // mechanisation, GNSS/baro/magnetometer aiding and the manual's INS mode logic.
 #include "vn/nav/navigator.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -178,6 +179,47 @@ class InsNavigator final : public Navigator {
     const Eigen::Vector3d accel_ned = q_nb * f_b_;
     down = (accel_ned + gravity_).z();
     return true;
+  }
+  // The INS branch of fillSolution (the AHRS branch keeps fields of earlier
+  // solutions: not decided here) is finite when its inputs are finite and
+  // below 1e150 (no product of two of them, no unit conversion, overflows;
+  // a normalised quaternion of finite coefficients is finite, and so is every
+  // trigonometric function of a finite angle), the variances it takes square
+  // roots of are >= 0, and the tilt block [a x; x b] is far enough from
+  // indefinite that the rounding of its two quadratic forms (below 9 eps
+  // (a + b)) cannot take one below zero: a b - x^2 >= 1e-12 (a + b)^2 keeps
+  // its smaller eigenvalue above 1e-12 (a + b).  a, b >= 1e-100 keeps those
+  // products from underflowing (the filter's floor is 1e-12).
+  bool solutionCertainlyFinite() const override {
+    if (!running_) return false;
+    constexpr double kBig = 1e150;
+    bool ok = true;
+    auto bounded = [&ok](double v) { ok = ok && std::abs(v) <= kBig; };  // false for NaN and infinity
+    auto bounded3 = [&bounded](const Eigen::Vector3d& v) {
+      bounded(v.x());
+      bounded(v.y());
+      bounded(v.z());
+    };
+    for (int i = 0; i < 4; ++i) {
+      bounded(x_.q_nb.coeffs()[i]);
+      bounded(blend_q_.coeffs()[i]);
+    }
+    bounded(x_.latitude);
+    bounded(x_.longitude);
+    bounded(x_.height);
+    bounded3(x_.v_n);
+    bounded3(f_b_);
+    bounded3(w_ib_);
+    bounded3(gravity_);
+    bounded3(x_.gyro_bias);
+    bounded3(x_.accel_bias);
+    bounded(x_.baro_bias);
+    const ErrorMatrix& P = kf_.covariance();
+    for (int i = 0; i < ekf::kGyroBias; ++i) ok = ok && P(i, i) >= 0.0 && P(i, i) <= kBig;
+    if (!ok) return false;
+    const double a = P(ekf::kAtt, ekf::kAtt), b = P(ekf::kAtt + 1, ekf::kAtt + 1);
+    const double x = std::max(std::abs(P(ekf::kAtt, ekf::kAtt + 1)), std::abs(P(ekf::kAtt + 1, ekf::kAtt)));
+    return a >= 1e-100 && b >= 1e-100 && x <= kBig && a * b - x * x >= 1e-12 * (a + b) * (a + b);
   }
   Eigen::MatrixXd covariance() const override {
     if (!running_) return Eigen::MatrixXd();

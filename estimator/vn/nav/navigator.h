@@ -135,6 +135,14 @@ class Navigator {
     return true;
   }
 
+  // True only when every value of solution() is certain to be finite (and
+  // far from overflowing a unit conversion), decided from what it is
+  // assembled from without assembling it; false when that cannot be told
+  // this way (then assemble it and look).  The pipeline's non-finite guard
+  // uses it where nobody reads the message (`vn-estimator --log` without
+  // `--out`): the same decision, without the solution's trigonometry.
+  virtual bool solutionCertainlyFinite() const { return false; }
+
   // The full error covariance (25 x 25, order of ins_state.h), for
   // consistency checks and smoothers.  Empty before the filter runs.
   virtual Eigen::MatrixXd covariance() const = 0;
