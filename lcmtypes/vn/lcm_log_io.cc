@@ -1,6 +1,7 @@
 #include "vn/lcm_log_io.h"
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -13,22 +14,35 @@ constexpr std::uint32_t kSync = 0xEDA1DA01u;
 constexpr std::size_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
 constexpr std::int32_t kMaxChannelLength = 999;  // LCM's reader refuses >= 1000
 
+// Big-endian fields as one load / store and a byte swap each (the header of
+// every event is written and read at 800 Hz three times over).
+std::uint32_t bigEndian(std::uint32_t v) {
+  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap32(v);
+  return v;
+}
+std::uint64_t bigEndian(std::uint64_t v) {
+  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap64(v);
+  return v;
+}
 std::uint32_t readU32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
+  std::uint32_t v;
+  std::memcpy(&v, p, sizeof v);
+  return bigEndian(v);
 }
 std::uint64_t readU64(const std::uint8_t* p) {
-  return (std::uint64_t{readU32(p)} << 32) | std::uint64_t{readU32(p + 4)};
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof v);
+  return bigEndian(v);
 }
 std::uint8_t* putU32(std::uint8_t* p, std::uint32_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 24);
-  p[1] = static_cast<std::uint8_t>(v >> 16);
-  p[2] = static_cast<std::uint8_t>(v >> 8);
-  p[3] = static_cast<std::uint8_t>(v);
-  return p + 4;
+  v = bigEndian(v);
+  std::memcpy(p, &v, sizeof v);
+  return p + sizeof v;
 }
 std::uint8_t* putU64(std::uint8_t* p, std::uint64_t v) {
-  p = putU32(p, static_cast<std::uint32_t>(v >> 32));
-  return putU32(p, static_cast<std::uint32_t>(v));
+  v = bigEndian(v);
+  std::memcpy(p, &v, sizeof v);
+  return p + sizeof v;
 }
 
 }  // namespace

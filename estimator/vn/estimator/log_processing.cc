@@ -13,9 +13,19 @@ using lcmlog::LcmLogEvent;
 using lcmlog::LcmLogReader;
 using lcmlog::LcmLogWriter;
 
+// lcm-gen's encode / decode call a helper per field (__int64_t_encode_array
+// ...) that GCC at -O2 keeps out of line in messages this size; flattened
+// into one function, each field becomes a load, a byte swap and a store.
+// The same code, the same bytes (LcmLogIo.*, EstimatorLog*).
+template <typename Msg>
+[[gnu::flatten]] int decodeEvent(Msg& msg, const LcmLogEvent& event) {
+  return msg.decode(event.data, 0, event.datalen);
+}
+
 // Encodes `msg` straight into the writer's buffer as one event.
 template <typename Msg>
-bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp, const Msg& msg) {
+[[gnu::flatten]] bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp,
+                                   const Msg& msg) {
   const int size = msg.getEncodedSize();
   std::uint8_t* data = log.reserve(channel, timestamp, size);
   if (data == nullptr || msg.encode(data, 0, size) != size) return false;
@@ -100,7 +110,7 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
     if (ch == channels.ins_state || ch == channels.heave) continue;  // replaced by this run's outputs
     if (out && !out->write(ch, event->timestamp, event->data, event->datalen)) return write_failed();
     if (ch == channels.imu) {
-      if (imu.decode(event->data, 0, event->datalen) < 0) {
+      if (decodeEvent(imu, *event) < 0) {
         ++stats.decode_errors;
         continue;
       }
@@ -117,7 +127,7 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
         ++stats.heave_written;
       }
     } else if (ch == channels.gnss) {
-      if (gnss.decode(event->data, 0, event->datalen) < 0) {
+      if (decodeEvent(gnss, *event) < 0) {
         ++stats.decode_errors;
         continue;
       }
