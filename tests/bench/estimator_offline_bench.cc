@@ -228,7 +228,8 @@ BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
 
 // What writing logFileWithOutput's output costs on its own: the same bytes
 // (one run's output log, read into memory first), handed to the kernel in
-// the writer's 128 KiB blocks into a truncated file, as LcmLogWriter does.
+// blocks (the writer's 128 KiB, and others) into a truncated file, as
+// LcmLogWriter does.
 // CPU time here is almost all the kernel's (page cache).
 void writeOutputBytesOnly(benchmark::State& state) {
   const Inputs& in = inputs();
@@ -250,10 +251,11 @@ void writeOutputBytesOnly(benchmark::State& state) {
   }
   std::remove(made.c_str());
   const std::string out = in.log_path + ".bytes";
+  const auto block = static_cast<std::size_t>(state.range(0)) * 1024;
   for (auto _ : state) {
     const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     for (std::size_t done = 0; fd >= 0 && done < bytes.size();) {
-      const ssize_t n = ::write(fd, bytes.data() + done, std::min(vn::lcmlog::kDefaultBufferBytes, bytes.size() - done));
+      const ssize_t n = ::write(fd, bytes.data() + done, std::min(block, bytes.size() - done));
       if (n <= 0) break;
       done += static_cast<std::size_t>(n);
     }
@@ -262,7 +264,8 @@ void writeOutputBytesOnly(benchmark::State& state) {
   std::remove(out.c_str());
   state.counters["MB"] = static_cast<double>(bytes.size()) / 1e6;
 }
-BENCHMARK(writeOutputBytesOnly)->Unit(benchmark::kMillisecond);
+// Argument: the block [KiB] (the writer's is 128).
+BENCHMARK(writeOutputBytesOnly)->Arg(128)->Arg(16)->Arg(1024)->Arg(8192)->Unit(benchmark::kMillisecond);
 
 // `--log IN --out OUT` with output_divisor 8 (INS_STATE and HEAVE at 100 Hz,
 // the heave filter still at 800 Hz): the solution is assembled only for the

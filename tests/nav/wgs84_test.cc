@@ -193,6 +193,26 @@ TEST(Wgs84, NedAxesAreTheDerivativesOfPosition) {
   }
 }
 
+// The NavState's ECEF position and NED -> ECEF rotation from one set of
+// sines (fillSolution at 800 Hz): the position is ecefFromLla's to the bit,
+// the rotation rotationNedToEcef's within an ulp of each entry (products of
+// the long-double sines rounded against the libm's double ones).
+TEST(Wgs84, EcefWithItsNedRotationIsBothFunctionsOfThePosition) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> lat(-kPi / 2, kPi / 2), lon(-kPi, kPi), h(-1000.0, 1e5);
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d lla(lat(rng), lon(rng), h(rng));
+    Eigen::Matrix3d C_ne;
+    const Eigen::Vector3d r_e = ecefFromLla(lla, C_ne);
+    const Eigen::Vector3d expected = ecefFromLla(lla);
+    ASSERT_EQ(r_e.x(), expected.x()) << i;
+    ASSERT_EQ(r_e.y(), expected.y()) << i;
+    ASSERT_EQ(r_e.z(), expected.z()) << i;
+    const Eigen::Matrix3d C = rotationNedToEcef(lla.x(), lla.y());
+    ASSERT_LE((C_ne - C).cwiseAbs().maxCoeff(), 2.3e-16) << i;  // 2^-52: an ulp of entries near 1
+  }
+}
+
 TEST(Wgs84, EarthRateIsTheEcefZAxisRotation) {
   for (double lat_deg : {-90.0, -45.0, 0.0, 12.0, 60.0, 90.0}) {
     const double lat = lat_deg * kDeg;

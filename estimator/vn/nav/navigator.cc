@@ -193,30 +193,24 @@ class InsNavigator final : public Navigator {
   bool solutionCertainlyFinite() const override {
     if (!running_) return false;
     constexpr double kBig = 1e150;
-    bool ok = true;
-    auto bounded = [&ok](double v) { ok = ok && std::abs(v) <= kBig; };  // false for NaN and infinity
-    auto bounded3 = [&bounded](const Eigen::Vector3d& v) {
-      bounded(v.x());
-      bounded(v.y());
-      bounded(v.z());
-    };
-    for (int i = 0; i < 4; ++i) {
-      bounded(x_.q_nb.coeffs()[i]);
-      bounded(blend_q_.coeffs()[i]);
-    }
-    bounded(x_.latitude);
-    bounded(x_.longitude);
-    bounded(x_.height);
-    bounded3(x_.v_n);
-    bounded3(f_b_);
-    bounded3(w_ib_);
-    bounded3(gravity_);
-    bounded3(x_.gyro_bias);
-    bounded3(x_.accel_bias);
-    bounded(x_.baro_bias);
+    // One sum of magnitudes: NaN and infinity carry through it, and each
+    // term is at most the sum (no branch per value: this runs at 800 Hz).
+    double sum = 0.0;
+    auto add = [&sum](const auto& v) { sum += v.cwiseAbs().sum(); };
+    add(x_.q_nb.coeffs());
+    add(blend_q_.coeffs());
+    add(Eigen::Vector4d(x_.latitude, x_.longitude, x_.height, x_.baro_bias));
+    add(x_.v_n);
+    add(f_b_);
+    add(w_ib_);
+    add(gravity_);
+    add(x_.gyro_bias);
+    add(x_.accel_bias);
     const ErrorMatrix& P = kf_.covariance();
-    for (int i = 0; i < ekf::kGyroBias; ++i) ok = ok && P(i, i) >= 0.0 && P(i, i) <= kBig;
-    if (!ok) return false;
+    const auto variances = P.diagonal().head<ekf::kGyroBias>();
+    add(variances);
+    // v - |v| is 0 exactly when v >= 0 (NaN: already in the sum).
+    if (!(sum <= kBig) || (variances - variances.cwiseAbs()).sum() != 0.0) return false;
     const double a = P(ekf::kAtt, ekf::kAtt), b = P(ekf::kAtt + 1, ekf::kAtt + 1);
     const double x = std::max(std::abs(P(ekf::kAtt, ekf::kAtt + 1)), std::abs(P(ekf::kAtt + 1, ekf::kAtt)));
     return a >= 1e-100 && b >= 1e-100 && x <= kBig && a * b - x * x >= 1e-12 * (a + b) * (a + b);
@@ -958,10 +952,11 @@ class InsNavigator final : public Navigator {
     s.latitude = x_.latitude;
     s.longitude = x_.longitude;
     s.height = x_.height;
-    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height));
+    Eigen::Matrix3d C_ne;
+    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height), C_ne);
     s.velocity_ned = x_.v_n;
     s.velocity_body = s.C_bn * x_.v_n;
-    s.velocity_ecef = rotationNedToEcef(x_.latitude, x_.longitude) * x_.v_n;
+    s.velocity_ecef = C_ne * x_.v_n;
     s.accel_ned = s.q_nb * f_b_;
     s.linear_accel_ned = s.accel_ned + gravity_;
     s.linear_accel_body = s.C_bn * s.linear_accel_ned;

@@ -68,8 +68,11 @@ double primeVerticalRadius(double lat) {
   return wgs84::kA / std::sqrt(1.0 - wgs84::kE2 * s * s);
 }
 
-Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla) {
-  Real sin_lat, cos_lat, sin_lon, cos_lon;
+namespace {
+
+// ecefFromLla, leaving the sines and cosines it used.
+Eigen::Vector3d ecefFromLlaWith(const Eigen::Vector3d& lla, Real& sin_lat, Real& cos_lat, Real& sin_lon,
+                                Real& cos_lon) {
   sinCos(static_cast<Real>(lla.x()), sin_lat, cos_lat);
   sinCos(static_cast<Real>(lla.y()), sin_lon, cos_lon);
   const Real h = lla.z();
@@ -78,6 +81,30 @@ Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla) {
   return {static_cast<double>(rho * cos_lon),
           static_cast<double>(rho * sin_lon),
           static_cast<double>((rn * (1.0L - kE2) + h) * sin_lat)};
+}
+
+Eigen::Matrix3d nedToEcefFrom(double sl, double cl, double so, double co) {
+  // Columns are the north, east and down unit vectors in ECEF.
+  Eigen::Matrix3d C_ne;
+  C_ne << -sl * co, -so, -cl * co,
+          -sl * so,  co, -cl * so,
+                cl, 0.0,      -sl;
+  return C_ne;
+}
+
+}  // namespace
+
+Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla) {
+  Real sin_lat, cos_lat, sin_lon, cos_lon;
+  return ecefFromLlaWith(lla, sin_lat, cos_lat, sin_lon, cos_lon);
+}
+
+Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla, Eigen::Matrix3d& C_ne) {
+  Real sin_lat, cos_lat, sin_lon, cos_lon;
+  const Eigen::Vector3d r_e = ecefFromLlaWith(lla, sin_lat, cos_lat, sin_lon, cos_lon);
+  C_ne = nedToEcefFrom(static_cast<double>(sin_lat), static_cast<double>(cos_lat), static_cast<double>(sin_lon),
+                       static_cast<double>(cos_lon));
+  return r_e;
 }
 
 Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {
@@ -122,16 +149,7 @@ Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {
 }
 
 Eigen::Matrix3d rotationNedToEcef(double lat, double lon) {
-  const double sl = std::sin(lat);
-  const double cl = std::cos(lat);
-  const double so = std::sin(lon);
-  const double co = std::cos(lon);
-  // Columns are the north, east and down unit vectors in ECEF.
-  Eigen::Matrix3d C_ne;
-  C_ne << -sl * co, -so, -cl * co,
-          -sl * so,  co, -cl * so,
-                cl, 0.0,      -sl;
-  return C_ne;
+  return nedToEcefFrom(std::sin(lat), std::cos(lat), std::sin(lon), std::cos(lon));
 }
 
 Eigen::Vector3d earthRateNed(double lat) {

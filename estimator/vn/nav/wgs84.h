@@ -30,6 +30,11 @@ double primeVerticalRadius(double lat);
 
 // Geodetic (lat rad, lon rad, h m) -> ECEF (m).
 Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla);
+// The same and C_ne of that position (rotationNedToEcef below) from the same
+// sines and cosines (the long-double ones above, rounded: within an ulp of
+// the libm's double ones that rotationNedToEcef takes), for the NavState at
+// the IMU rate.
+Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla, Eigen::Matrix3d& C_ne);
 // ECEF (m) -> geodetic (lat rad in [-pi/2, pi/2], lon rad in [-pi, pi], h m).
 // Accurate to the last bits of a double at every latitude, poles included:
 // LLA -> ECEF -> LLA comes back within 1 nm near the earth.
