@@ -26,43 +26,25 @@ bool finiteMessage(const vn::ins_state_t& m) {
 }
 
 TEST(SolutionGuard, CertainlyFiniteOnlyWhenEveryValueIsAndOnTheInsSamples) {
-  auto sim = vn::sim::PhysicsSimulation::create(vn::estimator::testing::issueConfig("drive", 90.0, 3), VN_DATA_DIR);
-  ASSERT_TRUE(sim.ok()) << sim.message();
   auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   ASSERT_TRUE(wmm.ok()) << wmm.message();
   auto nav = vn::nav::Navigator::create({}, &*wmm);
   ASSERT_TRUE(nav.ok()) << nav.message();
-  std::int64_t gps_minus_startup = 0;
   std::size_t ins = 0, ins_certain = 0, ahrs_certain = 0, wrong = 0;
   vn::ins_state_t msg{};
-  while (!sim->done()) {
-    const auto& s = sim->step();
-    if (s.imu.dt > 0.0) {
-      vn::imu_t m;
-      vn::estimator::testing::toImuMessage(s, m);
-      gps_minus_startup = m.time.time_gps_ns - m.time.time_startup_ns;
-      auto sample = vn::estimator::imuSampleFromMessage(m, 0.00125);
-      ASSERT_TRUE(sample.ok()) << sample.message();
-      (*nav)->addImu(*sample);
-      const bool certain = (*nav)->solutionCertainlyFinite();  // before the solution is assembled
-      const vn::nav::NavSolution& solution = (*nav)->solution();
-      vn::estimator::toMessage(solution, 0, vn::estimator::DeviceStamp{}, msg);
-      if (certain && (!solution.valid || !finiteMessage(msg))) ++wrong;
-      if (solution.valid && !solution.ahrs) {
-        ++ins;
-        ins_certain += certain;
-      }
-      if (solution.ahrs) ahrs_certain += certain;
+  // No GNSS for the first 20 s: the AHRS solution first, then the INS.
+  const auto run = vn::estimator::testing::runThroughNavigator(**nav, "drive", 90.0, 3, 20.0, VN_DATA_DIR, [&] {
+    const bool certain = (*nav)->solutionCertainlyFinite();  // before the solution is assembled
+    const vn::nav::NavSolution& solution = (*nav)->solution();
+    vn::estimator::toMessage(solution, 0, vn::estimator::DeviceStamp{}, msg);
+    if (certain && (!solution.valid || !finiteMessage(msg))) ++wrong;
+    if (solution.valid && !solution.ahrs) {
+      ++ins;
+      ins_certain += certain;
     }
-    // No GNSS for the first 20 s: the AHRS solution first, then the INS.
-    if (s.gnss && s.truth.truth.time > 20.0) {
-      vn::gnss_t g;
-      vn::estimator::testing::toGnssMessage(s, *s.gnss, g);
-      auto fix = vn::estimator::gnssSampleFromMessage(g, gps_minus_startup);
-      ASSERT_TRUE(fix.ok()) << fix.message();
-      (*nav)->addGnss(*fix);
-    }
-  }
+    if (solution.ahrs) ahrs_certain += certain;
+  });
+  ASSERT_TRUE(run.ok()) << run.message();
   std::printf("INS samples %zu, certainly finite %zu\n", ins, ins_certain);
   EXPECT_EQ(wrong, 0u);
   EXPECT_GT(ins, 40000u);

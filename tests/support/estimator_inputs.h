@@ -13,8 +13,10 @@
 #include <vector>
 
 #include "vn/estimator/i2nav_format.h"
+#include "vn/estimator/message_conversion.h"
 #include "vn/gnss_t.hpp"
 #include "vn/imu_t.hpp"
+#include "vn/nav/navigator.h"
 #include "vn/nav/rotations.h"
 #include "vn/sim/physics.h"
 #include "vn/sim/gnss_sample.h"
@@ -172,6 +174,38 @@ inline Status writeI2navData(const I2navData& data, const std::string& dir) {
   gnss.close();
   truth.close();
   if (!imu || !gnss || !truth) return Status::Error(dir + ": writing the i2Nav files failed");
+  return Status::Ok();
+}
+
+// vn-sim's `scenario` (issueConfig) through `nav` as vn-estimator feeds it
+// (the driver's messages, converted), with no GNSS before `gnss_from_s` of
+// scenario time (the AHRS solution shows first); `after_imu()` runs after
+// every IMU sample.  Errors: the simulation or a conversion failed.
+template <typename AfterImu>
+Status runThroughNavigator(vn::nav::Navigator& nav, const std::string& scenario, double duration, std::uint64_t seed,
+                           double gnss_from_s, const std::string& data_dir, AfterImu after_imu) {
+  auto sim = vn::sim::PhysicsSimulation::create(issueConfig(scenario, duration, seed), data_dir);
+  if (!sim) return Status::Error(sim.message());
+  std::int64_t gps_minus_startup = 0;
+  while (!sim->done()) {
+    const auto& s = sim->step();
+    if (s.imu.dt > 0.0) {
+      vn::imu_t m;
+      toImuMessage(s, m);
+      gps_minus_startup = m.time.time_gps_ns - m.time.time_startup_ns;
+      auto sample = imuSampleFromMessage(m, 0.00125);
+      if (!sample) return sample.status();
+      nav.addImu(*sample);
+      after_imu();
+    }
+    if (s.gnss && s.truth.truth.time > gnss_from_s) {
+      vn::gnss_t g;
+      toGnssMessage(s, *s.gnss, g);
+      auto fix = gnssSampleFromMessage(g, gps_minus_startup);
+      if (!fix) return fix.status();
+      nav.addGnss(*fix);
+    }
+  }
   return Status::Ok();
 }
 
