@@ -13,9 +13,19 @@ using lcmlog::LcmLogEvent;
 using lcmlog::LcmLogReader;
 using lcmlog::LcmLogWriter;
 
+// lcm-gen's encode / decode call a helper per field (__int64_t_encode_array
+// ...) that GCC at -O2 keeps out of line in messages this size; flattened
+// into one function, each field becomes a load, a byte swap and a store.
+// The same code, the same bytes (LcmLogIo.*, EstimatorLog*).
+template <typename Msg>
+[[gnu::flatten]] int decodeEvent(Msg& msg, const LcmLogEvent& event) {
+  return msg.decode(event.data, 0, event.datalen);
+}
+
 // Encodes `msg` straight into the writer's buffer as one event.
 template <typename Msg>
-bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp, const Msg& msg) {
+[[gnu::flatten]] bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp,
+                                   const Msg& msg) {
   const int size = msg.getEncodedSize();
   std::uint8_t* data = log.reserve(channel, timestamp, size);
   if (data == nullptr || msg.encode(data, 0, size) != size) return false;
@@ -34,6 +44,21 @@ ChannelNames channelNames(const std::string& input_prefix, const std::string& ou
 std::int64_t nanosFromSeconds(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
 
 namespace {
+
+// EstimatorPipeline::setInsStateWanted for one run, then as it was.
+class WantedInsState {
+ public:
+  WantedInsState(EstimatorPipeline& pipeline, bool wanted) : pipeline_(pipeline), before_(pipeline.insStateWanted()) {
+    pipeline_.setInsStateWanted(wanted);
+  }
+  ~WantedInsState() { pipeline_.setInsStateWanted(before_); }
+  WantedInsState(const WantedInsState&) = delete;
+  WantedInsState& operator=(const WantedInsState&) = delete;
+
+ private:
+  EstimatorPipeline& pipeline_;
+  bool before_;
+};
 
 bool finiteSolution(const nav::NavSolution& s) {
   return s.q_nb.coeffs().allFinite() && std::isfinite(s.latitude) && std::isfinite(s.longitude) &&
@@ -71,6 +96,8 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
     out = std::move(*created);
   }
   LogProcessingStats stats;
+  // Without an output log nobody reads the INS_STATE messages.
+  const WantedInsState wanted(pipeline, out != nullptr);
   vn::imu_t imu;
   vn::gnss_t gnss;
   vn::reg_request_t request;
@@ -83,7 +110,7 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
     if (ch == channels.ins_state || ch == channels.heave) continue;  // replaced by this run's outputs
     if (out && !out->write(ch, event->timestamp, event->data, event->datalen)) return write_failed();
     if (ch == channels.imu) {
-      if (imu.decode(event->data, 0, event->datalen) < 0) {
+      if (decodeEvent(imu, *event) < 0) {
         ++stats.decode_errors;
         continue;
       }
@@ -100,7 +127,7 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
         ++stats.heave_written;
       }
     } else if (ch == channels.gnss) {
-      if (gnss.decode(event->data, 0, event->datalen) < 0) {
+      if (decodeEvent(gnss, *event) < 0) {
         ++stats.decode_errors;
         continue;
       }
@@ -125,6 +152,7 @@ Result<I2navProcessingStats> processI2navImpl(const std::vector<nav::ImuSample>&
                                               std::ostream* nav_out, const nav::RtsSmoother* smoother,
                                               SmoothingStats* smoothing) {
   I2navProcessingStats stats;
+  const WantedInsState wanted(pipeline, false);  // the .nav line comes from solution()
   std::size_t next_gnss = 0;
   const int week = pipeline.config().i2nav_gps_week;
   nav::NavSolution solution;
@@ -138,7 +166,7 @@ Result<I2navProcessingStats> processI2navImpl(const std::vector<nav::ImuSample>&
     stamp.time_startup_ns = nanosFromSeconds(sample.time);
     ++stats.imu;
     const auto result = pipeline.addImuSample(sample, stamp, stamp.time_startup_ns / 1000);
-    if (!result.ins_state || !pipeline.solution().valid || nav_out == nullptr) continue;
+    if (!result.ins_state || nav_out == nullptr || !pipeline.solution().valid) continue;
     const nav::NavSolution* out = &pipeline.solution();
     if (smoother != nullptr) {
       solution = pipeline.solution();

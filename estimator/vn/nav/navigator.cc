@@ -2,6 +2,7 @@
 // mechanisation, GNSS/baro/magnetometer aiding and the manual's INS mode logic.
 #include "vn/nav/navigator.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -178,6 +179,41 @@ class InsNavigator final : public Navigator {
     const Eigen::Vector3d accel_ned = q_nb * f_b_;
     down = (accel_ned + gravity_).z();
     return true;
+  }
+  // The INS branch of fillSolution (the AHRS branch keeps fields of earlier
+  // solutions: not decided here) is finite when its inputs are finite and
+  // below 1e150 (no product of two of them, no unit conversion, overflows;
+  // a normalised quaternion of finite coefficients is finite, and so is every
+  // trigonometric function of a finite angle), the variances it takes square
+  // roots of are >= 0, and the tilt block [a x; x b] is far enough from
+  // indefinite that the rounding of its two quadratic forms (below 9 eps
+  // (a + b)) cannot take one below zero: a b - x^2 >= 1e-12 (a + b)^2 keeps
+  // its smaller eigenvalue above 1e-12 (a + b).  a, b >= 1e-100 keeps those
+  // products from underflowing (the filter's floor is 1e-12).
+  bool solutionCertainlyFinite() const override {
+    if (!running_) return false;
+    constexpr double kBig = 1e150;
+    // One sum of magnitudes: NaN and infinity carry through it, and each
+    // term is at most the sum (no branch per value: this runs at 800 Hz).
+    double sum = 0.0;
+    auto add = [&sum](const auto& v) { sum += v.cwiseAbs().sum(); };
+    add(x_.q_nb.coeffs());
+    add(blend_q_.coeffs());
+    add(Eigen::Vector4d(x_.latitude, x_.longitude, x_.height, x_.baro_bias));
+    add(x_.v_n);
+    add(f_b_);
+    add(w_ib_);
+    add(gravity_);
+    add(x_.gyro_bias);
+    add(x_.accel_bias);
+    const ErrorMatrix& P = kf_.covariance();
+    const auto variances = P.diagonal().head<ekf::kGyroBias>();
+    add(variances);
+    // v - |v| is 0 exactly when v >= 0 (NaN: already in the sum).
+    if (!(sum <= kBig) || (variances - variances.cwiseAbs()).sum() != 0.0) return false;
+    const double a = P(ekf::kAtt, ekf::kAtt), b = P(ekf::kAtt + 1, ekf::kAtt + 1);
+    const double x = std::max(std::abs(P(ekf::kAtt, ekf::kAtt + 1)), std::abs(P(ekf::kAtt + 1, ekf::kAtt)));
+    return a >= 1e-100 && b >= 1e-100 && x <= kBig && a * b - x * x >= 1e-12 * (a + b) * (a + b);
   }
   Eigen::MatrixXd covariance() const override {
     if (!running_) return Eigen::MatrixXd();
@@ -916,10 +952,11 @@ class InsNavigator final : public Navigator {
     s.latitude = x_.latitude;
     s.longitude = x_.longitude;
     s.height = x_.height;
-    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height));
+    Eigen::Matrix3d C_ne;
+    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height), C_ne);
     s.velocity_ned = x_.v_n;
     s.velocity_body = s.C_bn * x_.v_n;
-    s.velocity_ecef = rotationNedToEcef(x_.latitude, x_.longitude) * x_.v_n;
+    s.velocity_ecef = C_ne * x_.v_n;
     s.accel_ned = s.q_nb * f_b_;
     s.linear_accel_ned = s.accel_ned + gravity_;
     s.linear_accel_body = s.C_bn * s.linear_accel_ned;
