@@ -38,22 +38,9 @@ void DelayedWiener::configure(std::size_t window, const DelayedWienerOptions& op
   samples_.assign(2 * window_, 0.0);
   weights_.assign(window_, 0.0);
   band_.assign(half_ + 1, 0.0);
-  re_.assign(fft_size_, 0.0);
-  im_.assign(fft_size_, 0.0);
-  cos_.resize(fft_size_ / 2);
-  sin_.resize(fft_size_ / 2);
-  for (std::size_t i = 0; i < fft_size_ / 2; ++i) {
-    cos_[i] = std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(fft_size_));
-    sin_[i] = std::sin(2.0 * kPi * static_cast<double>(i) / static_cast<double>(fft_size_));
-  }
-  reversed_.resize(fft_size_);
-  const int bits = std::countr_zero(fft_size_);
-  for (std::size_t i = 0; i < fft_size_; ++i) {
-    std::size_t r = 0;
-    for (int b = 0; b < bits; ++b)
-      if (i & (std::size_t{1} << b)) r |= std::size_t{1} << (bits - 1 - b);
-    reversed_[i] = r;
-  }
+  time_.assign(fft_size_, 0.0);
+  spectrum_of_.assign(fft_size_, 0.0);
+  forward();  // makes Eigen's plan (twiddles, factors) for this size now, not in a design
   spectrum_.assign(fft_size_ / 2 + 1, 0.0);
   smoothed_.assign(fft_size_ / 2 + 1, 0.0);
   hann_.resize(window_);
@@ -111,33 +98,8 @@ double DelayedWiener::response(double omega) const {
   return r;
 }
 
-void DelayedWiener::fft(double* re, double* im) const {
-  const std::size_t n = fft_size_;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = reversed_[i];
-    if (j > i) {
-      std::swap(re[i], re[j]);
-      std::swap(im[i], im[j]);
-    }
-  }
-  for (std::size_t len = 2; len <= n; len <<= 1) {
-    const std::size_t half = len / 2, stride = n / len;
-    for (std::size_t start = 0; start < n; start += len) {
-      for (std::size_t k = 0; k < half; ++k) {
-        // Forward transform: e^{-2 pi i k / len}.
-        const double wr = cos_[k * stride], wi = -sin_[k * stride];
-        double& ar = re[start + k];
-        double& ai = im[start + k];
-        double& br = re[start + k + half];
-        double& bi = im[start + k + half];
-        const double tr = wr * br - wi * bi, ti = wr * bi + wi * br;
-        br = ar - tr;
-        bi = ai - ti;
-        ar += tr;
-        ai += ti;
-      }
-    }
-  }
+void DelayedWiener::forward() {
+  fft_.fwd(spectrum_of_.data(), time_.data(), static_cast<Eigen::Index>(fft_size_));
 }
 
 void DelayedWiener::periodogram(const double* x, int power, double* out) {
@@ -146,14 +108,13 @@ void DelayedWiener::periodogram(const double* x, int power, double* out) {
   double sw2 = 0.0;
   for (std::size_t i = 0; i < window_; ++i) {
     const double w = power == 1 ? hann_[i] : hann_[i] * hann_[i];
-    re_[i] = w * x[i];
+    time_[i] = w * x[i];
     sw2 += w * w;
   }
-  std::fill(re_.begin() + static_cast<std::ptrdiff_t>(window_), re_.end(), 0.0);
-  std::fill(im_.begin(), im_.end(), 0.0);
-  fft(re_.data(), im_.data());
+  std::fill(time_.begin() + static_cast<std::ptrdiff_t>(window_), time_.end(), 0.0);
+  forward();
   const double scale = 2.0 * options_.step / sw2;
-  for (std::size_t m = 0; m <= fft_size_ / 2; ++m) out[m] = scale * (re_[m] * re_[m] + im_[m] * im_[m]);
+  for (std::size_t m = 0; m <= fft_size_ / 2; ++m) out[m] = scale * std::norm(spectrum_of_[m]);
 }
 
 void DelayedWiener::design() {
@@ -241,24 +202,23 @@ void DelayedWiener::design() {
   // the window, the weights' response is the ideal one smeared by the taper's
   // sidelobes, and -B/w^2 (25 s^2 at 0.2 rad/s) smeared onto a 15 s sea at
   // 0.42 rad/s (5.7 s^2) was 5 cm wrong on a 1 m sine; B's own values are <= 1.
-  re_[0] = 0.0;
+  time_[0] = 0.0;
   for (std::size_t m = 1; m <= bins; ++m) {
     const double w = dw * static_cast<double>(m);
     const double r = wc / w, r2 = r * r, r4 = r2 * r2;
     const double high_pass = 1.0 / std::sqrt(1.0 + r4 * r4);
     const double half_angle = 0.5 * w * h;
     const double block_mean = std::sin(half_angle) / half_angle;
-    re_[m] = spectrum_[m] * high_pass / block_mean;
+    time_[m] = spectrum_[m] * high_pass / block_mean;
   }
-  for (std::size_t m = 1; m < bins; ++m) re_[fft_size_ - m] = re_[m];
-  std::fill(im_.begin(), im_.end(), 0.0);
-  fft(re_.data(), im_.data());  // even and real: the forward transform is the inverse (times n)
+  for (std::size_t m = 1; m < bins; ++m) time_[fft_size_ - m] = time_[m];
+  forward();  // even and real: the forward transform is the inverse (times n)
   // b, symmetric about the centre sample, tapered, then made blind to
   // 1 and tau^2 (and tau, tau^3 by symmetry): the double integral's unknown
   // start heave and rate, a constant bias and its linear drift.
   double s0 = 0.0, s2 = 0.0, s4 = 0.0, sb = 0.0, sb2 = 0.0;
   for (std::size_t k = 0; k <= half_; ++k) {
-    const double b = edge_taper_[k] * re_[k] / static_cast<double>(fft_size_);
+    const double b = edge_taper_[k] * spectrum_of_[k].real() / static_cast<double>(fft_size_);
     band_[k] = b;
     const double twice = k == 0 ? 1.0 : 2.0, k2 = static_cast<double>(k) * static_cast<double>(k);
     const double t = edge_taper_[k];

@@ -27,8 +27,11 @@
 // `redesign_samples` samples (three FFTs of twice the window, O(n) else).
 #pragma once
 
+#include <complex>
 #include <cstddef>
 #include <vector>
+
+#include <unsupported/Eigen/FFT>
 
 namespace vn::nav {
 
@@ -61,7 +64,7 @@ class DelayedWiener {
  private:
   void design();
   void periodogram(const double* x, int power, double* out);  // into out[0 .. fft_size_ / 2]
-  void fft(double* re, double* im) const;  // in place, forward, size fft_size_
+  void forward();  // spectrum_of_ = the DFT of time_, size fft_size_
 
   DelayedWienerOptions options_;
   std::size_t window_ = 0, half_ = 0, fft_size_ = 0;
@@ -72,9 +75,11 @@ class DelayedWiener {
   bool designed_ = false;
   std::vector<double> weights_;  // c on the window, oldest first
   std::vector<double> band_;     // b_0 .. b_half, the band-pass on the double integral
-  // Design work: FFT buffers, twiddles, bit reversal, periodogram, tapers.
-  std::vector<double> re_, im_, cos_, sin_, spectrum_, smoothed_, hann_, edge_taper_, detrended_;
-  std::vector<std::size_t> reversed_;
+  // Design work: Eigen's FFT (its plan for fft_size_ is made in configure(),
+  // so a design allocates nothing), its buffers, periodogram, tapers.
+  Eigen::FFT<double> fft_;
+  std::vector<std::complex<double>> time_, spectrum_of_;
+  std::vector<double> spectrum_, smoothed_, hann_, edge_taper_, detrended_;
 };
 
 }  // namespace vn::nav
