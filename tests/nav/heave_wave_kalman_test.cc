@@ -1,13 +1,23 @@
 // WaveKalman (the oscillator Kalman filter of the real-time heave): its model
-// variance against an independent frequency-domain integral, continuity of
-// the outputs across a model change, and a noisy sine with a bias.
+// variance against an independent frequency-domain integral, its
+// steady-state covariance against the Riccati recursion, continuity of the
+// outputs across a model change, and a noisy sine with a bias; the wave
+// model fitted to a record's spectrum (heave_spectrum_fit.h) against the
+// JONSWAP spectrum the record was drawn from.
 #include "vn/nav/heave_wave_kalman.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
+
+#include "../support/allocation_counter.h"
+#include "vn/nav/heave_filter.h"
+#include "vn/nav/heave_spectrum_fit.h"
+#include "vn/sim/jonswap.h"
 
 namespace vn::nav {
 namespace {
@@ -51,21 +61,68 @@ TEST(WaveKalman, ModelCovarianceMatchesTheSpectralIntegral) {
 }
 
 TEST(WaveKalman, ModelChangeKeepsHeaveAndRate) {
-  WaveModel m;
-  m.omega = kTwoPi / 8.0;
-  m.damping = 0.2;
-  m.heave_variance = 0.5;
-  WaveKalman k;
-  k.reset(m, 0.0, 0.05);
-  const double dt = 1.0 / 800.0;
-  for (int i = 1; i <= 800 * 30; ++i) k.update(dt, -m.omega * m.omega * std::cos(m.omega * i * dt));
-  const double z = k.heave(), v = k.heaveRate();
-  ASSERT_GT(std::abs(z) + std::abs(v), 0.1);
-  m.omega *= 1.1;
-  m.heave_variance = 2.0;
-  k.setModel(m);
-  EXPECT_NEAR(k.heave(), z, 1e-12);
-  EXPECT_NEAR(k.heaveRate(), v, 1e-12);
+  for (const int zeros : {1, 2}) {
+    WaveModel m;
+    m.zeros = zeros;
+    m.omega = kTwoPi / 8.0;
+    m.damping = 0.2;
+    m.heave_variance = 0.5;
+    WaveKalman k;
+    k.reset(m, 0.0, 0.05);
+    const double dt = 1.0 / 800.0;
+    for (int i = 1; i <= 800 * 30; ++i) k.update(dt, -m.omega * m.omega * std::cos(m.omega * i * dt));
+    const double z = k.heave(), v = k.heaveRate(), a = k.waveAcceleration();
+    ASSERT_GT(std::abs(z) + std::abs(v), 0.1);
+    m.omega *= 1.1;
+    m.heave_variance = 2.0;
+    k.setModel(m);
+    EXPECT_NEAR(k.heave(), z, 1e-12) << zeros;
+    EXPECT_NEAR(k.heaveRate(), v, 1e-12) << zeros;
+    // Into a two-section model and back.
+    m.second_omega = 2.0 * m.omega;
+    m.second_damping = 0.3;
+    m.second_variance = 0.4;
+    k.setModel(m);
+    EXPECT_NEAR(k.heave(), z, 1e-12) << zeros;
+    EXPECT_NEAR(k.heaveRate(), v, 1e-12) << zeros;
+    EXPECT_NEAR(k.waveAcceleration(), a, 1e-12) << zeros;
+    m.second_variance = 0.0;
+    k.setModel(m);
+    EXPECT_NEAR(k.heave(), z, 1e-12) << zeros;
+    EXPECT_NEAR(k.heaveRate(), v, 1e-12) << zeros;
+  }
+}
+
+// The doubling solution against the filter's own covariance step repeated
+// until it stops changing: five damped oscillators (2 x 2 rotations with
+// decay) and a random-walk bias, the measurement one state of each plus the
+// bias.
+TEST(WaveKalman, SteadyStateCovarianceSolvesTheRiccatiEquation) {
+  using M = WaveKalman::Matrix;
+  using V = WaveKalman::Vector;
+  M phi = M::Identity(), q = M::Zero();
+  V h = V::Zero();
+  const double dt = 0.05;
+  for (int b = 0; b < 5; ++b) {
+    const double w = 0.3 + 0.4 * b, decay = std::exp(-0.1 * w * dt);
+    phi(2 * b, 2 * b) = phi(2 * b + 1, 2 * b + 1) = decay * std::cos(w * dt);
+    phi(2 * b, 2 * b + 1) = decay * std::sin(w * dt);
+    phi(2 * b + 1, 2 * b) = -decay * std::sin(w * dt);
+    q(2 * b + 1, 2 * b + 1) = 1e-3 * (b + 1);
+    h(2 * b) = 1.0 + 0.5 * b;
+  }
+  q(10, 10) = 1e-6;
+  h(10) = 1.0;
+  const double r = 0.01;
+  M p = q;
+  for (int i = 0; i < 60000; ++i) {
+    const V ph = p * h;
+    const M post = p - ph * ph.transpose() / (h.dot(ph) + r);
+    p = phi * post * phi.transpose() + q;
+    p = (0.5 * (p + p.transpose())).eval();
+  }
+  const M x = steadyStateCovariance(phi, q, h, r);
+  EXPECT_LT((x - p).cwiseAbs().maxCoeff(), 1e-9 * p.cwiseAbs().maxCoeff());
 }
 
 // A 10 s, 1 m sine plus a 0.02 m/s^2 bias, in `noise_scale` times the
@@ -121,6 +178,110 @@ TEST(WaveKalman, DISABLED_NoisySineWithBiasWithinOneCentimetre) {
     EXPECT_LT(r.rms, 0.01) << zeros;
     EXPECT_NEAR(r.bias, 0.02, 1e-3) << zeros;
   }
+}
+
+// A record of the ship scenario's JONSWAP sea (its 96 sinusoids, 200 s at
+// the delayed heave's 20 Hz): the fitted model's spectrum against the
+// JONSWAP formula the record was drawn from, where the sea has at least a
+// tenth of its peak power, within a factor 2; its peak within 10 % of the
+// spectrum's; its variance the record's.
+TEST(HeaveSpectrumFit, FitsTheJonswapSpectrumOfARecord) {
+  struct Sea {
+    double hs, tp;
+    int seed;
+  };
+  for (const Sea sea : {Sea{2.0, 8.0, 3}, Sea{5.0, 20.0, 4}, Sea{0.5, 4.0, 5}, Sea{3.0, 14.0, 6}}) {
+    const auto parts = vn::sim::jonswapComponents(sea.hs, sea.tp, 3.3, 96, static_cast<std::uint64_t>(sea.seed));
+    const double dt = 0.05;
+    std::vector<double> record(4000);
+    double ms = 0.0, mean = 0.0;
+    for (std::size_t i = 0; i < record.size(); ++i) {
+      const double t = 100.0 + static_cast<double>(i) * dt;
+      double z = 0.0;
+      for (const auto& c : parts) z += c.amplitude * std::cos(c.omega * t + c.phase);
+      record[i] = z;
+      mean += z;
+    }
+    mean /= static_cast<double>(record.size());
+    for (const double z : record) ms += (z - mean) * (z - mean);
+    ms /= static_cast<double>(record.size());
+    double m0 = 0.0, m2 = 0.0;
+    for (const auto& c : parts) {
+      m0 += c.amplitude * c.amplitude;
+      m2 += c.amplitude * c.amplitude * c.omega * c.omega;
+    }
+    const double wz = std::sqrt(m2 / m0), wp = kTwoPi / sea.tp;
+    HeaveSpectrumFitter fitter(4096);
+    HeaveSpectrumFit fit;
+    ASSERT_TRUE(fitter.fit(record.data(), record.size(), dt, wz, kTwoPi / 25.0, kTwoPi, 0.05, 0.7, nullptr, fit));
+    EXPECT_NEAR(fit.variance[0] + fit.variance[1], ms, 1e-9 * ms);
+    // The truth, scaled to the sea's variance: (1 / pi) int_0^inf C shape dw = Hs^2 / 16 over [0.5, 3.5] wp.
+    const auto shape = [wp](double w) { return w < 0.5 * wp || w > 3.5 * wp ? 0.0 : vn::sim::jonswapShape(w, wp, 3.3); };
+    double integral = 0.0, peak = 0.0;
+    const double h = 3.0 * wp / 20000.0;
+    for (int i = 0; i < 20000; ++i) {
+      const double w = 0.5 * wp + (i + 0.5) * h;
+      integral += shape(w) * h / 3.141592653589793;
+      peak = std::max(peak, shape(w));
+    }
+    const double scale = sea.hs * sea.hs / 16.0 / integral;
+    const auto fitted = [&fit](double w) {
+      double s = 0.0;
+      for (int k = 0; k < 2; ++k) {
+        WaveModel m;
+        m.omega = fit.omega[k];
+        m.damping = fit.damping[k];
+        m.zeros = fit.zeros;
+        const double unit = std::pow(m.omega, 2 * m.zeros) * waveModelCovariance(m)(m.zeros, m.zeros);
+        s += fit.variance[k] / unit * waveSectionSpectrum(w, m.omega, m.damping, m.zeros);
+      }
+      return s;
+    };
+    double worst = 0.0, fitted_peak_w = 0.0, fitted_peak = 0.0;
+    for (int i = 0; i < 400; ++i) {
+      const double w = 0.5 * wp + (i + 0.5) * 3.0 * wp / 400.0;
+      const double s = fitted(w);
+      if (s > fitted_peak) {
+        fitted_peak = s;
+        fitted_peak_w = w;
+      }
+      if (shape(w) < 0.1 * peak) continue;
+      worst = std::max(worst, std::abs(std::log(s / (scale * shape(w)))));
+    }
+    std::printf("[ HEAVE ] fit Hs %.1f Tp %.0f: sections %.3f rad/s zeta %.3f var %.4f, %.3f rad/s zeta %.3f var "
+                "%.4f; log rms %.3f; worst |log ratio| %.3f in the band; peak %.3f (true %.3f)\n",
+                sea.hs, sea.tp, fit.omega[0], fit.damping[0], fit.variance[0], fit.omega[1], fit.damping[1],
+                fit.variance[1], fit.log_rms, worst, fitted_peak_w, wp);
+    EXPECT_LT(worst, std::log(2.0)) << sea.tp;
+    EXPECT_NEAR(fitted_peak_w, wp, 0.1 * wp) << sea.tp;
+  }
+}
+
+TEST(HeaveSpectrumFit, PutsASineAtItsFrequency) {
+  const double w = kTwoPi / 12.0, dt = 0.05;
+  std::vector<double> record(3000);
+  for (std::size_t i = 0; i < record.size(); ++i) record[i] = std::cos(w * static_cast<double>(i) * dt + 0.4);
+  HeaveSpectrumFitter fitter(4096);
+  HeaveSpectrumFit fit;
+  ASSERT_TRUE(fitter.fit(record.data(), record.size(), dt, w, kTwoPi / 25.0, kTwoPi, 0.05, 0.7, nullptr, fit));
+  const int big = fit.variance[0] >= fit.variance[1] ? 0 : 1;
+  EXPECT_NEAR(fit.omega[big], w, 0.02 * w);
+  EXPECT_GT(fit.variance[big], 0.9 * (fit.variance[0] + fit.variance[1]));
+}
+
+// HeaveFilter with the fitted model (the default) stays allocation-free
+// through the fits (every 10 s once 60 s of delayed heave exist: from 160 s).
+TEST(HeaveSpectrumFit, HeaveFilterUpdateIsAllocationFreeThroughTheFits) {
+  HeaveFilter f{HeaveOptions{}};
+  const double dt = 1.0 / 800.0;
+  const long before = vn::test::allocations();
+  for (int i = 1; i <= 800 * 300; ++i) {
+    const double t = i * dt, w1 = kTwoPi / 9.0, w2 = kTwoPi / 6.0;
+    f.update(t, dt, -w1 * w1 * std::cos(w1 * t) - 0.3 * w2 * w2 * std::cos(w2 * t + 1.0));
+  }
+  EXPECT_EQ(vn::test::allocations() - before, 0);
+  EXPECT_TRUE(f.output().has_delayed);
+  EXPECT_TRUE(std::isfinite(f.output().heave));
 }
 
 }  // namespace

@@ -24,6 +24,10 @@ constexpr double kInitialBiasSigma = 0.05;    // m/s^2, bias + scale error x g, 
 constexpr double kMomentPriorTime = 10.0;     // s the initial period and amplitude weigh in the moments
 constexpr std::size_t kModelBlocks = 20;  // blocks (1 s) between re-derivations of the wave model
 constexpr double kMinDelayedMomentTime = 30.0;  // s of delayed heave before its moments replace the real-time ones
+constexpr std::size_t kFitRecord = 4096;     // delayed heave samples (204.8 s) the wave model is fitted to
+constexpr std::size_t kMinFitRecord = 1200;  // 60 s of them before the first fit
+constexpr std::size_t kFitBlocks = 200;      // blocks (10 s) between fits
+constexpr double kMaxFitDamping = 0.7;       // of a fitted section
 
 std::size_t windowFor(const HeaveOptions& o) {
   return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
@@ -52,6 +56,7 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"wave_model_spread", &o.wave_model_spread, 0.0, 10.0},
                                 {"wave_model_zeros", &o.wave_model_zeros, 1.0, 2.0},
                                 {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
+                                {"wave_model_fit", &o.wave_model_fit, 0.0, 1.0},
                                 {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
                                 {"accel_bias_walk", &o.accel_bias_walk, 0.0, 1.0}});
       !s.ok())
@@ -100,6 +105,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.wave_model_spread must be within [0, 1]");
   if (!finite(o.moment_time_constant) || o.moment_time_constant < 10.0)
     return Status::Error("heave.moment_time_constant must be >= 10 s");
+  if (o.wave_model_fit != 0.0 && o.wave_model_fit != 1.0)
+    return Status::Error("heave.wave_model_fit must be 0 (the moments' model) or 1 (fitted to the delayed heave)");
   if (!finite(o.accel_noise_density) || o.accel_noise_density <= 0.0)
     return Status::Error("heave.accel_noise_density must be > 0 m/s^2/sqrt(Hz) (VN-200: 1.37e-3)");
   if (!finite(o.accel_bias_walk) || o.accel_bias_walk < 0.0)
@@ -116,6 +123,9 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   // The delayed heave refers to the window's centre block, (window - 1) / 2
   // blocks before the newest: a snapshot must live that long.
   snapshots_.assign((window - 1) / 2 + 2, Snapshot{});
+  fit_record_.assign(kFitRecord, 0.0);
+  fit_work_.assign(kFitRecord, 0.0);
+  fitter_ = HeaveSpectrumFitter(kFitRecord);
   reset();
 }
 
@@ -153,11 +163,22 @@ void HeaveFilter::reset() {
   delayed_moment_time_ = dm0_ = dm2_ = dm4_ = 0.0;
   last_delayed_ = last_delayed_rate_ = 0.0;
   delayed_history_ = 0;
+  fit_head_ = fit_count_ = 0;
+  fit_record_time_ = -1.0;
+  fit_ = HeaveSpectrumFit{};
+  fit_.zeros = static_cast<int>(options_.wave_model_zeros);
+  have_fit_ = false;
   if (enabled_) kalman_.reset(waveModel(), 0.0, kInitialBiasSigma);
 }
 
 bool HeaveFilter::useKalman() const {
   return options_.realtime_kalman != 0.0 && options_.heave_cutoff_freq <= 0.0;
+}
+
+double HeaveFilter::zeroCrossingFrequency() const {
+  const double m0 = moments_from_delayed_ ? dm0_ : m0_;
+  const double m2 = moments_from_delayed_ ? dm2_ : m2_;
+  return std::sqrt(std::max(m2, 1e-12) / std::max(m0, 1e-12));
 }
 
 WaveModel HeaveFilter::waveModel() const {
@@ -166,13 +187,23 @@ WaveModel HeaveFilter::waveModel() const {
   const double m2 = moments_from_delayed_ ? dm2_ : m2_;
   const double m4 = moments_from_delayed_ ? dm4_ : m4_;
   const double width = std::sqrt(std::max(0.0, 1.0 - m2 * m2 / std::max(m0 * m4, 1e-24)));
-  const double zero_crossing = std::sqrt(std::max(m2, 1e-12) / std::max(m0, 1e-12));
-  m.omega = std::clamp(options_.wave_frequency_ratio * zero_crossing, kTwoPi / options_.max_wave_period,
+  m.omega = std::clamp(options_.wave_frequency_ratio * zeroCrossingFrequency(), kTwoPi / options_.max_wave_period,
                        kTwoPi / kShortestPeriod);
   m.damping = std::clamp(options_.wave_damping_per_width * width, kMinWaveDamping, kMaxWaveDamping);
   m.spread = options_.wave_model_spread;
   m.zeros = static_cast<int>(options_.wave_model_zeros);
   m.heave_variance = std::max(m0, 0.5 * options_.min_wave_amplitude * options_.min_wave_amplitude);
+  if (have_fit_) {
+    // The fitted sections replace the moments' one (same zeros, no spread).
+    const double min_variance = 0.25 * options_.min_wave_amplitude * options_.min_wave_amplitude;
+    m.omega = fit_.omega[0];
+    m.damping = fit_.damping[0];
+    m.spread = 0.0;
+    m.heave_variance = std::max(fit_.variance[0], min_variance);
+    m.second_omega = fit_.omega[1];
+    m.second_damping = fit_.damping[1];
+    m.second_variance = fit_.variance[1];
+  }
   m.noise_density = options_.accel_noise_density;
   m.bias_walk = options_.accel_bias_walk;
   return m;
@@ -289,8 +320,9 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   trackPeriod(time);
   // The tracked period is the zero-crossing one in both designs (the wave
   // model's centre is wave_frequency_ratio times its frequency).
-  output_.wave_period =
-      kalman ? kTwoPi * options_.wave_frequency_ratio / kalman_.model().omega : kTwoPi / omega0_;
+  output_.wave_period = kalman ? kTwoPi / std::clamp(zeroCrossingFrequency(), kTwoPi / options_.max_wave_period,
+                                                     kTwoPi / kShortestPeriod)
+                               : kTwoPi / omega0_;
 
   block_sum_ += a * dt;
   block_bias_ += bias_ * dt;
@@ -314,10 +346,32 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     // Lyapunov solve and a matrix exponential) once a second instead of at
     // every 20 Hz block costs nothing in accuracy and most of the filter's
     // time (0.66 us per 800 Hz sample in vn-estimator --log).
+    if (kalman) recordDelayedForFit();
     if (kalman && blocks_ % kModelBlocks == 0) kalman_.setModel(waveModel());
     block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
     snapshot_taken_ = false;
+  }
+}
+
+void HeaveFilter::recordDelayedForFit() {
+  if (options_.wave_model_fit == 0.0 || !output_.has_delayed || output_.delayed_time == fit_record_time_) return;
+  fit_record_time_ = output_.delayed_time;
+  fit_record_[fit_head_] = output_.delayed_heave;
+  fit_head_ = (fit_head_ + 1) % fit_record_.size();
+  fit_count_ = std::min(fit_count_ + 1, fit_record_.size());
+  if (fit_count_ < kMinFitRecord || blocks_ % kFitBlocks != 0) return;
+  const std::size_t n = fit_record_.size(), first = (fit_head_ + n - fit_count_) % n;
+  for (std::size_t i = 0; i < fit_count_; ++i) fit_work_[i] = fit_record_[(first + i) % n];
+  HeaveSpectrumFit next = fit_;
+  // A sea whose zero-crossing period is max_wave_period has its peak and
+  // its longest waves beyond it: the sections may go down to half the
+  // frequency.
+  if (fitter_.fit(fit_work_.data(), fit_count_, kDecimatedStep, zeroCrossingFrequency(),
+                  0.5 * kTwoPi / options_.max_wave_period, kTwoPi / kShortestPeriod, kMinWaveDamping, kMaxFitDamping,
+                  have_fit_ ? &fit_ : nullptr, next)) {
+    fit_ = next;
+    have_fit_ = true;
   }
 }
 

@@ -42,6 +42,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vn/nav/heave_spectrum_fit.h"
 #include "vn/nav/heave_wave_kalman.h"
 #include "vn/nav/status.h"
 
@@ -88,6 +89,12 @@ struct HeaveOptions {
   double wave_model_spread = 0.0;
   double wave_model_zeros = 2.0;  // 1 or 2 zeros at s = 0 in the model (heave_wave_kalman.h)
   double moment_time_constant = 100.0;  // s, memory of the spectral moments m0, m2
+  // 1: once 60 s of delayed heave exist, the wave model is the two-section
+  // model fitted to its spectrum every 10 s (heave_spectrum_fit.h: a peak
+  // and a tail section, frequencies, dampings and variances from the data);
+  // the moments above give it only before that.  0: always the one section
+  // from the moments.
+  double wave_model_fit = 1.0;
   double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
   double accel_bias_walk = 1e-4;         // m/s^2/sqrt(s), the bias state's random walk
 };
@@ -137,6 +144,8 @@ class HeaveFilter {
   void blendCoefficients(double w, double g[3]) const;
   bool useKalman() const;
   WaveModel waveModel() const;
+  double zeroCrossingFrequency() const;
+  void recordDelayedForFit();
   void updateMoments(double dt, double z, double rate, double accel);
 
   HeaveOptions options_;
@@ -186,6 +195,14 @@ class HeaveFilter {
   double dm0_ = 0.0, dm2_ = 0.0, dm4_ = 0.0;  // the delayed heave's moments
   double last_delayed_ = 0.0, last_delayed_rate_ = 0.0;
   int delayed_history_ = 0;           // delayed values seen (0, 1, 2+)
+  // The delayed heave's recent record (a ring, 20 Hz) and the wave model
+  // fitted to its spectrum.
+  std::vector<double> fit_record_, fit_work_;
+  std::size_t fit_head_ = 0, fit_count_ = 0;
+  double fit_record_time_ = -1.0;     // delayed time of the newest recorded value
+  HeaveSpectrumFitter fitter_{0};
+  HeaveSpectrumFit fit_;
+  bool have_fit_ = false;
 };
 
 }  // namespace vn::nav

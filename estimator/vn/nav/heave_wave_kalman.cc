@@ -9,8 +9,13 @@ namespace vn::nav {
 namespace {
 
 using Matrix = WaveKalman::Matrix;
+using Vector = WaveKalman::Vector;
+constexpr int kSection = WaveKalman::kSectionStates;
+constexpr int kBias = WaveKalman::kBias;
+constexpr int kSecond = kBias + 1;  // the second section's first state
+constexpr int kSmall = kSection + 1;  // the first section and the bias
 
-using Wave = Eigen::Matrix<double, WaveKalman::kWaveStates, WaveKalman::kWaveStates>;
+using Wave = Eigen::Matrix<double, kSection, kSection>;
 
 // D(s) = (s^2 + 2 zeta w1 s + w1^2)(s^2 + 2 zeta w2 s + w2^2), times (s + w0)
 // for two zeros; returns the order.
@@ -36,12 +41,6 @@ Wave companion(const double a[5], int n) {
   return f;
 }
 
-Matrix dynamics(const double a[5], int n) {
-  Matrix f = Matrix::Zero();
-  f.topLeftCorner<WaveKalman::kWaveStates, WaveKalman::kWaveStates>() = companion(a, n);
-  return f;  // the bias row stays zero: a random walk
-}
-
 // exp(m) by scaling and squaring with a sixth-order Taylor series.
 Matrix expm(const Matrix& m) {
   const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
@@ -61,6 +60,47 @@ Matrix expm(const Matrix& m) {
   return sum;
 }
 
+// One section in the scaled basis eta_k = w^(2 zeros - k) xi_k: its
+// dynamics, unit-intensity input gain (on the last state), stationary
+// covariance for the section's variance, and the rows of z, z', z''.
+struct Section {
+  Wave f = Wave::Zero();
+  double input = 0.0;  // intensity of u times the input gain squared: Qc(n - 1, n - 1)
+  Wave sigma = Wave::Zero();
+  Eigen::Matrix<double, 3, kSection> out = Eigen::Matrix<double, 3, kSection>::Zero();
+};
+
+Section section(const WaveModel& m, double variance) {
+  Section s;
+  if (!(variance > 0.0)) return s;
+  double a[5];
+  const int n = denominator(m, a);
+  double t[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int k = 0; k < n; ++k) t[k] = std::pow(m.omega, 2 * m.zeros - k);
+  const Wave fx = companion(a, n);
+  const Wave px = waveModelCovariance(m);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      s.f(i, j) = t[i] * fx(i, j) / t[j];
+      s.sigma(i, j) = t[i] * px(i, j) * t[j];
+    }
+  // Unit intensity gives z = eta_zeros the variance sigma(zeros, zeros).
+  const double q = variance / s.sigma(m.zeros, m.zeros);
+  s.sigma *= q;
+  s.input = q * t[n - 1] * t[n - 1];
+  s.out(0, m.zeros) = 1.0;
+  s.out(1, m.zeros + 1) = m.omega;
+  s.out(2, m.zeros + 2) = m.omega * m.omega;
+  return s;
+}
+
+bool sameModel(const WaveModel& a, const WaveModel& b) {
+  return a.omega == b.omega && a.spread == b.spread && a.zeros == b.zeros && a.damping == b.damping &&
+         a.heave_variance == b.heave_variance && a.second_omega == b.second_omega &&
+         a.second_damping == b.second_damping && a.second_variance == b.second_variance &&
+         a.noise_density == b.noise_density && a.bias_walk == b.bias_walk;
+}
+
 }  // namespace
 
 Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model) {
@@ -69,7 +109,7 @@ Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model) {
   const Wave f = companion(a, n);
   // (I (x) F + F (x) I) vec(P) = -vec(e_n e_n^T), column-major vec; unused
   // states (i or j >= n) are pinned to zero.
-  constexpr int kN = WaveKalman::kWaveStates;
+  constexpr int kN = kSection;
   Eigen::Matrix<double, kN * kN, kN * kN> k = Eigen::Matrix<double, kN * kN, kN * kN>::Zero();
   Eigen::Matrix<double, kN * kN, 1> rhs = Eigen::Matrix<double, kN * kN, 1>::Zero();
   for (int i = 0; i < kN; ++i)
@@ -92,81 +132,146 @@ Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model) {
   return 0.5 * (out + out.transpose());
 }
 
+Matrix steadyStateCovariance(const Matrix& phi, const Matrix& q, const Vector& h, double r) {
+  // The filter's equation is the control one X = A^T X (I + G X)^-1 A + H
+  // with A = Phi^T, G = h h^T / r, H = Q.  Doubling (Chu, Fan, Lin, Wang):
+  //   A' = A W^-1 A,  G' = G + A W^-1 G A^T,  H' = H + A^T H W^-1 A,
+  // W = I + G H; H converges quadratically to X (2^k steps of the
+  // recursion after k doublings, so ~20 even for slow closed-loop modes).
+  Matrix a = phi.transpose(), g = h * h.transpose() / r, x = q;
+  for (int it = 0; it < 64; ++it) {
+    const Eigen::PartialPivLU<Matrix> w(Matrix::Identity() + g * x);
+    const Matrix wa = w.solve(a), wg = w.solve(g);
+    Matrix next = x + a.transpose() * x * wa;
+    next = 0.5 * (next + next.transpose()).eval();
+    g = g + a * wg * a.transpose();
+    g = 0.5 * (g + g.transpose()).eval();
+    a = (a * wa).eval();
+    const double change = (next - x).cwiseAbs().maxCoeff();
+    x = next;
+    if (change <= 1e-14 * x.cwiseAbs().maxCoeff()) break;
+  }
+  return x;
+}
+
 void WaveKalman::reset(const WaveModel& model, double bias, double bias_sigma) {
   model_ = WaveModel{};
-  model_.omega = std::max(model.omega, 1e-3);
-  model_.zeros = std::clamp(model.zeros, 1, 2);
-  scale_ = 1.0;
+  model_.omega = -1.0;  // never equal: setModel builds the model
+  zeros_ = std::clamp(model.zeros, 1, 2);
   x_.setZero();
-  p_.setZero();
+  out_.setZero();
   setModel(model);
   x_.setZero();
-  x_(kStates - 1) = bias;
+  x_(kBias) = bias;
   p_.setZero();
-  p_.topLeftCorner<kWaveStates, kWaveStates>() = q_ * waveModelCovariance(model_);
-  p_(kStates - 1, kStates - 1) = bias_sigma * bias_sigma;
+  p_.topLeftCorner<kSection, kSection>() = section(model_, model_.heave_variance).sigma;
+  p_(kBias, kBias) = bias_sigma * bias_sigma;
 }
 
 void WaveKalman::setModel(const WaveModel& model) {
-  const double old_scale = scale_;
-  const int old_zeros = model_.zeros;
-  model_ = model;
-  model_.omega = std::max(model_.omega, 1e-3);
-  model_.spread = std::max(model_.spread, 0.0);
-  model_.damping = std::max(model_.damping, 1e-3);
-  model_.heave_variance = std::max(model_.heave_variance, 1e-8);
-  model_.zeros = old_zeros;  // the state layout is fixed at reset()
-  order_ = denominator(model_, a_);
-  scale_ = std::pow(model_.omega, model_.zeros);
-  // Unit intensity gives z = scale xi_(zeros + 1) the variance scale^2 P.
-  const double unit = scale_ * scale_ * waveModelCovariance(model_)(model_.zeros, model_.zeros);
-  q_ = model_.heave_variance / unit;
-  // The outputs are scale times the states: keep them when w0 moves.
-  const double s = old_scale / scale_;
-  if (s != 1.0) {
-    x_.head<kWaveStates>() *= s;
-    p_.topLeftCorner<kWaveStates, kWaveStates>() *= s * s;
-    p_.block<kWaveStates, 1>(0, kStates - 1) *= s;
-    p_.block<1, kWaveStates>(kStates - 1, 0) *= s;
+  WaveModel m = model;
+  m.omega = std::max(m.omega, 1e-3);
+  m.spread = std::max(m.spread, 0.0);
+  m.damping = std::max(m.damping, 1e-3);
+  m.heave_variance = std::max(m.heave_variance, 1e-8);
+  m.second_omega = std::max(m.second_omega, 1e-3);
+  m.second_damping = std::max(m.second_damping, 1e-3);
+  m.second_variance = std::max(m.second_variance, 0.0);
+  m.zeros = zeros_;  // the state layout is fixed at reset()
+  if (sameModel(m, model_)) return;
+  // Each section keeps its heave and all its derivatives: its canonical
+  // states scale together (by (w_old / w_new)^zeros), so state k of the
+  // scaled basis by (w_new / w_old)^(zeros - k).  A section that appears
+  // starts at rest; one that goes takes its part of the heave with it.
+  Vector scale = Vector::Ones();
+  const bool had_second = model_.second_variance > 0.0 && model_.omega > 0.0;
+  for (int k = 0; k < kSection; ++k) {
+    scale(k) = model_.omega > 0.0 ? std::pow(m.omega / model_.omega, zeros_ - k) : 0.0;
+    scale(kSecond + k) =
+        had_second && m.second_variance > 0.0 ? std::pow(m.second_omega / model_.second_omega, zeros_ - k) : 0.0;
   }
-  phi_dt_ = -1.0;
+  x_ = x_.cwiseProduct(scale);
+  const Eigen::Matrix<double, kSmall, 1> small = scale.head<kSmall>();
+  p_ = small.asDiagonal() * p_ * small.asDiagonal();
+  const bool was_steady = steadyState() && gain_dt_ > 0.0;
+  model_ = m;
+  WaveModel second = m;
+  second.omega = m.second_omega;
+  second.damping = m.second_damping;
+  second.spread = 0.0;
+  const Section s1 = section(m, m.heave_variance), s2 = section(second, m.second_variance);
+  f_.setZero();
+  qc_.setZero();
+  out_.setZero();
+  const int last = zeros_ + 2;  // the last state of a section (zeros + 3 states)
+  f_.block<kSection, kSection>(0, 0) = s1.f;
+  f_.block<kSection, kSection>(kSecond, kSecond) = s2.f;
+  qc_(last, last) = s1.input;
+  qc_(kSecond + last, kSecond + last) = s2.input;
+  qc_(kBias, kBias) = m.bias_walk * m.bias_walk;
+  out_.block<3, kSection>(0, 0) = s1.out;
+  out_.block<3, kSection>(0, kSecond) = s2.out;
+  // Back to one section from two: the time-varying filter starts from the
+  // steady state it leaves.
+  if (was_steady && !steadyState()) p_ = p_post_.topLeftCorner<kSmall, kSmall>();
+  phi_dt_ = gain_dt_ = -1.0;
 }
 
 void WaveKalman::discretise(double dt) {
-  const Matrix f = dynamics(a_, order_);
-  phi_ = expm(f * dt);
-  Matrix qc = Matrix::Zero();
-  qc(order_ - 1, order_ - 1) = q_;
-  qc(kStates - 1, kStates - 1) = model_.bias_walk * model_.bias_walk;
+  phi_ = expm(f_ * dt);
   // int_0^dt Phi(s) Qc Phi(s)^T ds to third order in dt.
-  const Matrix fq = f * qc;
-  qd_ = qc * dt + 0.5 * dt * dt * (fq + fq.transpose()) +
-        (dt * dt * dt / 6.0) * (f * fq + (f * fq).transpose() + 2.0 * fq * f.transpose());
+  const Matrix fq = f_ * qc_;
+  qd_ = qc_ * dt + 0.5 * dt * dt * (fq + fq.transpose()) +
+        (dt * dt * dt / 6.0) * (f_ * fq + (f_ * fq).transpose() + 2.0 * fq * f_.transpose());
   r_ = model_.noise_density * model_.noise_density / dt;
   phi_dt_ = dt;
+}
+
+void WaveKalman::solveGain(double dt) {
+  Vector h = out_.row(2).transpose();
+  h(kBias) = 1.0;
+  const double r = model_.noise_density * model_.noise_density / dt;
+  const Matrix p = steadyStateCovariance(phi_, qd_, h, r);
+  const Vector ph = p * h;
+  gain_ = ph / (h.dot(ph) + r);
+  p_post_ = p - gain_ * ph.transpose();
+  gain_dt_ = dt;
 }
 
 void WaveKalman::update(double dt, double y) {
   if (!(dt > 0.0) || !std::isfinite(y)) return;
   // IMU intervals arrive as floats: a relative change under 1e-6 keeps Phi.
   if (phi_dt_ <= 0.0 || std::abs(dt - phi_dt_) > 1e-6 * phi_dt_) discretise(dt);
-  x_ = phi_ * x_;
-  p_ = phi_ * p_ * phi_.transpose() + qd_;
-  // y = z'' + b = scale xi_n + b.
-  const int a = order_ - 1, b = kStates - 1;
-  const Vector ph = scale_ * p_.col(a) + p_.col(b);
-  const double s = scale_ * ph(a) + ph(b) + r_;
-  const Vector k = ph / s;
-  x_ += k * (y - (scale_ * x_(a) + x_(b)));
-  p_ -= k * ph.transpose();
-  // Pair by pair: p_ = 0.5 (p_ + p_^T) would read elements it has already
-  // overwritten (Eigen evaluates it in place: transpose aliasing).
-  for (int i = 1; i < kStates; ++i)
-    for (int j = 0; j < i; ++j) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
+  if (!steadyState()) {
+    // One section: the time-varying filter on the first section and the bias.
+    const Small phi = phi_.topLeftCorner<kSmall, kSmall>();
+    x_.head<kSmall>() = phi * x_.head<kSmall>();
+    p_ = phi * p_ * phi.transpose() + qd_.topLeftCorner<kSmall, kSmall>();
+    Eigen::Matrix<double, kSmall, 1> h = out_.block<1, kSmall>(2, 0).transpose();
+    h(kBias) = 1.0;
+    const Eigen::Matrix<double, kSmall, 1> ph = p_ * h;
+    const Eigen::Matrix<double, kSmall, 1> k = ph / (h.dot(ph) + r_);
+    x_.head<kSmall>() += k * (y - h.dot(x_.head<kSmall>()));
+    p_ -= k * ph.transpose();
+    // Pair by pair: p_ = 0.5 (p_ + p_^T) would read elements it has already
+    // overwritten (Eigen evaluates it in place: transpose aliasing).
+    for (int i = 1; i < kSmall; ++i)
+      for (int j = 0; j < i; ++j) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
+    return;
+  }
+  // The gain is r-limited, so proportional to dt: within 10 % it is scaled,
+  // not solved again.
+  if (gain_dt_ <= 0.0 || std::abs(dt - gain_dt_) > 0.1 * gain_dt_) solveGain(dt);
+  x_.head<kSection>() = phi_.block<kSection, kSection>(0, 0) * x_.head<kSection>();
+  x_.segment<kSection>(kSecond) = phi_.block<kSection, kSection>(kSecond, kSecond) * x_.segment<kSection>(kSecond);
+  // y = z'' + b.
+  const double innovation = y - (waveAcceleration() + x_(kBias));
+  x_ += (dt == gain_dt_ ? innovation : innovation * dt / gain_dt_) * gain_;
 }
 
 double WaveKalman::heaveSigma() const {
-  return scale_ * std::sqrt(std::max(p_(model_.zeros, model_.zeros), 0.0));
+  if (!steadyState()) return std::sqrt(std::max(p_(zeros_, zeros_), 0.0));
+  return std::sqrt(std::max((out_.row(0) * p_post_).dot(out_.row(0)), 0.0));
 }
 
 }  // namespace vn::nav

@@ -12,17 +12,30 @@
 // z'' = w0 xi_4.  With zeros = 2 (HeaveFilter's default) the model is
 // z = w0^2 s^2 / (D(s) (s + w0)) u, five canonical states, z = w0^2 xi_3: its
 // power falls as w^4 below the band, so the filter stops trusting the
-// acceleration higher up (less double-integrated noise).  The last state is
-// the accelerometer bias (a random walk); the measurement is
-// y = z'' + b + n (white noise of the sensor's density).
+// acceleration higher up (less double-integrated noise).
+//
+// A second, independent section of the same form (its own frequency, damping
+// and variance; `second_variance` > 0) makes the heave the sum of two: a sea
+// whose spectrum is not one resonator (JONSWAP: a sharp peak and a w^-5 tail
+// above it) is a peak section and a tail section (heave_spectrum_fit.h fits
+// them to the delayed heave).  The last state is the accelerometer bias (a
+// random walk); the measurement is y = z'' + b + n (white noise of the
+// sensor's density).
 //
 // Where the wave model has no power the filter does not trust the
 // acceleration, so the double-integrated accelerometer noise below the wave
 // band that a fixed high-pass lets through is rejected; in the wave band the
 // gain follows the signal-to-noise ratio instead of a cut-off.
 //
-// Phi = exp(F dt) (scaling and squaring) and Q_d are recomputed only when the
-// model or dt changes; fixed-size, allocation-free.
+// One section (before a fit exists) runs the time-varying filter on its six
+// states, so a start converges as fast as its initial covariance allows.
+// Two sections run on the steady-state gain of the time-invariant model
+// (the discrete Riccati equation solved by doubling when the model or dt
+// changes): a state step and a gain per sample, no covariance step, so the
+// eleven states cost less than the six.  States: the first section, the
+// bias, the second section; a section's states are its canonical ones
+// scaled to metres (state k is w^(2 zeros - k) xi_k: z, z' / w, z'' / w^2
+// are states).  Fixed-size, allocation-free.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,14 +50,19 @@ struct WaveModel {
   int zeros = 1;
   double damping = 0.1;            // zeta of each resonator
   double heave_variance = 0.01;    // m^2, the model's steady-state heave variance (sets u's intensity)
+  // The second section (same zeros, spread 0): a double resonator at
+  // second_omega with second_damping and heave variance second_variance;
+  // 0 variance: none.
+  double second_omega = 1.0, second_damping = 0.1, second_variance = 0.0;
   double noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white accelerometer noise
   double bias_walk = 1e-5;         // m/s^2/sqrt(s), random walk of the bias
 };
 
 class WaveKalman {
  public:
-  static constexpr int kWaveStates = 5;  // at most; 4 used for zeros = 1
-  static constexpr int kStates = kWaveStates + 1;  // and the bias, last
+  static constexpr int kSectionStates = 5;  // at most; 4 used for zeros = 1
+  static constexpr int kBias = kSectionStates;  // the first section, the bias, the second section
+  static constexpr int kStates = 2 * kSectionStates + 1;
   using Vector = Eigen::Matrix<double, kStates, 1>;
   using Matrix = Eigen::Matrix<double, kStates, kStates>;
 
@@ -52,37 +70,54 @@ class WaveKalman {
   // part and a bias of `bias` with 1-sigma `bias_sigma`.
   void reset(const WaveModel& model, double bias, double bias_sigma);
   // The model may change between samples (tracked period, sea state); the
-  // wave states are rescaled so that z and z' keep their values.
+  // wave states become the new model's mean given the old heave, rate and
+  // acceleration, so that z, z' and z'' keep their values.  A model equal
+  // to the one in use changes nothing.
   void setModel(const WaveModel& model);
   // One sample of down acceleration `y` [m/s^2], `dt` [s] since the last.
   void update(double dt, double y);
 
-  double heave() const { return scale_ * x_(model_.zeros); }
-  double heaveRate() const { return scale_ * x_(model_.zeros + 1); }
-  double waveAcceleration() const { return scale_ * x_(model_.zeros + 2); }
-  double bias() const { return x_(kStates - 1); }
+  double heave() const { return out_.row(0).dot(x_); }
+  double heaveRate() const { return out_.row(1).dot(x_); }
+  double waveAcceleration() const { return out_.row(2).dot(x_); }
+  double bias() const { return x_(kBias); }
+  // True while the filter runs on the steady-state gain (two sections).
+  bool steadyState() const { return model_.second_variance > 0.0; }
   double heaveSigma() const;
   const WaveModel& model() const { return model_; }
 
  private:
   void discretise(double dt);
+  void solveGain(double dt);
 
   WaveModel model_;
-  int order_ = 4;                       // wave states in use: zeros + 3
-  double a_[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // denominator s^n + a_{n-1} s^(n-1) + ... + a0
-  double scale_ = 1.0;                  // w0^zeros: the outputs are scale_ times the states
-  double q_ = 0.0;                      // intensity of u
+  int zeros_ = 1;
+  Matrix f_ = Matrix::Zero();           // continuous dynamics (block diagonal, bias row zero)
+  Matrix qc_ = Matrix::Zero();          // continuous process noise
+  Eigen::Matrix<double, 3, kStates> out_ = Eigen::Matrix<double, 3, kStates>::Zero();  // z, z', z'' of x
   Vector x_ = Vector::Zero();
-  Matrix p_ = Matrix::Zero();
   Matrix phi_ = Matrix::Identity();
   Matrix qd_ = Matrix::Zero();
-  double r_ = 0.0;        // per-sample measurement variance
-  double phi_dt_ = -1.0;  // dt the discretisation is for; < 0: stale
+  Vector gain_ = Vector::Zero();        // steady-state gain for dt gain_dt_
+  Matrix p_post_ = Matrix::Zero();      // steady-state covariance after an update
+  using Small = Eigen::Matrix<double, kSectionStates + 1, kSectionStates + 1>;
+  Small p_ = Small::Zero();             // time-varying covariance of the first section and the bias
+  double r_ = 0.0;         // per-sample measurement variance at phi_dt_
+  double phi_dt_ = -1.0;   // dt the discretisation is for; < 0: stale
+  double gain_dt_ = -1.0;  // dt the gain was solved for; < 0: stale
 };
 
-// The steady-state covariance of the wave part of `model` (of the canonical
-// states; zeros + 3 of them, the rest zero) for unit intensity of u: the
-// solution of F P + P F^T + e_n e_n^T = 0.  Exposed for the tests.
+// The steady-state covariance of one section of `model` (the first: omega,
+// spread, damping, zeros; of the canonical states xi, zeros + 3 of them, the
+// rest zero) for unit intensity of u: the solution of
+// F P + P F^T + e_n e_n^T = 0.  Exposed for the tests.
 Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model);
+
+// The stabilising solution of the filter's discrete Riccati equation
+//   P = Phi (P - P h h^T P / (h^T P h + r)) Phi^T + Q
+// (the covariance before an update), by the structure-preserving doubling
+// algorithm.  Exposed for the tests.
+WaveKalman::Matrix steadyStateCovariance(const WaveKalman::Matrix& phi, const WaveKalman::Matrix& q,
+                                         const WaveKalman::Vector& h, double r);
 
 }  // namespace vn::nav
