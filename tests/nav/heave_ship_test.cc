@@ -134,28 +134,28 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
   EXPECT_LE(s.realtime_rms, std::max(0.04, 0.04 * c.hs / 2.0));
 }
 
-// Measured with the default real-time design, the oscillator Kalman filter
-// (heave_wave_kalman.h: a double resonator with two zeros at s = 0, at the
-// delayed heave's zero-crossing frequency, damping 0.4 x its spectral
-// width), RMS 200-500 s (noise-free input in brackets: the model's own
-// distortion; the rest is accelerometer noise and bias): Hs 0.5 m Tp 4 s
-// 0.74 cm (0.52), Hs 2 m Tp 4 s 1.37 cm (0.93), Hs 1 m Tp 6 s 1.36 cm (1.00),
-// Hs 2 m Tp 8 s 2.65 cm (1.96), Hs 0.5 m Tp 20 s 3.29 cm (2.99), limit 4 cm;
-// Hs 5 m Tp 10 s 5.42 cm (3.89), limit 10.  (One zero: 0.95, 1.88, 1.73,
-// 3.47, 3.71, 8.56 cm; the complementary chain, realtime_kalman: 0: 1.05,
-// 2.06, 1.91, 4.17, 6.42, 9.09 cm.)
+// Measured with the default real-time design (session 6), the oscillator
+// Kalman filter (heave_wave_kalman.h) on a wave model of three zeros at
+// s = 0, from the delayed heave's moments for the first 60 s of it and then
+// fitted to its spectrum every 10 s (two double-resonator sections,
+// heave_spectrum_fit.h), RMS 200-500 s (noise-free input in brackets: the
+// model's own distortion; the rest is accelerometer noise and bias):
+// Hs 0.5 m Tp 4 s 0.73 cm (0.45), Hs 2 m Tp 4 s 1.29 cm (1.03), Hs 1 m Tp 6 s
+// 1.21 cm (0.80), Hs 2 m Tp 8 s 2.46 cm (1.68), Hs 0.5 m Tp 20 s 3.11 cm
+// (2.63), limit 4 cm; Hs 5 m Tp 10 s 4.63 cm (3.07), Hs 5 m Tp 20 s 9.68 cm
+// (7.00), limit 10.  Session 5 (two zeros, moments only, wave_model_zeros: 2,
+// wave_model_fit: 0): 0.74, 1.38, 1.36, 2.68, 3.31, 5.23, 10.87 cm.
 INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
                          ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
-                                           Case{5.0, 10.0, 15}, Case{2.0, 8.0, 14}, Case{0.5, 20.0, 18}));
-// NOT MET, measured (noise-free in brackets): Hs 3 m Tp 14 s 7.13 cm (5.32,
-// limit 6), Hs 5 m Tp 20 s 13.8 cm (13.4, limit 10); with one zero 8.80 and
-// 13.2 cm, the complementary chain 13.9 and 20.8 cm.  At 20 s it is the
-// model's distortion: the sea's spectrum is not a double resonator.
-// Tried and worse (one zero): two resonators spread +-15 % (Hs 5 m Tp 20 s
-// 27 cm), damping 0.55 x width, the model centred at 0.85 or 1.15 x the
-// zero-crossing frequency, bias walk 1e-5 or 3e-4 m/s^2/sqrt(s).
-INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime,
-                         ::testing::Values(Case{3.0, 14.0, 16}, Case{5.0, 20.0, 17}));
+                                           Case{5.0, 10.0, 15}, Case{2.0, 8.0, 14}, Case{0.5, 20.0, 18},
+                                           Case{5.0, 20.0, 17}));
+// NOT MET, measured: Hs 3 m Tp 14 s 6.42 cm (4.65 noise-free; limit 6).
+// Session 5: 7.13 cm.  Tried (all 8 cases each): three zeros without the
+// fit 6.70 cm (5/20: 9.06); two zeros with the fit 6.64 cm (5/20: 10.98);
+// four zeros 6.24 cm with the fit but a 27 cm spike at 0.5 m / 4 s (7.07
+// without it); a bias walk of 3e-5 / 5e-5 m/s^2/sqrt(s) with two zeros and
+// the fit: 6.84 / 6.76 cm (5/20: 9.59 / 9.99).
+INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime, ::testing::Values(Case{3.0, 14.0, 16}));
 
 INSTANTIATE_TEST_SUITE_P(WavePeriodsAndHeights, HeaveShip,
                          ::testing::Values(Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},

@@ -54,7 +54,7 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"wave_frequency_ratio", &o.wave_frequency_ratio, 0.0, 10.0},
                                 {"wave_damping_per_width", &o.wave_damping_per_width, 0.0, 10.0},
                                 {"wave_model_spread", &o.wave_model_spread, 0.0, 10.0},
-                                {"wave_model_zeros", &o.wave_model_zeros, 1.0, 2.0},
+                                {"wave_model_zeros", &o.wave_model_zeros, 1.0, 3.0},
                                 {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
                                 {"wave_model_fit", &o.wave_model_fit, 0.0, 1.0},
                                 {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
@@ -99,8 +99,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.wave_frequency_ratio must be within [0.2, 5]");
   if (!finite(o.wave_damping_per_width) || o.wave_damping_per_width < 0.01 || o.wave_damping_per_width > 2.0)
     return Status::Error("heave.wave_damping_per_width must be within [0.01, 2]");
-  if (o.wave_model_zeros != 1.0 && o.wave_model_zeros != 2.0)
-    return Status::Error("heave.wave_model_zeros must be 1 or 2");
+  if (o.wave_model_zeros != 1.0 && o.wave_model_zeros != 2.0 && o.wave_model_zeros != 3.0)
+    return Status::Error("heave.wave_model_zeros must be 1, 2 or 3");
   if (!finite(o.wave_model_spread) || o.wave_model_spread < 0.0 || o.wave_model_spread > 1.0)
     return Status::Error("heave.wave_model_spread must be within [0, 1]");
   if (!finite(o.moment_time_constant) || o.moment_time_constant < 10.0)

@@ -87,7 +87,9 @@ struct HeaveOptions {
   // same heave: narrow for a swell (a sine: 0), 0.63 for the sim's JONSWAP.
   double wave_damping_per_width = 0.4;
   double wave_model_spread = 0.0;
-  double wave_model_zeros = 2.0;  // 1 or 2 zeros at s = 0 in the model (heave_wave_kalman.h)
+  // Zeros at s = 0 in the model (heave_wave_kalman.h): 1, 2 or 3 (session 6:
+  // 3, power falling as w^6 below the band; better than 2 in all 8 ship seas).
+  double wave_model_zeros = 3.0;
   double moment_time_constant = 100.0;  // s, memory of the spectral moments m0, m2
   // 1: once 60 s of delayed heave exist, the wave model is the two-section
   // model fitted to its spectrum every 10 s (heave_spectrum_fit.h: a peak

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -98,9 +99,11 @@ double sectionVariance(double omega, double damping, int zeros) {
 double waveSectionSpectrum(double w, double omega, double damping, int zeros) {
   const double re = omega * omega - w * w, im = 2.0 * damping * omega * w;
   const double d = re * re + im * im;
-  const double ow2 = (omega * w) * (omega * w);
-  if (zeros >= 2) return ow2 * ow2 / (d * d * (w * w + omega * omega));
-  return ow2 / (d * d);
+  // |w0^zeros (j w)^zeros / (D4(j w) (j w + w0)^(zeros - 1))|^2
+  const double ow2 = (omega * w) * (omega * w), pole2 = w * w + omega * omega;
+  double s = ow2 / (d * d);
+  for (int k = 1; k < zeros; ++k) s *= ow2 / pole2;
+  return s;
 }
 
 HeaveSpectrumFitter::HeaveSpectrumFitter(std::size_t max_samples)
@@ -235,6 +238,13 @@ bool HeaveSpectrumFitter::fit(double* x, std::size_t n, double dt, double omega_
   }
   if (!(total > 0.0) || !std::isfinite(total)) return false;
   for (double& v : result.variance) v *= ms / total;
+  // The lower section first, so successive fits keep each section's place.
+  if (result.omega[1] < result.omega[0]) {
+    std::swap(result.omega[0], result.omega[1]);
+    std::swap(result.damping[0], result.damping[1]);
+    std::swap(result.variance[0], result.variance[1]);
+    std::swap(result.intensity[0], result.intensity[1]);
+  }
   result.log_rms = std::sqrt(2.0 * best / kGrid);
   out = result;
   return true;

@@ -14,27 +14,28 @@ constexpr int kSection = WaveKalman::kSectionStates;
 constexpr int kBias = WaveKalman::kBias;
 constexpr int kSecond = kBias + 1;  // the second section's first state
 constexpr int kSmall = kSection + 1;  // the first section and the bias
+constexpr double kMaxKeptRatio = 1.3;  // of a section's frequency change that keeps its deeper states
 
 using Wave = Eigen::Matrix<double, kSection, kSection>;
 
-// D(s) = (s^2 + 2 zeta w1 s + w1^2)(s^2 + 2 zeta w2 s + w2^2), times (s + w0)
-// for two zeros; returns the order.
-int denominator(const WaveModel& m, double a[5]) {
+// D(s) = (s^2 + 2 zeta w1 s + w1^2)(s^2 + 2 zeta w2 s + w2^2), times
+// (s + w0)^(zeros - 1); returns the order, zeros + 3 (a[0..order-1], low
+// order first, the leading 1 implied).
+int denominator(const WaveModel& m, double a[kSection]) {
   const double w1 = m.omega / (1.0 + m.spread), w2 = m.omega * (1.0 + m.spread);
   const double p1 = 2.0 * m.damping * w1, q1 = w1 * w1, p2 = 2.0 * m.damping * w2, q2 = w2 * w2;
-  double d[5] = {q1 * q2, p1 * q2 + p2 * q1, q1 + q2 + p1 * p2, p1 + p2, 1.0};  // low order first
-  if (m.zeros < 2) {
-    for (int k = 0; k < 4; ++k) a[k] = d[k];
-    a[4] = 0.0;
-    return 4;
+  double d[kSection + 1] = {q1 * q2, p1 * q2 + p2 * q1, q1 + q2 + p1 * p2, p1 + p2, 1.0};  // low order first
+  int order = 4;
+  for (int extra = 1; extra < m.zeros && order < kSection; ++extra) {  // times (s + w0)
+    for (int k = order + 1; k > 0; --k) d[k] = d[k - 1] + m.omega * d[k];
+    d[0] *= m.omega;
+    ++order;
   }
-  const double b = m.omega;  // (s + b) D4(s)
-  a[0] = b * d[0];
-  for (int k = 1; k < 5; ++k) a[k] = d[k - 1] + b * d[k];
-  return 5;
+  for (int k = 0; k < kSection; ++k) a[k] = k < order ? d[k] : 0.0;
+  return order;
 }
 
-Wave companion(const double a[5], int n) {
+Wave companion(const double a[kSection], int n) {
   Wave f = Wave::Zero();
   for (int i = 0; i + 1 < n; ++i) f(i, i + 1) = 1.0;
   for (int k = 0; k < n; ++k) f(n - 1, k) = -a[k];
@@ -73,9 +74,9 @@ struct Section {
 Section section(const WaveModel& m, double variance) {
   Section s;
   if (!(variance > 0.0)) return s;
-  double a[5];
+  double a[kSection];
   const int n = denominator(m, a);
-  double t[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  double t[kSection] = {};
   for (int k = 0; k < n; ++k) t[k] = std::pow(m.omega, 2 * m.zeros - k);
   const Wave fx = companion(a, n);
   const Wave px = waveModelCovariance(m);
@@ -103,8 +104,9 @@ bool sameModel(const WaveModel& a, const WaveModel& b) {
 
 }  // namespace
 
-Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model) {
-  double a[5];
+Eigen::Matrix<double, WaveKalman::kSectionStates, WaveKalman::kSectionStates> waveModelCovariance(
+    const WaveModel& model) {
+  double a[kSection];
   const int n = denominator(model, a);
   const Wave f = companion(a, n);
   // (I (x) F + F (x) I) vec(P) = -vec(e_n e_n^T), column-major vec; unused
@@ -157,7 +159,7 @@ Matrix steadyStateCovariance(const Matrix& phi, const Matrix& q, const Vector& h
 void WaveKalman::reset(const WaveModel& model, double bias, double bias_sigma) {
   model_ = WaveModel{};
   model_.omega = -1.0;  // never equal: setModel builds the model
-  zeros_ = std::clamp(model.zeros, 1, 2);
+  zeros_ = std::clamp(model.zeros, 1, kSection - 3);
   x_.setZero();
   out_.setZero();
   setModel(model);
@@ -183,12 +185,21 @@ void WaveKalman::setModel(const WaveModel& model) {
   // states scale together (by (w_old / w_new)^zeros), so state k of the
   // scaled basis by (w_new / w_old)^(zeros - k).  A section that appears
   // starts at rest; one that goes takes its part of the heave with it.
+  // A section whose frequency jumps (by more than kMaxKeptRatio) keeps only
+  // z and its derivatives: its deeper states (integrals of z, scaled by
+  // ratio^(zeros - k)) would start a transient as large as the ratio's power.
   Vector scale = Vector::Ones();
   const bool had_second = model_.second_variance > 0.0 && model_.omega > 0.0;
+  const double r1 = model_.omega > 0.0 ? m.omega / model_.omega : 0.0;
+  const double r2 = had_second && m.second_variance > 0.0 ? m.second_omega / model_.second_omega : 0.0;
+  const auto keep = [](double r, int k, int zeros) {
+    if (r <= 0.0) return 0.0;
+    if (k < zeros && (r > kMaxKeptRatio || r < 1.0 / kMaxKeptRatio)) return 0.0;
+    return std::pow(r, zeros - k);
+  };
   for (int k = 0; k < kSection; ++k) {
-    scale(k) = model_.omega > 0.0 ? std::pow(m.omega / model_.omega, zeros_ - k) : 0.0;
-    scale(kSecond + k) =
-        had_second && m.second_variance > 0.0 ? std::pow(m.second_omega / model_.second_omega, zeros_ - k) : 0.0;
+    scale(k) = keep(r1, k, zeros_);
+    scale(kSecond + k) = keep(r2, k, zeros_);
   }
   x_ = x_.cwiseProduct(scale);
   const Eigen::Matrix<double, kSmall, 1> small = scale.head<kSmall>();

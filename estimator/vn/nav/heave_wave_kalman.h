@@ -12,7 +12,8 @@
 // z'' = w0 xi_4.  With zeros = 2 (HeaveFilter's default) the model is
 // z = w0^2 s^2 / (D(s) (s + w0)) u, five canonical states, z = w0^2 xi_3: its
 // power falls as w^4 below the band, so the filter stops trusting the
-// acceleration higher up (less double-integrated noise).
+// acceleration higher up (less double-integrated noise).  zeros = 3:
+// z = w0^3 s^3 / (D(s) (s + w0)^2) u, six states, w^6 below the band.
 //
 // A second, independent section of the same form (its own frequency, damping
 // and variance; `second_variance` > 0) makes the heave the sum of two: a sea
@@ -46,7 +47,7 @@ struct WaveModel {
   double omega = 1.0;              // rad/s, w0, the model's centre frequency
   double spread = 0.0;             // the two resonators at w0 / (1 + spread) and w0 (1 + spread)
   // Zeros at s = 0: 1 as above; 2: z = w0^2 s^2 / (D(s) (s + w0)) u, power
-  // falling as w^4 below the band (five wave states).
+  // falling as w^4 below the band (five wave states); 3: w^6, six states.
   int zeros = 1;
   double damping = 0.1;            // zeta of each resonator
   double heave_variance = 0.01;    // m^2, the model's steady-state heave variance (sets u's intensity)
@@ -60,7 +61,7 @@ struct WaveModel {
 
 class WaveKalman {
  public:
-  static constexpr int kSectionStates = 5;  // at most; 4 used for zeros = 1
+  static constexpr int kSectionStates = 6;  // at most: zeros + 3 (zeros 1 to 3)
   static constexpr int kBias = kSectionStates;  // the first section, the bias, the second section
   static constexpr int kStates = 2 * kSectionStates + 1;
   using Vector = Eigen::Matrix<double, kStates, 1>;
@@ -111,7 +112,8 @@ class WaveKalman {
 // spread, damping, zeros; of the canonical states xi, zeros + 3 of them, the
 // rest zero) for unit intensity of u: the solution of
 // F P + P F^T + e_n e_n^T = 0.  Exposed for the tests.
-Eigen::Matrix<double, 5, 5> waveModelCovariance(const WaveModel& model);
+Eigen::Matrix<double, WaveKalman::kSectionStates, WaveKalman::kSectionStates> waveModelCovariance(
+    const WaveModel& model);
 
 // The stabilising solution of the filter's discrete Riccati equation
 //   P = Phi (P - P h h^T P / (h^T P h + r)) Phi^T + Q
