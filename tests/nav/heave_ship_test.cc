@@ -141,15 +141,15 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
 // heave_spectrum_fit.h), RMS 200-500 s (noise-free input in brackets: the
 // model's own distortion; the rest is accelerometer noise and bias):
 // Hs 0.5 m Tp 4 s 0.73 cm (0.45), Hs 2 m Tp 4 s 1.29 cm (1.03), Hs 1 m Tp 6 s
-// 1.21 cm (0.80), Hs 2 m Tp 8 s 2.46 cm (1.68), Hs 0.5 m Tp 20 s 3.11 cm
-// (2.63), limit 4 cm; Hs 5 m Tp 10 s 4.63 cm (3.07), Hs 5 m Tp 20 s 9.68 cm
-// (7.00), limit 10.  Session 5 (two zeros, moments only, wave_model_zeros: 2,
+// 1.21 cm (0.80), Hs 2 m Tp 8 s 2.46 cm (1.68), Hs 0.5 m Tp 20 s 3.10 cm
+// (2.56), limit 4 cm; Hs 5 m Tp 10 s 4.63 cm (3.07), Hs 5 m Tp 20 s 9.80 cm
+// (6.94), limit 10.  Session 5 (two zeros, moments only, wave_model_zeros: 2,
 // wave_model_fit: 0): 0.74, 1.38, 1.36, 2.68, 3.31, 5.23, 10.87 cm.
 INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
                          ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
                                            Case{5.0, 10.0, 15}, Case{2.0, 8.0, 14}, Case{0.5, 20.0, 18},
                                            Case{5.0, 20.0, 17}));
-// NOT MET, measured: Hs 3 m Tp 14 s 6.42 cm (4.65 noise-free; limit 6).
+// NOT MET, measured: Hs 3 m Tp 14 s 6.44 cm (4.64 noise-free; limit 6).
 // Session 5: 7.13 cm.  Tried (all 8 cases each): three zeros without the
 // fit 6.70 cm (5/20: 9.06); two zeros with the fit 6.64 cm (5/20: 10.98);
 // four zeros 6.24 cm with the fit but a 27 cm spike at 0.5 m / 4 s (7.07

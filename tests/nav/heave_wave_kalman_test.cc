@@ -264,7 +264,9 @@ void checkJonswapFit(bool zero_crossing) {
                 sea.hs, sea.tp, fit.omega[0], fit.damping[0], fit.variance[0], fit.omega[1], fit.damping[1],
                 fit.variance[1], fit.log_rms, worst, fitted_peak_w, wp, fitted_wz, wz);
     EXPECT_NEAR(fitted_peak_w, wp, 0.1 * wp) << sea.tp;
-    if (zero_crossing) EXPECT_NEAR(fitted_wz, wz, 0.05 * wz) << sea.tp;
+    if (zero_crossing) {
+      EXPECT_NEAR(fitted_wz, wz, 0.05 * wz) << sea.tp;
+    }
   }
 }
 

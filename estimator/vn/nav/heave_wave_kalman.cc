@@ -134,17 +134,22 @@ Eigen::Matrix<double, WaveKalman::kSectionStates, WaveKalman::kSectionStates> wa
   return 0.5 * (out + out.transpose());
 }
 
-Matrix steadyStateCovariance(const Matrix& phi, const Matrix& q, const Vector& h, double r) {
+namespace {
+
+template <int N>
+Eigen::Matrix<double, N, N> doubling(const Eigen::Matrix<double, N, N>& phi, const Eigen::Matrix<double, N, N>& q,
+                                     const Eigen::Matrix<double, N, 1>& h, double r) {
+  using M = Eigen::Matrix<double, N, N>;
   // The filter's equation is the control one X = A^T X (I + G X)^-1 A + H
   // with A = Phi^T, G = h h^T / r, H = Q.  Doubling (Chu, Fan, Lin, Wang):
   //   A' = A W^-1 A,  G' = G + A W^-1 G A^T,  H' = H + A^T H W^-1 A,
   // W = I + G H; H converges quadratically to X (2^k steps of the
   // recursion after k doublings, so ~20 even for slow closed-loop modes).
-  Matrix a = phi.transpose(), g = h * h.transpose() / r, x = q;
+  M a = phi.transpose(), g = h * h.transpose() / r, x = q;
   for (int it = 0; it < 64; ++it) {
-    const Eigen::PartialPivLU<Matrix> w(Matrix::Identity() + g * x);
-    const Matrix wa = w.solve(a), wg = w.solve(g);
-    Matrix next = x + a.transpose() * x * wa;
+    const Eigen::PartialPivLU<M> w(M::Identity() + g * x);
+    const M wa = w.solve(a), wg = w.solve(g);
+    M next = x + a.transpose() * x * wa;
     next = 0.5 * (next + next.transpose()).eval();
     g = g + a * wg * a.transpose();
     g = 0.5 * (g + g.transpose()).eval();
@@ -156,6 +161,12 @@ Matrix steadyStateCovariance(const Matrix& phi, const Matrix& q, const Vector& h
   return x;
 }
 
+}  // namespace
+
+Matrix steadyStateCovariance(const Matrix& phi, const Matrix& q, const Vector& h, double r) {
+  return doubling<WaveKalman::kStates>(phi, q, h, r);
+}
+
 void WaveKalman::reset(const WaveModel& model, double bias, double bias_sigma) {
   model_ = WaveModel{};
   model_.omega = -1.0;  // never equal: setModel builds the model
@@ -165,6 +176,7 @@ void WaveKalman::reset(const WaveModel& model, double bias, double bias_sigma) {
   setModel(model);
   x_.setZero();
   x_(kBias) = bias;
+  time_varying_ = 0.0;
   p_.setZero();
   p_.topLeftCorner<kSection, kSection>() = section(model_, model_.heave_variance).sigma;
   p_(kBias, kBias) = bias_sigma * bias_sigma;
@@ -242,7 +254,13 @@ void WaveKalman::solveGain(double dt) {
   Vector h = out_.row(2).transpose();
   h(kBias) = 1.0;
   const double r = model_.noise_density * model_.noise_density / dt;
-  const Matrix p = steadyStateCovariance(phi_, qd_, h, r);
+  Matrix p = Matrix::Zero();
+  if (model_.second_variance > 0.0) {
+    p = steadyStateCovariance(phi_, qd_, h, r);
+  } else {  // one section: the first section and the bias alone
+    p.topLeftCorner<kSmall, kSmall>() = doubling<kSmall>(phi_.topLeftCorner<kSmall, kSmall>(),
+                                                         qd_.topLeftCorner<kSmall, kSmall>(), h.head<kSmall>(), r);
+  }
   const Vector ph = p * h;
   gain_ = ph / (h.dot(ph) + r);
   p_post_ = p - gain_ * ph.transpose();
@@ -251,6 +269,7 @@ void WaveKalman::solveGain(double dt) {
 
 void WaveKalman::update(double dt, double y) {
   if (!(dt > 0.0) || !std::isfinite(y)) return;
+  time_varying_ += dt;
   // IMU intervals arrive as floats: a relative change under 1e-6 keeps Phi.
   if (phi_dt_ <= 0.0 || std::abs(dt - phi_dt_) > 1e-6 * phi_dt_) discretise(dt);
   if (!steadyState()) {

@@ -28,12 +28,12 @@
 // band that a fixed high-pass lets through is rejected; in the wave band the
 // gain follows the signal-to-noise ratio instead of a cut-off.
 //
-// One section (before a fit exists) runs the time-varying filter on its six
-// states, so a start converges as fast as its initial covariance allows.
-// Two sections run on the steady-state gain of the time-invariant model
-// (the discrete Riccati equation solved by doubling when the model or dt
-// changes): a state step and a gain per sample, no covariance step, so the
-// eleven states cost less than the six.  States: the first section, the
+// For kTimeVaryingTime after reset() one section runs the time-varying
+// filter on its states and the bias, so a start converges as fast as its
+// initial covariance allows.  After that, and with two sections, the
+// filter runs on the steady-state gain of the time-invariant model (the
+// discrete Riccati equation solved by doubling when the model or dt
+// changes): a state step and a gain per sample, no covariance step.  States: the first section, the
 // bias, the second section; a section's states are its canonical ones
 // scaled to metres (state k is w^(2 zeros - k) xi_k: z, z' / w, z'' / w^2
 // are states).  Fixed-size, allocation-free.
@@ -82,8 +82,12 @@ class WaveKalman {
   double heaveRate() const { return out_.row(1).dot(x_); }
   double waveAcceleration() const { return out_.row(2).dot(x_); }
   double bias() const { return x_(kBias); }
-  // True while the filter runs on the steady-state gain (two sections).
-  bool steadyState() const { return model_.second_variance > 0.0; }
+  // True while the filter runs on the steady-state gain: two sections, or
+  // one after kTimeVaryingTime.
+  bool steadyState() const { return model_.second_variance > 0.0 || time_varying_ >= kTimeVaryingTime; }
+  // s after reset() the one-section filter runs time-varying (the start's
+  // convergence from the initial covariance), then on its steady-state gain.
+  static constexpr double kTimeVaryingTime = 30.0;
   double heaveSigma() const;
   const WaveModel& model() const { return model_; }
 
@@ -104,6 +108,7 @@ class WaveKalman {
   using Small = Eigen::Matrix<double, kSectionStates + 1, kSectionStates + 1>;
   Small p_ = Small::Zero();             // time-varying covariance of the first section and the bias
   double r_ = 0.0;         // per-sample measurement variance at phi_dt_
+  double time_varying_ = 0.0;  // s of samples since reset()
   double phi_dt_ = -1.0;   // dt the discretisation is for; < 0: stale
   double gain_dt_ = -1.0;  // dt the gain was solved for; < 0: stale
 };
