@@ -25,7 +25,7 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 
 // var z = (1 / 2 pi) int |w0 j w / D(j w)|^2 dw over all w (both signs; for
-// two zeros |w0^2 (j w)^2 / (D(j w) (j w + w0))|^2):
+// n zeros |w0^n (j w)^n / (D(j w) (j w + w0)^(n - 1))|^2):
 // (1 / pi) int_0^inf, by the midpoint rule on a fine grid.
 double heaveVarianceByIntegral(const WaveModel& m) {
   const double w1 = m.omega / (1.0 + m.spread), w2 = m.omega * (1.0 + m.spread);
@@ -37,8 +37,8 @@ double heaveVarianceByIntegral(const WaveModel& m) {
   double sum = 0.0;
   for (int i = 0; i < 400000; ++i) {
     const double w = (i + 0.5) * h;
-    const double num = m.zeros == 2 ? std::pow(m.omega * w, 4) / (w * w + m.omega * m.omega)
-                                    : m.omega * m.omega * w * w;
+    const double num =
+        std::pow(m.omega * w, 2 * m.zeros) / std::pow(w * w + m.omega * m.omega, m.zeros - 1);
     sum += num / (mag2(w, w1) * mag2(w, w2)) * h;
   }
   return sum / kTwoPi * 2.0;
@@ -48,7 +48,7 @@ TEST(WaveKalman, ModelCovarianceMatchesTheSpectralIntegral) {
   for (const double omega : {0.3, 1.0, 1.6})
     for (const double damping : {0.05, 0.25})
       for (const double spread : {0.0, 0.2})
-        for (const int zeros : {1, 2}) {
+        for (const int zeros : {1, 2, 3}) {
           WaveModel m;
           m.omega = omega;
           m.damping = damping;
@@ -60,13 +60,19 @@ TEST(WaveKalman, ModelCovarianceMatchesTheSpectralIntegral) {
         }
 }
 
+// One section of 0.5 m^2 heave variance.
+WaveModel resonator(int zeros, double period, double damping) {
+  WaveModel m;
+  m.zeros = zeros;
+  m.omega = kTwoPi / period;
+  m.damping = damping;
+  m.heave_variance = 0.5;
+  return m;
+}
+
 TEST(WaveKalman, ModelChangeKeepsHeaveAndRate) {
-  for (const int zeros : {1, 2}) {
-    WaveModel m;
-    m.zeros = zeros;
-    m.omega = kTwoPi / 8.0;
-    m.damping = 0.2;
-    m.heave_variance = 0.5;
+  for (const int zeros : {1, 2, 3}) {
+    WaveModel m = resonator(zeros, 8.0, 0.2);
     WaveKalman k;
     k.reset(m, 0.0, 0.05);
     const double dt = 1.0 / 800.0;
@@ -132,11 +138,7 @@ struct SineResult {
   double rms = 0.0, bias = 0.0;
 };
 SineResult noisySine(double noise_scale, int zeros = 1) {
-  WaveModel m;
-  m.zeros = zeros;
-  m.omega = kTwoPi / 10.0;
-  m.damping = 0.1;
-  m.heave_variance = 0.5;
+  const WaveModel m = resonator(zeros, 10.0, 0.1);
   WaveKalman k;
   k.reset(m, 0.0, 0.05);
   std::mt19937_64 rng(7);
@@ -158,7 +160,7 @@ SineResult noisySine(double noise_scale, int zeros = 1) {
 }
 
 TEST(WaveKalman, NoiseFreeSineWithBiasWithinOneCentimetreAndTheBiasFound) {
-  for (const int zeros : {1, 2}) {
+  for (const int zeros : {1, 2, 3}) {
     const SineResult r = noisySine(0.0, zeros);
     EXPECT_LT(r.rms, 0.01) << zeros;
     EXPECT_NEAR(r.bias, 0.02, 1e-3) << zeros;
