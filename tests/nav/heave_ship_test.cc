@@ -134,10 +134,13 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
   EXPECT_LE(s.realtime_rms, std::max(0.04, 0.04 * c.hs / 2.0));
 }
 
-// Measured with the default real-time design (session 6), the oscillator
-// Kalman filter (heave_wave_kalman.h) on a wave model of three zeros at
-// s = 0, from the delayed heave's moments for the first 60 s of it and then
-// fitted to its spectrum every 10 s (two double-resonator sections,
+// Measured with the default real-time design (session 6, after the lead
+// turned the fit off: wave_model_fit 0), the oscillator Kalman filter
+// (heave_wave_kalman.h) on a wave model of three zeros at s = 0 from the
+// delayed heave's moments: Hs 0.5 m Tp 4 s 0.69 cm, 2 m / 4 s 1.22, 1 m / 6 s
+// 1.22, 2 m / 8 s 2.42, 0.5 m / 20 s 3.21 (limit 4); 5 m / 10 s 4.67,
+// 5 m / 20 s 9.21 (limit 10).  With wave_model_fit 1 (fitted to the delayed
+// heave's spectrum every 10 s, two double-resonator sections,
 // heave_spectrum_fit.h), RMS 200-500 s (noise-free input in brackets: the
 // model's own distortion; the rest is accelerometer noise and bias):
 // Hs 0.5 m Tp 4 s 0.73 cm (0.45), Hs 2 m Tp 4 s 1.29 cm (1.03), Hs 1 m Tp 6 s
@@ -149,7 +152,8 @@ INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
                          ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
                                            Case{5.0, 10.0, 15}, Case{2.0, 8.0, 14}, Case{0.5, 20.0, 18},
                                            Case{5.0, 20.0, 17}));
-// NOT MET, measured: Hs 3 m Tp 14 s 6.44 cm (4.64 noise-free; limit 6).
+// NOT MET, measured: Hs 3 m Tp 14 s 6.61 cm with the default (no fit);
+// 6.44 cm with wave_model_fit 1 (4.64 noise-free; limit 6).
 // Session 5: 7.13 cm.  Tried (all 8 cases each): three zeros without the
 // fit 6.70 cm (5/20: 9.06); two zeros with the fit 6.64 cm (5/20: 10.98);
 // four zeros 6.24 cm with the fit but a 27 cm spike at 0.5 m / 4 s (7.07

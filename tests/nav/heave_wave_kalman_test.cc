@@ -294,7 +294,9 @@ TEST(HeaveSpectrumFit, PutsASineAtItsFrequency) {
 // HeaveFilter with the fitted model (the default) stays allocation-free
 // through the fits (every 10 s once 60 s of delayed heave exist: from 160 s).
 TEST(HeaveSpectrumFit, HeaveFilterUpdateIsAllocationFreeThroughTheFits) {
-  HeaveFilter f{HeaveOptions{}};
+  HeaveOptions options;
+  options.wave_model_fit = 1.0;  // off by default: the fits must run here
+  HeaveFilter f{options};
   const double dt = 1.0 / 800.0;
   const long before = vn::test::allocations();
   for (int i = 1; i <= 800 * 300; ++i) {

@@ -104,8 +104,11 @@ struct HeaveOptions {
   // model fitted to its spectrum every 10 s (heave_spectrum_fit.h: a peak
   // and a tail section, frequencies, dampings and variances from the data);
   // the moments above give it only before that.  0: always the one section
-  // from the moments.
-  double wave_model_fit = 1.0;
+  // from the moments.  Off by default (lead, session 6): on a land drive
+  // (no sea; `scripts/demo`'s log offline) the fitted model drove the
+  // real-time heave to 719 m (RMS 22 m) against 10.9 m (RMS 3.1 m) without
+  // it, and on the ship seas it bought 0.16 cm on 3 m / 14 s only.
+  double wave_model_fit = 0.0;
   double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
   double accel_bias_walk = 1e-4;         // m/s^2/sqrt(s), the bias state's random walk
 };
