@@ -62,15 +62,18 @@ std::optional<ParseResult<T>> parseRegisterId(std::string_view text, std::string
   return std::nullopt;
 }
 
-// A read's serial-port parameter: only registers whose last field is the
-// optional serial port (5, 6, 7) take it.
+// Only registers whose last field is the optional serial port (5, 6, 7)
+// take a port on a read.
+bool takesSerialPort(const RegisterSpec& spec) { return !spec.fields.empty() && spec.fields.back().optional; }
+
+// A read's serial-port parameter.
 template <typename T>
 std::optional<ParseResult<T>> parseReadPort(std::string_view text, Command& command) {
   const RegisterSpec* spec = findRegister(command.register_id);
   // Built only on an error: a good read allocates nothing.
   auto reg = [&] { return "VNRRG register " + std::to_string(command.register_id); };
   if (spec == nullptr) return fail<T>(ErrorCode::kInvalidRegister, reg() + " does not exist");
-  if (spec->fields.empty() || !spec->fields.back().optional) {
+  if (!takesSerialPort(*spec)) {
     return fail<T>(ErrorCode::kTooManyParameters,
                    reg() + " takes the register id alone (a serial port only for registers 5, 6 and 7)");
   }
@@ -212,7 +215,7 @@ Result<std::string_view> formatCommand(const Command& command, Checksum checksum
   }
   if (p == Parameters::kRegister && command.port != 0) {
     const RegisterSpec* spec = findRegister(command.register_id);
-    if (command.port > 2 || spec == nullptr || spec->fields.empty() || !spec->fields.back().optional) {
+    if (command.port > 2 || spec == nullptr || !takesSerialPort(*spec)) {
       return Status::Error("VNRRG," + std::to_string(command.register_id) + " with serial port " +
                            std::to_string(command.port) + ": only registers 5, 6 and 7 take a port, 1 or 2");
     }
