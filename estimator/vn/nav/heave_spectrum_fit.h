@@ -1,6 +1,7 @@
 // The real-time heave filter's wave model fitted to the sea actually seen:
 // the two-section model of heave_wave_kalman.h (a peak section and a tail
-// section, each z_i = wi^2 s^2 / ((s^2 + 2 zeta_i wi s + wi^2)^2 (s + wi)) u_i)
+// section, each of the filter's form with its zeros at s = 0, e.g. for two
+// z_i = wi^2 s^2 / ((s^2 + 2 zeta_i wi s + wi^2)^2 (s + wi)) u_i)
 // fitted to the spectrum of a heave record (HeaveFilter: the delayed heave).
 //
 // A short record (100 s of a 16 s sea is six periods) smears a periodogram
@@ -27,7 +28,7 @@ struct HeaveSpectrumFit {
   double variance[2] = {0.0, 0.0};  // m^2, heave variance of each section
   double intensity[2] = {0.0, 0.0};  // of each section's white input (the fit's own scale)
   double log_rms = 0.0;             // RMS of the fit's log residual
-  int zeros = 2;                    // of the sections (1 or 2), as the filter's
+  int zeros = 2;                    // of the sections (1 to 3), as the filter's
 };
 
 class HeaveSpectrumFitter {

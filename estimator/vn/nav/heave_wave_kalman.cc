@@ -293,7 +293,10 @@ void WaveKalman::update(double dt, double y) {
   // not solved again.
   if (gain_dt_ <= 0.0 || std::abs(dt - gain_dt_) > 0.1 * gain_dt_) solveGain(dt);
   x_.head<kSection>() = phi_.block<kSection, kSection>(0, 0) * x_.head<kSection>();
-  x_.segment<kSection>(kSecond) = phi_.block<kSection, kSection>(kSecond, kSecond) * x_.segment<kSection>(kSecond);
+  // Without a second section its states are zero (setModel's scale drops
+  // them) and its block of Phi is the identity: nothing to propagate.
+  if (model_.second_variance > 0.0)
+    x_.segment<kSection>(kSecond) = phi_.block<kSection, kSection>(kSecond, kSecond) * x_.segment<kSection>(kSecond);
   // y = z'' + b.
   const double innovation = y - (waveAcceleration() + x_(kBias));
   x_ += (dt == gain_dt_ ? innovation : innovation * dt / gain_dt_) * gain_;
