@@ -71,9 +71,11 @@ Result<double> parseDate(const std::string& text) {
     return vn::nav::decimalYear(tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
                                 tm.tm_hour * 3600.0 + tm.tm_min * 60.0 + tm.tm_sec);
   }
-  int y = 0, m = 0, d = 0;
+  int y = 0, m = 0, d = 0, used = 0;
   char c1 = 0, c2 = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c%d", &y, &c1, &m, &c2, &d) == 5 && c1 == '-' && c2 == '-') {
+  // %n: the whole text must be the date ("2026-12-14x" is refused, not read as the 14th).
+  if (std::sscanf(text.c_str(), "%d%c%d%c%d%n", &y, &c1, &m, &c2, &d, &used) == 5 && c1 == '-' && c2 == '-' &&
+      static_cast<std::size_t>(used) == text.size()) {
     return vn::nav::decimalYear(y, m, d);
   }
   char* end = nullptr;

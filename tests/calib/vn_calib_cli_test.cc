@@ -89,6 +89,7 @@ TEST(VnCalibCli, FieldStrengthFromWmm) {
   ASSERT_TRUE(file.ok()) << file.message();
   EXPECT_NEAR(file->mag->reference_norm, 56214.419888e-5, 1e-6);
   EXPECT_EQ(run({"mag", "--input", input, "--lat", "45", "--lon", "7", "--date", "2026-13-01", "--out", out}), 1);
+  EXPECT_EQ(run({"mag", "--input", input, "--lat", "45", "--lon", "7", "--date", "2026-12-14x", "--out", out}), 1);
   std::filesystem::remove(input);
   std::filesystem::remove(out);
 }

@@ -32,7 +32,7 @@ struct Drive {
 Drive makeDrive() {
   Drive d;
   auto config = vn::estimator::testing::issueConfig("drive", 150.0, 7);
-  config.gnss.outages.push_back(*vn::sim::parseGnssOutage("80:30"));
+  config.gnss.outages.push_back(*vn::sim::parseTimeWindow("80:30"));
   auto sim = vn::sim::PhysicsSimulation::create(config, VN_DATA_DIR);
   EXPECT_TRUE(sim.ok()) << sim.message();
   d.log_path = "/tmp/vn_log_smoothing_" + std::to_string(::getpid()) + ".lcm";
@@ -144,7 +144,7 @@ TEST(LogSmoothing, SmoothedLogKeepsEveryOutputAndIsCloserToTheTruth) {
 // only (the i2Nav formats), with a 30 s outage.
 TEST(LogSmoothing, I2navSmoothedNavIsCloserToTheTruth) {
   auto sim_config = vn::estimator::testing::issueConfig("drive", 150.0, 8);
-  sim_config.gnss.outages.push_back(*vn::sim::parseGnssOutage("80:30"));
+  sim_config.gnss.outages.push_back(*vn::sim::parseTimeWindow("80:30"));
   auto data = vn::estimator::testing::exportI2nav(sim_config, VN_DATA_DIR, 4);
   ASSERT_TRUE(data.ok()) << data.message();
   auto config = estimatorConfigFromYamlText("{}");

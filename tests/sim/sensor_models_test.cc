@@ -182,13 +182,17 @@ TEST(GnssModel, PositionErrorIsGaussMarkovWithTheConfiguredSigmaAndCorrelation) 
   EXPECT_NEAR(rho_d, std::exp(-0.2), 0.02);
 }
 
-TEST(GnssModel, OutageTextParsing) {
-  auto ok = parseGnssOutage("120:30.5");
+TEST(TimeWindow, StartColonDurationTextOfOutagesAndUnplugs) {
+  auto ok = parseTimeWindow("120:30.5");
   ASSERT_TRUE(ok.ok());
   EXPECT_DOUBLE_EQ(ok->start, 120.0);
   EXPECT_DOUBLE_EQ(ok->duration, 30.5);
-  for (const char* bad : {"120-30", "x:3", "10:", "10:-1", ":5"}) {
-    auto r = parseGnssOutage(bad);
+  EXPECT_TRUE(ok->contains(120.0));
+  EXPECT_TRUE(ok->contains(150.4));
+  EXPECT_FALSE(ok->contains(150.5));
+  EXPECT_FALSE(ok->contains(119.9));
+  for (const char* bad : {"120-30", "x:3", "10:", "10:-1", ":5", "10:5s", "-1:5", "10:0", "1e999:5", "10:5:3"}) {
+    auto r = parseTimeWindow(bad);
     EXPECT_FALSE(r.ok()) << bad;
     if (!r.ok()) {
       EXPECT_NE(r.message().find("start:duration"), std::string::npos) << r.message();

@@ -246,6 +246,9 @@ TEST(VnSimProcess, BadFlagsExitNonZeroWithAMessage) {
   EXPECT_EQ(bad_config.waitExit(5s), 1);
   SimProcess bad_fault({"--port", uniquePath("badfault"), "--fault", "meltdown:3"});
   EXPECT_EQ(bad_fault.waitExit(5s), 1);
+  // Trailing text after START:DURATION (sscanf read "4:2s" as 4:2 before).
+  SimProcess bad_unplug({"--port", uniquePath("badunplug"), "--unplug", "4:2s"});
+  EXPECT_EQ(bad_unplug.waitExit(5s), 1);
 }
 
 }  // namespace

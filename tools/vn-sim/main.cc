@@ -124,20 +124,11 @@ int main(int argc, char** argv) {
   if (seed >= 0) config->scenario_options.seed = static_cast<std::uint64_t>(seed);
   if (wave_height > 0) config->ship.significant_wave_height = wave_height;
   if (wave_period > 0) config->ship.peak_period = wave_period;
-  if (!appendParsed("--gnss-outage", outages, vn::sim::parseGnssOutage, config->gnss.outages) ||
+  if (!appendParsed("--gnss-outage", outages, vn::sim::parseTimeWindow, config->gnss.outages) ||
+      !appendParsed("--unplug", unplugs, vn::sim::parseTimeWindow, options.unplugs) ||
       !appendParsed("--fault", faults, vn::sim::parseDeviceFault, config->faults))
     return 1;
 
-  for (const auto& text : unplugs) {
-    double start = 0, length = 0;
-    char colon = 0;
-    if (std::sscanf(text.c_str(), "%lf%c%lf", &start, &colon, &length) != 3 || colon != ':' || start < 0 ||
-        length <= 0) {
-      spdlog::error("--unplug {}: expected START:DURATION in seconds, e.g. 30:5", text);
-      return 1;
-    }
-    options.unplugs.push_back({start, length});
-  }
   if (seed >= 0) options.corrupt_seed = static_cast<std::uint64_t>(seed) + 1;
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {

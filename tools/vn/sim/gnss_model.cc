@@ -9,20 +9,6 @@
 
 namespace vn::sim {
 
-Result<GnssOutage> parseGnssOutage(const std::string& text) {
-  const auto colon = text.find(':');
-  GnssOutage o;
-  if (colon == std::string::npos ||
-      !yaml::parseFiniteDouble(std::string_view(text).substr(0, colon), o.start) ||
-      !yaml::parseFiniteDouble(std::string_view(text).substr(colon + 1), o.duration)) {
-    return Status::Error("outage '" + text + "': expected start:duration in seconds, e.g. 120:30");
-  }
-  if (o.start < 0.0 || o.duration <= 0.0) {
-    return Status::Error("outage '" + text + "': in start:duration the start must be >= 0 s and the duration > 0 s");
-  }
-  return o;
-}
-
 Result<GnssOptions> gnssOptionsFromYaml(const YAML::Node& node, const std::string& path) {
   GnssOptions o;
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -47,7 +33,7 @@ Result<GnssOptions> gnssOptionsFromYaml(const YAML::Node& node, const std::strin
   if (Status s = yaml::readInteger(node, path, "fix_type", o.fix_type, 2, 4); !s.ok()) return s;
   if (Status s = yaml::readInteger(node, path, "num_sats", o.num_sats, 4, 60); !s.ok()) return s;
   if (Status s = yaml::readVector3(node, path, "antenna_offset", o.antenna_offset); !s.ok()) return s;
-  if (Status s = yaml::readParsedList(node, path, "outages", "\"start:duration\"", parseGnssOutage, o.outages);
+  if (Status s = yaml::readParsedList(node, path, "outages", "\"start:duration\"", parseTimeWindow, o.outages);
       !s.ok())
     return s;
   if (Status s = validate(o); !s.ok()) return Status::Error(path + "." + s.message());
@@ -88,7 +74,7 @@ GnssModel::GnssModel(const GnssOptions& o, std::uint64_t seed) : options_(o) {
 
 bool GnssModel::inOutage(double t) const {
   for (const GnssOutage& o : options_.outages) {
-    if (t >= o.start && t < o.start + o.duration) return true;
+    if (o.contains(t)) return true;
   }
   return false;
 }

@@ -18,6 +18,7 @@
 
 #include "vn/protocol/status.h"
 #include "vn/sim/gauss_markov.h"
+#include "vn/sim/time_window.h"
 #include "vn/sim/truth_state.h"
 
 namespace vn::sim {
@@ -28,13 +29,8 @@ using vn::protocol::Status;
 // The manual's GNSS fix types (GNSS Solution register 58, table GNSS FIX).
 enum class GnssFixType : std::uint8_t { kNoFix = 0, kTimeOnly = 1, k2D = 2, k3D = 3, kSbas = 4 };
 
-struct GnssOutage {
-  double start = 0.0;     // s since the scenario started
-  double duration = 0.0;  // s
-};
-
-// Parses "start:duration" (seconds, e.g. "120:30"); the error names the text.
-Result<GnssOutage> parseGnssOutage(const std::string& text);
+// No fix from start for duration seconds ("start:duration", time_window.h).
+using GnssOutage = TimeWindow;
 
 struct GnssOptions {
   double rate = 5.0;                         // Hz (manual: GNSS 5 Hz)

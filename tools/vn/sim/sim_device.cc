@@ -141,7 +141,7 @@ bool SimDevice::step() {
   if (physics_->done()) return false;
   double now = clock_.simTime();
   bool pulled = false;
-  for (const auto& u : options_.unplugs) pulled = pulled || (now >= u.start && now < u.start + u.duration);
+  for (const TimeWindow& u : options_.unplugs) pulled = pulled || u.contains(now);
   if (pulled != unplugged_) {
     unplugged_ = pulled;
     if (pulled) {

@@ -17,6 +17,7 @@
 #include "vn/sim/device_fault.h"
 #include "vn/sim/device_model.h"
 #include "vn/sim/output_generator.h"
+#include "vn/sim/time_window.h"
 #include "vn/sim/physics.h"
 #include "vn/sim/register_file.h"
 #include "vn/sim/serial_link.h"
@@ -35,10 +36,7 @@ struct SimDeviceOptions {
   double speed = 1.0;     // 1 real time, 10 ten times faster, 0 as fast as possible
   // Robustness tests: the cable pulled at `start` s for `duration` s (port 1),
   // and a per-byte fault rate on every port's output (flip, drop, duplicate).
-  struct Unplug {
-    double start = 0, duration = 0;
-  };
-  std::vector<Unplug> unplugs;
+  std::vector<TimeWindow> unplugs;  // port 1's cable pulled (--unplug start:duration)
   double corrupt_rate = 0.0;
   std::uint64_t corrupt_seed = 1;
 };
