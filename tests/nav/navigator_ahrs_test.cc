@@ -56,11 +56,18 @@ TEST(NavigatorAhrs, NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
   double max_step = 0.0, max_ahrs_tilt_err = 0.0, max_ahrs_yaw_err = 0.0;
   bool saw_ahrs = false, saw_ins = false;
   double handover_time = -1.0, max_step_time = -1.0;
+  int ahrs_outputs = 0, ahrs_sigma_claimed = 0;
   while (!sim->done()) {
     const vn::sim::PhysicsSample& s = sim->step();
     const ImuSample imu = feedStep(**nav, s, mag_C, c->mag.hard_iron);
     const NavSolution& sol = (*nav)->solution();
     const double t = imu.time;
+    if (sol.valid && sol.ahrs) {
+      // No fix yet and no velocity estimate: neither sigma may claim one.
+      ++ahrs_outputs;
+      if (!(sol.velocity_sigma.array() == kNotEstimated).all() || !(sol.position_sigma.array() == kNotEstimated).all())
+        ++ahrs_sigma_claimed;
+    }
     if (sol.valid && sol.ahrs && t > 10.0) {
       saw_ahrs = true;
       EXPECT_LT(t, 30.5) << "AHRS only while there is no GNSS";
@@ -87,6 +94,8 @@ TEST(NavigatorAhrs, NoGnssGivesAnAhrsAttitudeAndTheInsTakesOverWithoutAJump) {
   EXPECT_TRUE(saw_ahrs);
   EXPECT_TRUE(saw_ins);
   EXPECT_GT(handover_time, 30.0);
+  EXPECT_GT(ahrs_outputs, 0);
+  EXPECT_EQ(ahrs_sigma_claimed, 0) << "AHRS outputs with a position/velocity sigma the AHRS does not estimate";
   std::printf("AHRS: max tilt error %.3f deg, max yaw error %.3f deg; largest output step %.4f deg at %.3f s (hand-over at %.2f s)\n",
               max_ahrs_tilt_err / kDeg, max_ahrs_yaw_err / kDeg, max_step / kDeg, max_step_time, handover_time);
   EXPECT_LT(max_ahrs_tilt_err, 0.5 * kDeg);

@@ -55,6 +55,10 @@ inline constexpr std::uint16_t kInsStatusImuError = 0x0010;
 inline constexpr std::uint16_t kInsStatusMagPresError = 0x0020;
 inline constexpr std::uint16_t kInsStatusGnssError = 0x0040;
 
+// A 1-sigma field of a quantity the solution does not estimate (the AHRS
+// solution's velocity, its position before any fix), as ROS's -1 covariance.
+inline constexpr double kNotEstimated = -1.0;
+
 // Every NavState quantity of the manual, for the IMU position (not the antenna).
 struct NavSolution {
   bool valid = false;              // false until the first attitude exists
@@ -85,6 +89,8 @@ struct NavSolution {
   double baro_bias = 0.0;                                // m, barometric height minus true height
 
   Eigen::Vector3d attitude_sigma = Eigen::Vector3d::Zero();  // rad, 1 sigma yaw, pitch, roll
+  // AHRS solution: the last fix's own sigma (kNotEstimated before any fix);
+  // velocity kNotEstimated (reported zero, not estimated).
   Eigen::Vector3d position_sigma = Eigen::Vector3d::Zero();  // m, 1 sigma N, E, D
   Eigen::Vector3d velocity_sigma = Eigen::Vector3d::Zero();  // m/s, 1 sigma N, E, D
 };

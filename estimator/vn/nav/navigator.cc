@@ -939,6 +939,12 @@ class InsNavigator final : public Navigator {
           s.height = last_lla_.z();
           s.position_ecef = ecefFromLla(last_lla_);
         }
+        // What the AHRS does not estimate says so (nav_types.h), rather than
+        // keep the last INS solution's values: the solution is reused, so
+        // those would depend on which samples were output before.
+        s.position_sigma = have_position_ ? last_sigma_p_ : Eigen::Vector3d::Constant(kNotEstimated);
+        s.velocity_sigma.setConstant(kNotEstimated);
+        s.baro_bias = x_.baro_bias;
         return;
       }
       // Levelled but without heading there is no attitude yet.
@@ -971,7 +977,6 @@ class InsNavigator final : public Navigator {
     const Eigen::Vector2d fwd(c, sn), right(-sn, c);
     s.attitude_sigma = Eigen::Vector3d(std::sqrt(P(ekf::kAtt + 2, ekf::kAtt + 2)),
                                        std::sqrt(right.dot(Pnh * right)), std::sqrt(fwd.dot(Pnh * fwd)));
-    s.baro_bias = x_.baro_bias;
   }
 
   NavigatorOptions o_;
