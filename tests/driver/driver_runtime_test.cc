@@ -227,6 +227,30 @@ std::vector<std::string> simArgs(const std::string& port, int offset, std::vecto
   return args;
 }
 
+// vn-sim (static scenario, LCM offset `lcm`, `extra` flags) on a pty of its
+// own and the runtime on it, streaming: the set-up most tests below share.
+// Members stop in reverse order: the runtime, then vn-sim.
+struct StreamingRig {
+  std::string port;
+  Process sim;
+  Recorder rec;
+  std::optional<RuntimeThread> rt;
+
+  StreamingRig(const char* name, int lcm, std::vector<std::string> extra = {})
+      : port(testing::uniquePath(name)), sim(kSim, simArgs(port, lcm, std::move(extra))) {}
+
+  // Starts the runtime with `o` (optionsFor(port) if none) once vn-sim's pty
+  // exists, and waits for STREAMING.
+  ::testing::AssertionResult stream(std::optional<DriverRuntimeOptions> o = std::nullopt) {
+    if (!testing::waitForPath(port, 10s)) return ::testing::AssertionFailure() << "vn-sim made no pty at " << port;
+    rt.emplace(o ? std::move(*o) : optionsFor(port), rec);
+    if (!rt->ok()) return ::testing::AssertionFailure() << rt->error();
+    if (!rec.awaitLink(status_t::LINK_STREAMING, 0, 15s))
+      return ::testing::AssertionFailure() << "not STREAMING within 15 s";
+    return ::testing::AssertionSuccess();
+  }
+};
+
 // What a static device measures: gravity (about 9.8 m/s^2) and nearly no rate.
 // A packet corrupted yet accepted would read anything.
 void expectPlausibleStatic(const std::vector<ImuSample>& imu) {
@@ -309,20 +333,15 @@ TEST(DriverRuntime, CreateRefusesOutputsTheBaudCannotCarryNamingTheMinimum) {
 TEST(DriverRuntime, TimeChannelCarriesTimeOnlyPacketsUnlessAskedForEveryPacket) {
   for (const bool every : {false, true}) {
     SCOPED_TRACE(every ? "time_for_every_packet" : "default");
-    const std::string port = testing::uniquePath(every ? "rt_time_every" : "rt_time_only");
-    Process sim(kSim, simArgs(port, every ? 31 : 30));
-    ASSERT_TRUE(testing::waitForPath(port, 10s));
-    Recorder rec;
-    auto o = optionsFor(port);
+    StreamingRig rig(every ? "rt_time_every" : "rt_time_only", every ? 31 : 30);
+    auto o = optionsFor(rig.port);
     o.config.outputs = {DriverConfig::defaultOutputs()[0], {"time", 10, {"Time.TimeStartup", "Time.SyncInCnt"}}};
     o.time_for_every_packet = every;
-    RuntimeThread rt(o, rec);
-    ASSERT_TRUE(rt.ok()) << rt.error();
-    ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-    ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 400, 5s));
-    const std::size_t imu0 = rec.imuCount(), time0 = rec.timeCount();
+    ASSERT_TRUE(rig.stream(o));
+    ASSERT_TRUE(rig.rec.awaitImu(rig.rec.imuCount() + 400, 5s));
+    const std::size_t imu0 = rig.rec.imuCount(), time0 = rig.rec.timeCount();
     std::this_thread::sleep_for(2s);
-    const double imu = static_cast<double>(rec.imuCount() - imu0), time = static_cast<double>(rec.timeCount() - time0);
+    const double imu = static_cast<double>(rig.rec.imuCount() - imu0), time = static_cast<double>(rig.rec.timeCount() - time0);
     EXPECT_NEAR(imu, 800, 160);
     if (every) EXPECT_NEAR(time, imu + 20, 10) << "one per IMU packet plus the 10 Hz time-only packets";
     else EXPECT_NEAR(time, 20, 6) << "only the 10 Hz time-only packets";
@@ -332,13 +351,8 @@ TEST(DriverRuntime, TimeChannelCarriesTimeOnlyPacketsUnlessAskedForEveryPacket) 
 // Requests are served on run()'s thread while the reader thread streams:
 // each answer is bounded by the device's, not by wake-up periods piling up.
 TEST(DriverRuntime, RequestsAreServedWhileTheReaderThreadStreams) {
-  const std::string port = testing::uniquePath("rt_reqs");
-  Process sim(kSim, simArgs(port, 32));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  RuntimeThread rt(optionsFor(port), rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  StreamingRig rig("rt_reqs", 32);
+  ASSERT_TRUE(rig.stream());
   for (std::int64_t id = 1; id <= 3; ++id) {
     reg_request_t r{};
     r.request_id = id;
@@ -346,18 +360,18 @@ TEST(DriverRuntime, RequestsAreServedWhileTheReaderThreadStreams) {
     r.op = reg_request_t::OP_READ;
     r.register_id = 1;  // Model Number
     const auto asked = std::chrono::steady_clock::now();
-    rec.request(r);
-    ASSERT_TRUE(rec.awaitReply(id, 3s)) << "request " << id;
+    rig.rec.request(r);
+    ASSERT_TRUE(rig.rec.awaitReply(id, 3s)) << "request " << id;
     EXPECT_LT(std::chrono::steady_clock::now() - asked, 1s);
-    auto reply = rec.reply(id);
+    auto reply = rig.rec.reply(id);
     ASSERT_TRUE(reply);
     EXPECT_TRUE(reply->ok) << reply->message;
     ASSERT_FALSE(reply->values.empty());
     EXPECT_NE(reply->values[0].find("VN-200"), std::string::npos) << reply->values[0];
   }
-  const std::size_t before = rec.imuCount();
-  EXPECT_TRUE(rec.awaitImu(before + 200, 3s)) << "the stream goes on";
-  EXPECT_EQ(rec.overlaps(), 0) << "two publish() calls ran at once";
+  const std::size_t before = rig.rec.imuCount();
+  EXPECT_TRUE(rig.rec.awaitImu(before + 200, 3s)) << "the stream goes on";
+  EXPECT_EQ(rig.rec.overlaps(), 0) << "two publish() calls ran at once";
 }
 
 // A request that waits for its answer - Write Settings, which vn-sim
@@ -366,29 +380,24 @@ TEST(DriverRuntime, RequestsAreServedWhileTheReaderThreadStreams) {
 // publishing at the output's rate (400 Hz), and run()'s thread wakes at
 // most every 20 ms (Transport::poll), never per packet.
 TEST(DriverRuntime, ARequestWaitingForItsAnswerNeverStallsTheStream) {
-  const std::string port = testing::uniquePath("rt_wait");
-  Process sim(kSim, simArgs(port, 33));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  auto o = optionsFor(port);
+  StreamingRig rig("rt_wait", 33);
+  auto o = optionsFor(rig.port);
   o.allow_writes = true;
-  RuntimeThread rt(o, rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-  ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 100, 5s));
+  ASSERT_TRUE(rig.stream(o));
+  ASSERT_TRUE(rig.rec.awaitImu(rig.rec.imuCount() + 100, 5s));
   reg_request_t r{};
   r.request_id = 7;
   r.client = "test";
   r.op = reg_request_t::OP_WRITE_SETTINGS;
-  const std::size_t polls0 = rec.polls();
+  const std::size_t polls0 = rig.rec.polls();
   const std::int64_t t0 = hostMicros();
   const auto asked = std::chrono::steady_clock::now();
-  rec.request(r);
-  ASSERT_TRUE(rec.awaitReply(7, 10s));
+  rig.rec.request(r);
+  ASSERT_TRUE(rig.rec.awaitReply(7, 10s));
   const auto answered = std::chrono::steady_clock::now();
   const std::int64_t t1 = hostMicros();
-  const std::size_t polls = rec.polls() - polls0;
-  auto reply = rec.reply(7);
+  const std::size_t polls = rig.rec.polls() - polls0;
+  auto reply = rig.rec.reply(7);
   ASSERT_TRUE(reply);
   EXPECT_TRUE(reply->ok) << reply->message;
   const double waited = std::chrono::duration<double>(answered - asked).count();
@@ -396,29 +405,24 @@ TEST(DriverRuntime, ARequestWaitingForItsAnswerNeverStallsTheStream) {
   // The IMU samples published while the request waited: their host receive
   // time lies inside the wait.  400 Hz; a stalled stream would publish none.
   std::size_t during = 0;
-  for (const auto& x : rec.imu())
+  for (const auto& x : rig.rec.imu())
     if (x.utime >= t0 && x.utime <= t1) ++during;
   EXPECT_GT(static_cast<double>(during), 0.8 * 400 * waited) << "over " << waited << " s";
   // Besides the wait for the answer, run()'s thread polled at most every 20 ms.
   EXPECT_LT(static_cast<double>(polls), 60 * (waited + 0.2) + 5) << "over " << waited << " s";
-  EXPECT_EQ(rec.overlaps(), 0);
+  EXPECT_EQ(rig.rec.overlaps(), 0);
 }
 
 // stop is seen within the main thread's 20 ms and the reader's 100 ms VTIME
 // wake-up, also on a silent line (vn-sim's output paused).
 TEST(DriverRuntime, StopsPromptlyWhileStreaming) {
-  const std::string port = testing::uniquePath("rt_stop");
-  Process sim(kSim, simArgs(port, 34));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  RuntimeThread rt(optionsFor(port), rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-  ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 100, 5s));
+  StreamingRig rig("rt_stop", 34);
+  ASSERT_TRUE(rig.stream());
+  ASSERT_TRUE(rig.rec.awaitImu(rig.rec.imuCount() + 100, 5s));
   const auto asked = std::chrono::steady_clock::now();
-  rt.stop();
+  rig.rt->stop();
   EXPECT_LT(std::chrono::steady_clock::now() - asked, 500ms);
-  EXPECT_EQ(rec.lastStatus().link_state, status_t::LINK_DISCONNECTED);
+  EXPECT_EQ(rig.rec.lastStatus().link_state, status_t::LINK_DISCONNECTED);
 }
 
 // --raw-log from the reader thread: every byte read lands in the capture, in
@@ -426,19 +430,13 @@ TEST(DriverRuntime, StopsPromptlyWhileStreaming) {
 // `vn-driver --decode` does) into at least the IMU packets that were
 // published, each intact (CRC-verified), with the published TimeStartups among them.
 TEST(DriverRuntime, RawLogWrittenByTheReaderThreadHoldsEveryPublishedPacket) {
-  const std::string port = testing::uniquePath("rt_rawlog");
-  Process sim(kSim, simArgs(port, 35));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
+  StreamingRig rig("rt_rawlog", 35);
   std::ostringstream capture;
-  auto o = optionsFor(port);
+  auto o = optionsFor(rig.port);
   o.raw_log = &capture;
-  {
-    RuntimeThread rt(o, rec);
-    ASSERT_TRUE(rt.ok()) << rt.error();
-    ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-    ASSERT_TRUE(rec.awaitImu(rec.imuCount() + 400, 5s));
-  }  // stopped: the reader was joined and the log flushed
+  ASSERT_TRUE(rig.stream(o));
+  ASSERT_TRUE(rig.rec.awaitImu(rig.rec.imuCount() + 400, 5s));
+  rig.rt.reset();  // stopped: the reader was joined and the log flushed
   const std::string bytes = capture.str();
   std::span<const std::uint8_t> rest(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   protocol::StreamParser parser;
@@ -452,7 +450,7 @@ TEST(DriverRuntime, RawLogWrittenByTheReaderThreadHoldsEveryPublishedPacket) {
         decoded->present.has(bin::Group::kTime, bin::time::kTimeStartup))
       captured.insert(static_cast<std::int64_t>(decoded->time.startup_ns));
   }
-  const auto imu = rec.imu();
+  const auto imu = rig.rec.imu();
   ASSERT_GE(imu.size(), 400u);
   std::size_t missing = 0;
   for (const auto& x : imu) missing += captured.count(x.startup_ns) == 0 ? 1 : 0;
@@ -461,16 +459,11 @@ TEST(DriverRuntime, RawLogWrittenByTheReaderThreadHoldsEveryPublishedPacket) {
 }
 
 TEST(DriverRuntime, ConnectsConfiguresAndStreamsInThatOrder) {
-  const std::string port = testing::uniquePath("rt_order");
-  Process sim(kSim, simArgs(port, 20));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  RuntimeThread rt(optionsFor(port), rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-  const std::size_t start = rec.imuCount();
+  StreamingRig rig("rt_order", 20);
+  ASSERT_TRUE(rig.stream());
+  const std::size_t start = rig.rec.imuCount();
   std::this_thread::sleep_for(1s);
-  const auto statuses = rec.statuses();
+  const auto statuses = rig.rec.statuses();
   // The first appearance of each state, in order.
   std::vector<std::int8_t> order;
   for (const auto& s : statuses)
@@ -480,10 +473,10 @@ TEST(DriverRuntime, ConnectsConfiguresAndStreamsInThatOrder) {
   EXPECT_EQ(order[1], status_t::LINK_CONNECTING);
   EXPECT_EQ(order[2], status_t::LINK_CONFIGURING);
   EXPECT_EQ(order[3], status_t::LINK_STREAMING);
-  EXPECT_EQ(rec.lastStatus().baud, 921600);
-  EXPECT_NE(rec.lastStatus().model.find("VN-200"), std::string::npos);
+  EXPECT_EQ(rig.rec.lastStatus().baud, 921600);
+  EXPECT_NE(rig.rec.lastStatus().model.find("VN-200"), std::string::npos);
   // About a second of 400 Hz IMU, every sample with its mapped host time.
-  const auto imu = rec.imu();
+  const auto imu = rig.rec.imu();
   EXPECT_NEAR(static_cast<double>(imu.size() - start), 400, 80);
   for (std::size_t i = start; i < imu.size(); ++i) ASSERT_TRUE(imu[i].has_host_time) << i;
   expectPlausibleStatic(imu);
@@ -515,18 +508,13 @@ double detrendedRms(const std::vector<ImuSample>& imu, bool mapped) {
 }
 
 TEST(DriverRuntime, MappedHostTimeScatterIsFarBelowTheReceiveJitter) {
-  const std::string port = testing::uniquePath("rt_jitter");
-  Process sim(kSim, simArgs(port, 21));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  RuntimeThread rt(optionsFor(port), rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  StreamingRig rig("rt_jitter", 21);
+  ASSERT_TRUE(rig.stream());
   // Let the envelope fill (several 0.5 s buckets), then measure 8 s.
   std::this_thread::sleep_for(3s);
-  const std::size_t from = rec.imuCount();
+  const std::size_t from = rig.rec.imuCount();
   std::this_thread::sleep_for(8s);
-  auto all = rec.imu();
+  auto all = rig.rec.imu();
   ASSERT_GT(all.size(), from + 2000);
   std::vector<ImuSample> window(all.begin() + static_cast<std::ptrdiff_t>(from), all.end());
   for (const auto& s : window) ASSERT_TRUE(s.has_host_time);
@@ -556,52 +544,42 @@ TEST(DriverRuntime, PortThatAppearsLateIsFound) {
 }
 
 TEST(DriverRuntime, UnpluggedCableReconnectsReconfiguresAndStreamsAgain) {
-  const std::string port = testing::uniquePath("rt_unplug");
   // The cable is out from 4 s to 6 s of simulated (= real) time.
-  Process sim(kSim, simArgs(port, 23, {"--unplug", "4:2"}));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  RuntimeThread rt(optionsFor(port), rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-  const std::size_t streaming = rec.statusCount();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_DISCONNECTED, streaming, 10s)) << "the unplug was not noticed";
-  const std::size_t gone = rec.statusCount();
-  EXPECT_FALSE(rec.lastStatus().last_error.empty());
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, gone, 20s)) << "not streaming after the replug";
-  const status_t back = rec.lastStatus();
+  StreamingRig rig("rt_unplug", 23, {"--unplug", "4:2"});
+  ASSERT_TRUE(rig.stream());
+  const std::size_t streaming = rig.rec.statusCount();
+  ASSERT_TRUE(rig.rec.awaitLink(status_t::LINK_DISCONNECTED, streaming, 10s)) << "the unplug was not noticed";
+  const std::size_t gone = rig.rec.statusCount();
+  EXPECT_FALSE(rig.rec.lastStatus().last_error.empty());
+  ASSERT_TRUE(rig.rec.awaitLink(status_t::LINK_STREAMING, gone, 20s)) << "not streaming after the replug";
+  const status_t back = rig.rec.lastStatus();
   EXPECT_GE(back.reconnects, 1);
   EXPECT_EQ(back.baud, 921600);
-  const std::size_t n = rec.imuCount();
-  EXPECT_TRUE(rec.awaitImu(n + 200, 3s)) << "IMU did not flow again";
+  const std::size_t n = rig.rec.imuCount();
+  EXPECT_TRUE(rig.rec.awaitImu(n + 200, 3s)) << "IMU did not flow again";
 }
 
 TEST(DriverRuntime, FactoryRestoreMidStreamIsDetectedAndReconfigured) {
-  const std::string port = testing::uniquePath("rt_factory");
-  Process sim(kSim, simArgs(port, 24));
-  ASSERT_TRUE(testing::waitForPath(port, 10s));
-  Recorder rec;
-  auto o = optionsFor(port);
+  StreamingRig rig("rt_factory", 24);
+  auto o = optionsFor(rig.port);
   o.allow_writes = true;
-  RuntimeThread rt(o, rec);
-  ASSERT_TRUE(rt.ok()) << rt.error();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
-  const std::size_t streaming = rec.statusCount();
+  ASSERT_TRUE(rig.stream(o));
+  const std::size_t streaming = rig.rec.statusCount();
   reg_request_t restore{};
   restore.request_id = 77;
   restore.op = reg_request_t::OP_RESTORE_FACTORY;
   restore.client = "driver_runtime_test";
-  rec.request(restore);
-  ASSERT_TRUE(rec.awaitReply(77, 10s));
-  EXPECT_TRUE(rec.reply(77)->ok) << rec.reply(77)->message;
+  rig.rec.request(restore);
+  ASSERT_TRUE(rig.rec.awaitReply(77, 10s));
+  EXPECT_TRUE(rig.rec.reply(77)->ok) << rig.rec.reply(77)->message;
   // Factory settings: 115200 baud, ASCII output on, binary outputs off.
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_CONNECTING, streaming, 10s)) << "the restore was not noticed";
-  const std::size_t left = rec.statusCount();
-  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, left, 20s));
-  EXPECT_EQ(rec.lastStatus().baud, 921600);
-  const std::size_t n = rec.imuCount();
-  EXPECT_TRUE(rec.awaitImu(n + 200, 3s)) << "IMU did not flow again";
-  expectPlausibleStatic(rec.imu());
+  ASSERT_TRUE(rig.rec.awaitLink(status_t::LINK_CONNECTING, streaming, 10s)) << "the restore was not noticed";
+  const std::size_t left = rig.rec.statusCount();
+  ASSERT_TRUE(rig.rec.awaitLink(status_t::LINK_STREAMING, left, 20s));
+  EXPECT_EQ(rig.rec.lastStatus().baud, 921600);
+  const std::size_t n = rig.rec.imuCount();
+  EXPECT_TRUE(rig.rec.awaitImu(n + 200, 3s)) << "IMU did not flow again";
+  expectPlausibleStatic(rig.rec.imu());
 }
 
 // Runs vn-sim (static scenario, `speed`, `corrupt` rate) until the IMU
