@@ -213,6 +213,50 @@ TEST(Wgs84, EcefWithItsNedRotationIsBothFunctionsOfThePosition) {
   }
 }
 
+// The solution's tracker against the long-double function on a track at the
+// IMU rate (800 Hz, up to 300 m/s), with jumps (filter corrections, the
+// longitude wrapping at 180 deg) that make it take fresh sines.
+TEST(Wgs84, EcefTrackerIsEcefFromLlaToTheLastBitNearlyAlways) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  EcefTracker tracker;
+  Eigen::Vector3d lla(0.9, kPi - 2e-4, 120.0);  // crosses the antimeridian after a few seconds
+  Eigen::Vector3d v(250.0, 280.0, -3.0);        // m/s NED
+  const double dt = 1.0 / 800.0;
+  std::size_t values = 0, identical = 0, fresh_jumps = 0;
+  for (int i = 0; i < 40000; ++i) {
+    lla.x() += v.x() * dt / 6.4e6;
+    lla.y() += v.y() * dt / (6.4e6 * std::cos(lla.x()));
+    lla.z() -= v.z() * dt;
+    if (lla.y() > kPi) lla.y() -= 2.0 * kPi;
+    if (i % 4000 == 3999) {  // a correction larger than the tracker turns (64 m)
+      lla.x() += 3e-5 * unit(rng);
+      ++fresh_jumps;
+    }
+    if (i % 800 == 0) v += Eigen::Vector3d(unit(rng), unit(rng), 0.1 * unit(rng)) * 20.0;
+    if (i == 20000) tracker.reset();
+    Eigen::Matrix3d C_ne, C_expected;
+    const Eigen::Vector3d r_e = tracker.ecefFromLla(lla, C_ne);
+    const Eigen::Vector3d expected = ecefFromLla(lla, C_expected);
+    for (int k = 0; k < 3; ++k) {
+      ++values;
+      identical += r_e[k] == expected[k];
+      // One ulp at most: the next double away from the expected one.
+      ASSERT_LE(std::abs(r_e[k] - expected[k]),
+                std::abs(std::nextafter(expected[k], 2.0 * expected[k] + 1.0) - expected[k])) << i << " " << k;
+    }
+    for (int k = 0; k < 9; ++k) {
+      ++values;
+      identical += C_ne(k) == C_expected(k);
+      ASSERT_LE(std::abs(C_ne(k) - C_expected(k)), 2.3e-16) << i;  // 2^-52: an ulp of entries near 1
+    }
+  }
+  const double share = static_cast<double>(identical) / static_cast<double>(values);
+  std::printf("EcefTracker: %zu of %zu values bit-identical (%.4f %%), %zu jumps\n", identical, values, 100.0 * share,
+              fresh_jumps);
+  EXPECT_GE(share, 0.99);
+}
+
 TEST(Wgs84, EarthRateIsTheEcefZAxisRotation) {
   for (double lat_deg : {-90.0, -45.0, 0.0, 12.0, 60.0, 90.0}) {
     const double lat = lat_deg * kDeg;

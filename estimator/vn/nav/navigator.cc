@@ -23,6 +23,7 @@
 #include "vn/nav/rotations.h"
 #include "vn/nav/vehicle_constraint_update.h"
 #include "vn/nav/wgs84.h"
+#include "vn/nav/wgs84.h"
 
 namespace vn::nav {
 namespace {
@@ -149,6 +150,7 @@ class InsNavigator final : public Navigator {
     mode_ = InsMode::kNotTracking;
     sol_ = NavSolution{};
     sol_dirty_ = true;
+    ecef_.reset();
     w_ib_.setZero();
     f_b_.setZero();
     gravity_ = gravityNed(0.0, 0.0);
@@ -953,7 +955,7 @@ class InsNavigator final : public Navigator {
     s.longitude = x_.longitude;
     s.height = x_.height;
     Eigen::Matrix3d C_ne;
-    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height), C_ne);
+    s.position_ecef = ecef_.ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height), C_ne);
     s.velocity_ned = x_.v_n;
     s.velocity_body = s.C_bn * x_.v_n;
     s.velocity_ecef = C_ne * x_.v_n;
@@ -1030,6 +1032,7 @@ class InsNavigator final : public Navigator {
   InsMode mode_ = InsMode::kNotTracking;
   mutable NavSolution sol_;
   mutable bool sol_dirty_ = true;
+  mutable EcefTracker ecef_;  // the solution's ECEF position and C_ne, sines carried from sample to sample
   FilterObserver* observer_ = nullptr;  // offline smoothing only
 };
 

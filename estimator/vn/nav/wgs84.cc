@@ -70,17 +70,22 @@ double primeVerticalRadius(double lat) {
 
 namespace {
 
-// ecefFromLla, leaving the sines and cosines it used.
-Eigen::Vector3d ecefFromLlaWith(const Eigen::Vector3d& lla, Real& sin_lat, Real& cos_lat, Real& sin_lon,
-                                Real& cos_lon) {
-  sinCos(static_cast<Real>(lla.x()), sin_lat, cos_lat);
-  sinCos(static_cast<Real>(lla.y()), sin_lon, cos_lon);
-  const Real h = lla.z();
+// ECEF from the position's sines and cosines.
+Eigen::Vector3d ecefFromSines(Real sin_lat, Real cos_lat, Real sin_lon, Real cos_lon, double height) {
+  const Real h = height;
   const Real rn = kA / std::sqrt(1.0L - kE2 * sin_lat * sin_lat);
   const Real rho = (rn + h) * cos_lat;  // distance from the polar axis
   return {static_cast<double>(rho * cos_lon),
           static_cast<double>(rho * sin_lon),
           static_cast<double>((rn * (1.0L - kE2) + h) * sin_lat)};
+}
+
+// ecefFromLla, leaving the sines and cosines it used.
+Eigen::Vector3d ecefFromLlaWith(const Eigen::Vector3d& lla, Real& sin_lat, Real& cos_lat, Real& sin_lon,
+                                Real& cos_lon) {
+  sinCos(static_cast<Real>(lla.x()), sin_lat, cos_lat);
+  sinCos(static_cast<Real>(lla.y()), sin_lon, cos_lon);
+  return ecefFromSines(sin_lat, cos_lat, sin_lon, cos_lon, lla.z());
 }
 
 Eigen::Matrix3d nedToEcefFrom(double sl, double cl, double so, double co) {
@@ -105,6 +110,32 @@ Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla, Eigen::Matrix3d& C_ne) {
   C_ne = nedToEcefFrom(static_cast<double>(sin_lat), static_cast<double>(cos_lat), static_cast<double>(sin_lon),
                        static_cast<double>(cos_lon));
   return r_e;
+}
+
+bool EcefTracker::turn(Angle& a, double x) {
+  // x - a.x of two doubles this close is exact (Sterbenz) or, across zero,
+  // exact in long double's wider mantissa.
+  const Real d = static_cast<Real>(x) - static_cast<Real>(a.x);
+  if (!(std::abs(d) <= kMaxStep)) return false;
+  const Real d2 = d * d;
+  const Real sd = d - d * d2 / 6.0L, cd = 1.0L - d2 / 2.0L;
+  const Real s = a.s * cd + a.c * sd, c = a.c * cd - a.s * sd;
+  a = Angle{x, s, c};
+  return true;
+}
+
+Eigen::Vector3d EcefTracker::ecefFromLla(const Eigen::Vector3d& lla, Eigen::Matrix3d& C_ne) {
+  if (calls_ == 0 || calls_ >= kRefreshCalls || !turn(lat_, lla.x()) || !turn(lon_, lla.y())) {
+    lat_.x = lla.x();
+    lon_.x = lla.y();
+    sinCos(static_cast<Real>(lla.x()), lat_.s, lat_.c);
+    sinCos(static_cast<Real>(lla.y()), lon_.s, lon_.c);
+    calls_ = 0;
+  }
+  ++calls_;
+  C_ne = nedToEcefFrom(static_cast<double>(lat_.s), static_cast<double>(lat_.c), static_cast<double>(lon_.s),
+                       static_cast<double>(lon_.c));
+  return ecefFromSines(lat_.s, lat_.c, lon_.s, lon_.c, lla.z());
 }
 
 Eigen::Vector3d llaFromEcef(const Eigen::Vector3d& r_e) {

@@ -35,6 +35,37 @@ Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla);
 // the libm's double ones that rotationNedToEcef takes), for the NavState at
 // the IMU rate.
 Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla, Eigen::Matrix3d& C_ne);
+// ecefFromLla(lla, C_ne) for a position that moves little from one call to
+// the next (the navigator's solution at the IMU rate).  glibc's long-double
+// sinl/cosl are x87 code, about 36 ns each on the test VM: the four of every
+// 800 Hz solution were a tenth of `vn-estimator --log --out`'s CPU time.
+// Here the long-double sines and cosines of the previous call are turned by
+// the change of each angle (angle addition, the change's sine and cosine from
+// their series: |d| <= kMaxStep leaves d^4/24 and d^5/120 below the long
+// double's rounding), and taken afresh every kRefreshCalls calls, after a
+// larger step and after reset().  Each turn adds about one long-double ulp
+// (5e-20 relative), far below a double's (1.1e-16): the rounded results are
+// those of ecefFromLla except, rarely, by one ulp (Wgs84.EcefTracker*).
+class EcefTracker {
+ public:
+  static constexpr int kRefreshCalls = 16;
+  static constexpr double kMaxStep = 1e-5;  // rad (64 m of latitude)
+
+  Eigen::Vector3d ecefFromLla(const Eigen::Vector3d& lla, Eigen::Matrix3d& C_ne);
+  void reset() { calls_ = 0; }
+
+ private:
+  struct Angle {
+    double x = 0.0;  // rad, of the sine and cosine below
+    long double s = 0.0L, c = 1.0L;
+  };
+  // Turns `a` to x (false: too far, the caller takes fresh values).
+  static bool turn(Angle& a, double x);
+
+  Angle lat_, lon_;
+  int calls_ = 0;  // since fresh values; 0: none yet
+};
+
 // ECEF (m) -> geodetic (lat rad in [-pi/2, pi/2], lon rad in [-pi, pi], h m).
 // Accurate to the last bits of a double at every latitude, poles included:
 // LLA -> ECEF -> LLA comes back within 1 nm near the earth.
