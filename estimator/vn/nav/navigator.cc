@@ -968,7 +968,19 @@ class InsNavigator final : public Navigator {
     s.velocity_sigma = P.diagonal().segment<3>(ekf::kVel).cwiseSqrt();
     // Tilt about the heading axes: roll about the body's forward direction,
     // pitch about its right direction (level approximation).
-    const double yaw = s.ypr.x(), c = std::cos(yaw), sn = std::sin(yaw);
+    // cos/sin of the yaw from the DCM's first row (cos pitch (cos yaw, sin
+    // yaw)), normalised: a square root instead of a sincos at the IMU rate,
+    // within a few ulp of cos/sin of s.ypr.x(); near +-90 deg of pitch the row
+    // vanishes, and the sincos is taken.
+    const double row = std::sqrt(s.C_bn(0, 0) * s.C_bn(0, 0) + s.C_bn(0, 1) * s.C_bn(0, 1));
+    double c, sn;
+    if (row >= 0.1) {
+      c = s.C_bn(0, 0) / row;
+      sn = s.C_bn(0, 1) / row;
+    } else {
+      c = std::cos(s.ypr.x());
+      sn = std::sin(s.ypr.x());
+    }
     const Eigen::Matrix2d Pnh = P.block<2, 2>(ekf::kAtt, ekf::kAtt);
     const Eigen::Vector2d fwd(c, sn), right(-sn, c);
     s.attitude_sigma = Eigen::Vector3d(std::sqrt(P(ekf::kAtt + 2, ekf::kAtt + 2)),

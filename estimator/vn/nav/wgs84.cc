@@ -118,7 +118,8 @@ bool EcefTracker::turn(Angle& a, double x) {
   const Real d = static_cast<Real>(x) - static_cast<Real>(a.x);
   if (!(std::abs(d) <= kMaxStep)) return false;
   const Real d2 = d * d;
-  const Real sd = d - d * d2 / 6.0L, cd = 1.0L - d2 / 2.0L;
+  constexpr Real kSixth = 1.0L / 6.0L;  // a product, not an x87 division (d^3 / 6 is 1e-10 of d here)
+  const Real sd = d - d * d2 * kSixth, cd = 1.0L - d2 * 0.5L;
   const Real s = a.s * cd + a.c * sd, c = a.c * cd - a.s * sd;
   a = Angle{x, s, c};
   return true;
