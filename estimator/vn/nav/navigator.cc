@@ -149,6 +149,7 @@ class InsNavigator final : public Navigator {
     mode_ = InsMode::kNotTracking;
     sol_ = NavSolution{};
     sol_dirty_ = true;
+    ecef_.reset();
     w_ib_.setZero();
     f_b_.setZero();
     gravity_ = gravityNed(0.0, 0.0);
@@ -959,7 +960,7 @@ class InsNavigator final : public Navigator {
     s.longitude = x_.longitude;
     s.height = x_.height;
     Eigen::Matrix3d C_ne;
-    s.position_ecef = ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height), C_ne);
+    s.position_ecef = ecef_.ecefFromLla(Eigen::Vector3d(x_.latitude, x_.longitude, x_.height), C_ne);
     s.velocity_ned = x_.v_n;
     s.velocity_body = s.C_bn * x_.v_n;
     s.velocity_ecef = C_ne * x_.v_n;
@@ -972,7 +973,19 @@ class InsNavigator final : public Navigator {
     s.velocity_sigma = P.diagonal().segment<3>(ekf::kVel).cwiseSqrt();
     // Tilt about the heading axes: roll about the body's forward direction,
     // pitch about its right direction (level approximation).
-    const double yaw = s.ypr.x(), c = std::cos(yaw), sn = std::sin(yaw);
+    // cos/sin of the yaw from the DCM's first row (cos pitch (cos yaw, sin
+    // yaw)), normalised: a square root instead of a sincos at the IMU rate,
+    // within a few ulp of cos/sin of s.ypr.x(); near +-90 deg of pitch the row
+    // vanishes, and the sincos is taken.
+    const double row = std::sqrt(s.C_bn(0, 0) * s.C_bn(0, 0) + s.C_bn(0, 1) * s.C_bn(0, 1));
+    double c, sn;
+    if (row >= 0.1) {
+      c = s.C_bn(0, 0) / row;
+      sn = s.C_bn(0, 1) / row;
+    } else {
+      c = std::cos(s.ypr.x());
+      sn = std::sin(s.ypr.x());
+    }
     const Eigen::Matrix2d Pnh = P.block<2, 2>(ekf::kAtt, ekf::kAtt);
     const Eigen::Vector2d fwd(c, sn), right(-sn, c);
     s.attitude_sigma = Eigen::Vector3d(std::sqrt(P(ekf::kAtt + 2, ekf::kAtt + 2)),
@@ -1035,6 +1048,7 @@ class InsNavigator final : public Navigator {
   InsMode mode_ = InsMode::kNotTracking;
   mutable NavSolution sol_;
   mutable bool sol_dirty_ = true;
+  mutable EcefTracker ecef_;  // the solution's ECEF position and C_ne, sines carried from sample to sample
   FilterObserver* observer_ = nullptr;  // offline smoothing only
 };
 
