@@ -22,53 +22,71 @@ namespace {
 
 constexpr double kSeconds = 60.0;
 
+// The drive of the long-log benchmarks: the heave filter's 30 s time-varying
+// start-up (a covariance step per sample) and the INS alignment are half of
+// the 60 s log, an eighth of this one.
+constexpr double kLongSeconds = 240.0;
+
+std::vector<std::string> g_logs_made;  // removed at exit
+
 struct Inputs {
+  double seconds = 0.0;
   std::vector<vn::imu_t> imu;
   std::vector<std::pair<std::size_t, vn::gnss_t>> gnss;  // delivered before imu[first]
   std::string log_path;
 };
 
+Inputs makeInputs(double seconds) {
+  Inputs r;
+  r.seconds = seconds;
+  auto sim = vn::sim::PhysicsSimulation::create(vn::estimator::testing::issueConfig("drive", seconds, 1),
+                                                VN_DATA_DIR);
+  if (!sim) {
+    std::fprintf(stderr, "%s\n", sim.message().c_str());
+    std::abort();
+  }
+  while (!sim->done()) {
+    const auto& s = sim->step();
+    if (s.gnss) {
+      vn::gnss_t g;
+      vn::estimator::testing::toGnssMessage(s, *s.gnss, g);
+      r.gnss.emplace_back(r.imu.size(), g);
+    }
+    if (s.imu.dt <= 0.0) continue;
+    vn::imu_t m;
+    vn::estimator::testing::toImuMessage(s, m);
+    r.imu.push_back(m);
+  }
+  r.log_path = "/tmp/vn_estimator_offline_bench_" + std::to_string(::getpid()) + "_" +
+               std::to_string(static_cast<int>(seconds)) + ".lcm";
+  g_logs_made.push_back(r.log_path);
+  lcm::LogFile log(r.log_path, "w");
+  std::vector<std::uint8_t> buf(4096);
+  auto write = [&](const std::string& channel, const auto& msg) {
+    const int n = msg.getEncodedSize();
+    msg.encode(buf.data(), 0, n);
+    lcm::LogEvent e{};
+    e.timestamp = msg.utime;
+    e.channel = channel;
+    e.datalen = n;
+    e.data = buf.data();
+    log.writeEvent(&e);
+  };
+  std::size_t g = 0;
+  for (std::size_t i = 0; i < r.imu.size(); ++i) {
+    while (g < r.gnss.size() && r.gnss[g].first == i) write("VN200_GNSS", r.gnss[g++].second);
+    write("VN200_IMU", r.imu[i]);
+  }
+  return r;
+}
+
 const Inputs& inputs() {
-  static const Inputs in = [] {
-    Inputs r;
-    auto sim = vn::sim::PhysicsSimulation::create(vn::estimator::testing::issueConfig("drive", kSeconds, 1),
-                                                  VN_DATA_DIR);
-    if (!sim) {
-      std::fprintf(stderr, "%s\n", sim.message().c_str());
-      std::abort();
-    }
-    while (!sim->done()) {
-      const auto& s = sim->step();
-      if (s.gnss) {
-        vn::gnss_t g;
-        vn::estimator::testing::toGnssMessage(s, *s.gnss, g);
-        r.gnss.emplace_back(r.imu.size(), g);
-      }
-      if (s.imu.dt <= 0.0) continue;
-      vn::imu_t m;
-      vn::estimator::testing::toImuMessage(s, m);
-      r.imu.push_back(m);
-    }
-    r.log_path = "/tmp/vn_estimator_offline_bench_" + std::to_string(::getpid()) + ".lcm";
-    lcm::LogFile log(r.log_path, "w");
-    std::vector<std::uint8_t> buf(4096);
-    auto write = [&](const std::string& channel, const auto& msg) {
-      const int n = msg.getEncodedSize();
-      msg.encode(buf.data(), 0, n);
-      lcm::LogEvent e{};
-      e.timestamp = msg.utime;
-      e.channel = channel;
-      e.datalen = n;
-      e.data = buf.data();
-      log.writeEvent(&e);
-    };
-    std::size_t g = 0;
-    for (std::size_t i = 0; i < r.imu.size(); ++i) {
-      while (g < r.gnss.size() && r.gnss[g].first == i) write("VN200_GNSS", r.gnss[g++].second);
-      write("VN200_IMU", r.imu[i]);
-    }
-    return r;
-  }();
+  static const Inputs in = makeInputs(kSeconds);
+  return in;
+}
+
+const Inputs& longInputs() {
+  static const Inputs in = makeInputs(kLongSeconds);
   return in;
 }
 
@@ -226,6 +244,27 @@ void logFileWithOutput(benchmark::State& state) {
 }
 BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
 
+// `vn-estimator --log` and `--log --out` on the 240 s drive: the cost per
+// second of a log past the start-up (x_real_time over the whole log).
+void longLog(benchmark::State& state, bool with_output) {
+  const Inputs& in = longInputs();
+  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
+  const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = with_output ? in.log_path + ".out" : "";
+  for (auto _ : state) {
+    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
+  }
+  if (with_output) std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(in.seconds * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+void logFile240s(benchmark::State& state) { longLog(state, false); }
+void logFileWithOutput240s(benchmark::State& state) { longLog(state, true); }
+BENCHMARK(logFile240s)->Unit(benchmark::kMillisecond);
+BENCHMARK(logFileWithOutput240s)->Unit(benchmark::kMillisecond);
+
 // What writing logFileWithOutput's output costs on its own: the same bytes
 // (one run's output log, read into memory first), handed to the kernel in
 // blocks (the writer's 128 KiB, and others) into a truncated file, as
@@ -314,6 +353,6 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  std::remove(inputs().log_path.c_str());
+  for (const std::string& path : g_logs_made) std::remove(path.c_str());
   return 0;
 }
