@@ -15,6 +15,7 @@
 
 #include "vn/estimator/estimator_config.h"
 #include "vn/estimator/estimator_pipeline.h"
+#include "vn/estimator/file_replacement.h"
 #include "vn/estimator/i2nav_format.h"
 #include "vn/estimator/log_processing.h"
 #include "vn/lcm_log_io.h"
@@ -237,9 +238,10 @@ int main(int argc, char** argv) {
       spdlog::error("{}", gnss.message());
       return kExitConfig;
     }
-    std::ofstream nav(out_path);
+    vn::estimator::FileReplacement nav_file(out_path);  // out_path is replaced only by a complete result
+    std::ofstream nav(nav_file.partialPath());
     if (!nav) {
-      spdlog::error("{}: cannot open for writing", out_path);
+      spdlog::error("{}: cannot open for writing", nav_file.partialPath());
       return kExitRuntime;
     }
     const auto start = std::chrono::steady_clock::now();
@@ -249,6 +251,10 @@ int main(int argc, char** argv) {
     nav.close();
     if (!stats || !nav) {
       spdlog::error("{}: {}", out_path, stats ? "writing failed" : stats.message());
+      return kExitRuntime;
+    }
+    if (auto committed = nav_file.commit(); !committed.ok()) {
+      spdlog::error("{}", committed.message());
       return kExitRuntime;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

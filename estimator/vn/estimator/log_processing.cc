@@ -1,7 +1,9 @@
 #include "vn/estimator/log_processing.h"
 
 #include <cmath>
+#include <optional>
 
+#include "vn/estimator/file_replacement.h"
 #include "vn/lcm_log_io.h"
 
 #include "vn/reg_request_t.hpp"
@@ -89,9 +91,13 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
                                           const nav::RtsSmoother* smoother, SmoothingStats* smoothing) {
   auto in = LcmLogReader::open(in_path);
   if (!in) return in.status();
+  // Declared before the writer, so that an early return closes the writer
+  // first, then removes the partial file.
+  std::optional<FileReplacement> out_file;
   std::unique_ptr<LcmLogWriter> out;
   if (!out_path.empty()) {
-    auto created = LcmLogWriter::create(out_path);
+    out_file.emplace(out_path);
+    auto created = LcmLogWriter::create(out_file->partialPath());
     if (!created) return created.status();
     out = std::move(*created);
   }
@@ -144,6 +150,9 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
   }
   if ((*in)->failed()) return Status::Error(in_path + ": reading the LCM log failed");
   if (out && !out->close()) return write_failed();
+  if (out_file) {
+    if (Status committed = out_file->commit(); !committed.ok()) return committed;
+  }
   return stats;
 }
 
