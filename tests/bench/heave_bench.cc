@@ -4,9 +4,11 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <vector>
 
 #include "vn/nav/ahrs_filter.h"
 #include "vn/nav/heave_filter.h"
+#include "vn/sim/jonswap.h"
 
 namespace {
 
@@ -31,6 +33,42 @@ void BM_HeaveUpdate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_HeaveUpdate)->Arg(1)->Arg(0);
+
+// The default design on a sea as wide as JONSWAP (vn-sim's Hs 3 m, Tp 14 s
+// components), where the wave model has two sections once the delayed
+// heave's moments exist (a sine keeps one section: BM_HeaveUpdate).
+// state.range(0): wave_model_shape (1 the default, 0 one section).
+void BM_HeaveUpdateSea(benchmark::State& state) {
+  vn::nav::HeaveOptions options;
+  options.wave_model_shape = static_cast<double>(state.range(0));
+  vn::nav::HeaveFilter f(options);
+  const auto waves = vn::sim::jonswapComponents(3.0, 14.0, 3.3, 96, 16);
+  const double dt = 1.0 / 800.0;
+  double t = 0.0;
+  const auto accel = [&waves](double time) {
+    double a = 0.0;
+    for (const auto& c : waves) a -= c.amplitude * c.omega * c.omega * std::cos(c.omega * time + c.phase);
+    return a;
+  };
+  // The input is tabulated for 200 s (the sum of 96 sinusoids would cost
+  // more than the filter), then repeats.
+  std::vector<double> table(static_cast<std::size_t>(200.0 / dt));
+  for (std::size_t i = 0; i < table.size(); ++i) table[i] = accel(static_cast<double>(i) * dt);
+  std::size_t i = 0;
+  for (int k = 0; k < 800 * 110; ++k) {
+    t += dt;
+    f.update(t, dt, table[i]);
+    i = (i + 1) % table.size();
+  }
+  for (auto _ : state) {
+    t += dt;
+    f.update(t, dt, table[i]);
+    i = (i + 1) % table.size();
+    benchmark::DoNotOptimize(f.output().heave);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HeaveUpdateSea)->Arg(1)->Arg(0);
 
 void BM_AhrsPropagateAndUpdate(benchmark::State& state) {
   vn::nav::AhrsFilter ahrs(vn::nav::AhrsOptions{});

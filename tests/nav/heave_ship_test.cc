@@ -123,8 +123,8 @@ TEST_P(HeaveShip, DelayedHeaveWithinTheTarget) {
   EXPECT_LT(s.delayed_rms, s.realtime_rms);
 }
 
-// The real-time target, per sea state: the cases met run, the rest are kept
-// with the bound, disabled (run with --gtest_also_run_disabled_tests).
+// The real-time target, per sea state: all 8 met since session 7 (a case not
+// met would be kept with the bound, disabled: DISABLED_NotMet).
 class HeaveShipRealTime : public ::testing::TestWithParam<Case> {};
 
 TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
@@ -134,32 +134,30 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
   EXPECT_LE(s.realtime_rms, std::max(0.04, 0.04 * c.hs / 2.0));
 }
 
-// Measured with the default real-time design (session 6, after the lead
-// turned the fit off: wave_model_fit 0), the oscillator Kalman filter
-// (heave_wave_kalman.h) on a wave model of three zeros at s = 0 from the
-// delayed heave's moments: Hs 0.5 m Tp 4 s 0.69 cm, 2 m / 4 s 1.22, 1 m / 6 s
-// 1.22, 2 m / 8 s 2.42, 0.5 m / 20 s 3.21 (limit 4); 5 m / 10 s 4.67,
-// 5 m / 20 s 9.21 (limit 10).  With wave_model_fit 1 (fitted to the delayed
-// heave's spectrum every 10 s, two double-resonator sections,
-// heave_spectrum_fit.h), RMS 200-500 s (noise-free input in brackets: the
-// model's own distortion; the rest is accelerometer noise and bias):
-// Hs 0.5 m Tp 4 s 0.73 cm (0.45), Hs 2 m Tp 4 s 1.29 cm (1.03), Hs 1 m Tp 6 s
-// 1.21 cm (0.80), Hs 2 m Tp 8 s 2.46 cm (1.68), Hs 0.5 m Tp 20 s 3.10 cm
-// (2.56), limit 4 cm; Hs 5 m Tp 10 s 4.63 cm (3.07), Hs 5 m Tp 20 s 9.80 cm
-// (6.94), limit 10.  Session 5 (two zeros, moments only, wave_model_zeros: 2,
-// wave_model_fit: 0): 0.74, 1.38, 1.36, 2.68, 3.31, 5.23, 10.87 cm.
+// Measured with the default real-time design (session 7): the oscillator
+// Kalman filter (heave_wave_kalman.h), three zeros at s = 0, on the
+// two-section model in JONSWAP's proportions about the delayed heave's
+// zero-crossing frequency (wave_model_shape 1, heave_filter.h), RMS
+// 200-500 s: Hs 0.5 m Tp 4 s 0.62 cm, 2 m / 4 s 1.06, 1 m / 6 s 1.05,
+// 2 m / 8 s 2.19, 0.5 m / 20 s 2.89 (limit 4); 5 m / 10 s 4.03 (limit 10);
+// 3 m / 14 s 5.55 (limit 6, not met before session 7); 5 m / 20 s 8.53
+// (limit 10).  Session 6 (one section from the moments, wave_model_shape 0):
+// 0.69, 1.22, 1.22, 2.42, 3.21, 4.67, 6.61 (NOT met), 9.21 cm.  With
+// wave_model_fit 1 (session 6: fitted to the delayed heave's spectrum every
+// 10 s, two double-resonator sections, heave_spectrum_fit.h; noise-free input
+// in brackets): 0.73 (0.45), 1.29 (1.03), 1.21 (0.80), 2.46 (1.68), 3.10
+// (2.56), 4.63 (3.07), 6.44 (4.64), 9.80 (6.94) cm.  Session 5 (two zeros,
+// moments only): 0.74, 1.38, 1.36, 2.68, 3.31, 5.23, 7.13, 10.87 cm.
 INSTANTIATE_TEST_SUITE_P(Met, HeaveShipRealTime,
                          ::testing::Values(Case{0.5, 4.0, 11}, Case{2.0, 4.0, 12}, Case{1.0, 6.0, 13},
                                            Case{5.0, 10.0, 15}, Case{2.0, 8.0, 14}, Case{0.5, 20.0, 18},
-                                           Case{5.0, 20.0, 17}));
-// NOT MET, measured: Hs 3 m Tp 14 s 6.61 cm with the default (no fit);
-// 6.44 cm with wave_model_fit 1 (4.64 noise-free; limit 6).
-// Session 5: 7.13 cm.  Tried (all 8 cases each): three zeros without the
-// fit 6.70 cm (5/20: 9.06); two zeros with the fit 6.64 cm (5/20: 10.98);
-// four zeros 6.24 cm with the fit but a 27 cm spike at 0.5 m / 4 s (7.07
-// without it); a bias walk of 3e-5 / 5e-5 m/s^2/sqrt(s) with two zeros and
-// the fit: 6.84 / 6.76 cm (5/20: 9.59 / 9.99).
-INSTANTIATE_TEST_SUITE_P(DISABLED_NotMet, HeaveShipRealTime, ::testing::Values(Case{3.0, 14.0, 16}));
+                                           Case{5.0, 20.0, 17}, Case{3.0, 14.0, 16}));
+// Tried for 3 m / 14 s before session 7 (all 8 cases each, limit 6 cm):
+// three zeros without the fit 6.70 cm (5/20: 9.06); two zeros with the fit
+// 6.64 cm (5/20: 10.98); four zeros 6.24 cm with the fit but a 27 cm spike
+// at 0.5 m / 4 s (7.07 without it); a bias walk of 3e-5 / 5e-5
+// m/s^2/sqrt(s) with two zeros and the fit: 6.84 / 6.76 cm (5/20: 9.59 /
+// 9.99).
 
 // Delayed heave, default design (delayed_wiener: 1, heave_delayed_wiener.h:
 // the double integral through a band-pass from the window's own spectrum),

@@ -28,6 +28,22 @@ constexpr std::size_t kFitRecord = 4096;     // delayed heave samples (204.8 s) 
 constexpr std::size_t kMinFitRecord = 1200;  // 60 s of them before the first fit
 constexpr std::size_t kFitBlocks = 200;      // blocks (10 s) between fits
 constexpr double kMaxFitDamping = 0.7;       // of a fitted section
+// The two-section JONSWAP shape (HeaveOptions::wave_model_shape): frequencies
+// as ratios of the zero-crossing frequency, dampings, the tail's share of the
+// variance; the widths between which it is blended in.
+constexpr double kPeakRatio = 0.784, kPeakDamping = 0.115;
+constexpr double kTailRatio = 1.228, kTailDamping = 0.25, kTailShare = 0.33;
+constexpr double kNarrowWidth = 0.4, kJonswapWidth = 0.6;
+
+// Relative change of any two-section model parameter that re-derives the gain.
+constexpr double kMinModelChange = 0.02;
+
+bool modelMoved(const WaveModel& a, const WaveModel& b) {
+  const auto moved = [](double x, double y) { return std::abs(x - y) > kMinModelChange * std::abs(y); };
+  return moved(a.omega, b.omega) || moved(a.damping, b.damping) || moved(a.heave_variance, b.heave_variance) ||
+         moved(a.second_omega, b.second_omega) || moved(a.second_damping, b.second_damping) ||
+         moved(a.second_variance, b.second_variance);
+}
 
 std::size_t windowFor(const HeaveOptions& o) {
   return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
@@ -58,6 +74,7 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"wave_model_zeros", &o.wave_model_zeros, 1.0, 3.0},
                                 {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
                                 {"wave_model_fit", &o.wave_model_fit, 0.0, 1.0},
+                                {"wave_model_shape", &o.wave_model_shape, 0.0, 1.0},
                                 {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
                                 {"accel_bias_walk", &o.accel_bias_walk, 0.0, 1.0}});
       !s.ok())
@@ -110,6 +127,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.moment_time_constant must be >= 10 s");
   if (o.wave_model_fit != 0.0 && o.wave_model_fit != 1.0)
     return Status::Error("heave.wave_model_fit must be 0 (the moments' model) or 1 (fitted to the delayed heave)");
+  if (o.wave_model_shape != 0.0 && o.wave_model_shape != 1.0)
+    return Status::Error("heave.wave_model_shape must be 0 (one section) or 1 (JONSWAP's two sections for a wide sea)");
   if (!finite(o.accel_noise_density) || o.accel_noise_density <= 0.0)
     return Status::Error("heave.accel_noise_density must be > 0 m/s^2/sqrt(Hz) (VN-200: 1.37e-3)");
   if (!finite(o.accel_bias_walk) || o.accel_bias_walk < 0.0)
@@ -203,6 +222,22 @@ WaveModel HeaveFilter::waveModel() const {
   m.spread = options_.wave_model_spread;
   m.zeros = static_cast<int>(options_.wave_model_zeros);
   m.heave_variance = std::max(m0, 0.5 * options_.min_wave_amplitude * options_.min_wave_amplitude);
+  if (options_.wave_model_shape != 0.0 && moments_from_delayed_ && !have_fit_) {
+    // JONSWAP's proportions (see HeaveOptions::wave_model_shape), reached
+    // linearly in the width between a swell and the JONSWAP sea.
+    const double s = std::clamp((width - kNarrowWidth) / (kJonswapWidth - kNarrowWidth), 0.0, 1.0);
+    if (s > 0.0) {
+      const double wz = zeroCrossingFrequency();
+      const double max_omega = kTwoPi / kShortestPeriod, min_omega = 0.5 * kTwoPi / options_.max_wave_period;
+      const double variance = m.heave_variance;
+      m.omega = std::clamp(wz * (1.0 + s * (kPeakRatio - 1.0)), min_omega, max_omega);
+      m.damping = m.damping + s * (kPeakDamping - m.damping);
+      m.heave_variance = variance * (1.0 - s * kTailShare);
+      m.second_omega = std::clamp(wz * kTailRatio, min_omega, max_omega);
+      m.second_damping = kTailDamping;
+      m.second_variance = variance * s * kTailShare;
+    }
+  }
   if (have_fit_) {
     // The fitted sections replace the moments' one (same zeros, no spread).
     const double min_variance = 0.25 * options_.min_wave_amplitude * options_.min_wave_amplitude;
@@ -357,7 +392,15 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     // every 20 Hz block costs nothing in accuracy and most of the filter's
     // time (0.66 us per 800 Hz sample in vn-estimator --log).
     if (kalman) recordDelayedForFit();
-    if (kalman && blocks_ % kModelBlocks == 0) kalman_.setModel(waveModel());
+    if (kalman && blocks_ % kModelBlocks == 0) {
+      // Two sections make a model change a 13-state Riccati solve (by
+      // doubling) and matrix exponential; one that moved every parameter by
+      // less than kMinModelChange keeps the gain it has.
+      const WaveModel next = waveModel();
+      if (next.second_variance <= 0.0 || kalman_.model().second_variance <= 0.0 ||
+          modelMoved(next, kalman_.model()))
+        kalman_.setModel(next);
+    }
     block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
     snapshot_taken_ = false;

@@ -109,6 +109,21 @@ struct HeaveOptions {
   // real-time heave to 719 m (RMS 22 m) against 10.9 m (RMS 3.1 m) without
   // it, and on the ship seas it bought 0.16 cm on 3 m / 14 s only.
   double wave_model_fit = 0.0;
+  // 1: once the delayed heave's moments are in use, a sea as wide as JONSWAP
+  // (width eps >= 0.6) gets a two-section model in JONSWAP's proportions
+  // about the zero-crossing frequency wz: a peak section at 0.784 wz
+  // (damping 0.115, 67 % of the variance) and a tail one at 1.228 wz
+  // (damping 0.25).  Those are the sections that gave the least predicted
+  // real-time error through the steady-state filter (white noise and the
+  // in-run bias included) on vn-sim's JONSWAP (gamma 3.3) seas: the same in
+  // units of the peak frequency wp (0.97 wp and 1.52 wp) for Tp 4, 8, 14 and
+  // 20 s, and wz = 1.238 wp for that spectrum.  A narrower sea moves
+  // linearly to the one-section model above (reached at eps <= 0.4; a sine's
+  // delayed heave measures 0-0.34, the ship seas 0.49-0.72), so a swell or a
+  // sine keeps its model.  While two sections are in use, a re-derived model
+  // that moved no parameter by 2 % keeps its gain (a 13-state Riccati solve).
+  // 0: always the one section (session 6).
+  double wave_model_shape = 1.0;
   double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
   double accel_bias_walk = 1e-4;         // m/s^2/sqrt(s), the bias state's random walk
 };
