@@ -27,6 +27,7 @@ struct Score {
   // (what is left is the filter's own distortion), and the measured input's
   // error against that truth after its mean is removed.
   double noise_free_rms = 0.0, input_error_rms = 0.0;
+  int no_sea_samples = 0;  // judged no sea (HeaveOptions::sea_detection), from the start: must be none
 };
 
 Score runShip(double hs, double tp, int seed, double duration = 500.0, double score_from = 200.0) {
@@ -58,6 +59,7 @@ Score runShip(double hs, double tp, int seed, double duration = 500.0, double sc
     heave.update(t.time, s.imu.dt, a_down);
     noise_free.update(t.time, s.imu.dt, t.acceleration_ned.z());
     const HeaveOutput& o = heave.output();
+    if (!o.sea || !noise_free.output().sea) ++sc.no_sea_samples;
     if (t.time < score_from) continue;
     sn += (noise_free.output().heave - t.heave) * (noise_free.output().heave - t.heave);
     si += a_down - t.acceleration_ned.z();
@@ -84,6 +86,7 @@ Score runShip(double hs, double tp, int seed, double duration = 500.0, double sc
     }
   }
   EXPECT_GT(n, 0);
+  EXPECT_EQ(sc.no_sea_samples, 0) << "a ship sea judged no sea";
   sc.realtime_rms = std::sqrt(se / std::max(n, 1));
   sc.rate_rms = std::sqrt(sr / std::max(n, 1));
   sc.noise_free_rms = std::sqrt(sn / std::max(n, 1));

@@ -34,6 +34,11 @@ constexpr double kMaxFitDamping = 0.7;       // of a fitted section
 constexpr double kPeakRatio = 0.784, kPeakDamping = 0.115;
 constexpr double kTailRatio = 1.228, kTailDamping = 0.25, kTailShare = 0.33;
 constexpr double kNarrowWidth = 0.4, kJonswapWidth = 0.6;
+// Sea detection (HeaveOptions::sea_detection): shares of the delayed heave's
+// variance beyond twice max_wave_period that declare no sea / a sea again
+// (the ship seas measure <= 0.015).
+constexpr double kNoSeaShare = 0.25, kSeaShare = 0.03;
+constexpr std::size_t kSeaWindow = 2000;  // delayed heave samples (100 s) the shares are taken over
 
 // Relative change of any two-section model parameter that re-derives the gain.
 constexpr double kMinModelChange = 0.02;
@@ -75,6 +80,7 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
                                 {"wave_model_fit", &o.wave_model_fit, 0.0, 1.0},
                                 {"wave_model_shape", &o.wave_model_shape, 0.0, 1.0},
+                                {"sea_detection", &o.sea_detection, 0.0, 1.0},
                                 {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
                                 {"accel_bias_walk", &o.accel_bias_walk, 0.0, 1.0}});
       !s.ok())
@@ -129,6 +135,8 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.wave_model_fit must be 0 (the moments' model) or 1 (fitted to the delayed heave)");
   if (o.wave_model_shape != 0.0 && o.wave_model_shape != 1.0)
     return Status::Error("heave.wave_model_shape must be 0 (one section) or 1 (JONSWAP's two sections for a wide sea)");
+  if (o.sea_detection != 0.0 && o.sea_detection != 1.0)
+    return Status::Error("heave.sea_detection must be 0 (always a sea) or 1 (no sea while the motion is terrain)");
   if (!finite(o.accel_noise_density) || o.accel_noise_density <= 0.0)
     return Status::Error("heave.accel_noise_density must be > 0 m/s^2/sqrt(Hz) (VN-200: 1.37e-3)");
   if (!finite(o.accel_bias_walk) || o.accel_bias_walk < 0.0)
@@ -154,6 +162,8 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   fit_record_.assign(kFitRecord, 0.0);
   fit_work_.assign(kFitRecord, 0.0);
   fitter_ = HeaveSpectrumFitter(kFitRecord);
+  sea_long_.assign(kSeaWindow, 0.0);
+  sea_all_.assign(kSeaWindow, 0.0);
   reset();
 }
 
@@ -194,6 +204,9 @@ void HeaveFilter::reset() {
   delayed_history_ = 0;
   fit_head_ = fit_count_ = 0;
   fit_record_time_ = -1.0;
+  for (double& x : long_x_) x = 0.0;
+  sea_head_ = sea_count_ = 0;
+  sea_long_sum_ = sea_all_sum_ = 0.0;
   fit_ = HeaveSpectrumFit{};
   fit_.zeros = static_cast<int>(options_.wave_model_zeros);
   have_fit_ = false;
@@ -368,6 +381,13 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   output_.wave_period = kalman ? kTwoPi / std::clamp(zeroCrossingFrequency(), kTwoPi / options_.max_wave_period,
                                                      kTwoPi / kShortestPeriod)
                                : kTwoPi / omega0_;
+  // No sea (a land vehicle: see HeaveOptions::sea_detection): the filters
+  // keep running, so a sea that appears is followed at once, but what they
+  // report is the terrain.
+  if (!output_.sea) {
+    output_.heave = output_.heave_rate = 0.0;
+    output_.valid = false;
+  }
 
   block_sum_ += a * dt;
   block_bias_ += bias_ * dt;
@@ -485,6 +505,7 @@ void HeaveFilter::computeDelayed() {
         dm2_ += step / tau * (rate * rate - dm2_);
         dm4_ += step / tau * (accel * accel - dm4_);
         if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
+        updateSeaDetection(step);
       }
       last_delayed_rate_ = rate;
     }
@@ -494,6 +515,51 @@ void HeaveFilter::computeDelayed() {
   output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
   fitToDelayed(output_.delayed_heave);
+}
+
+void HeaveFilter::updateSeaDetection(double step) {
+  if (options_.sea_detection == 0.0) return;
+  // Fourth-order Butterworth low-pass (sections of damping 0.383 and 0.924)
+  // at half the lowest wave frequency the tracker accepts: a JONSWAP sea at
+  // max_wave_period has its peak at twice that frequency (1/257 of the power
+  // passes there) and nothing below 0.6 of its peak.  Semi-implicit Euler:
+  // w step ~ 0.01.
+  const double w = 0.5 * kTwoPi / options_.max_wave_period;
+  double u = output_.delayed_heave;
+  for (int k = 0; k < 2; ++k) {
+    const double zeta = k == 0 ? 0.3827 : 0.9239;
+    double& x = long_x_[2 * k];
+    double& v = long_x_[2 * k + 1];
+    v += step * (w * w * (u - x) - 2.0 * zeta * w * v);
+    x += step * v;
+    u = x;
+  }
+  // Both mean squares over the same last kSeaWindow samples (a box, not an
+  // exponential memory: the terrain's metres leave it whole when a sea
+  // begins, instead of decaying for several memories).
+  const double z = output_.delayed_heave;
+  const std::size_t n = sea_long_.size();
+  if (sea_count_ == n) {
+    sea_long_sum_ -= sea_long_[sea_head_];
+    sea_all_sum_ -= sea_all_[sea_head_];
+  }
+  sea_long_[sea_head_] = u * u;
+  sea_all_[sea_head_] = z * z;
+  sea_long_sum_ += u * u;
+  sea_all_sum_ += z * z;
+  sea_head_ = (sea_head_ + 1) % n;
+  sea_count_ = std::min(sea_count_ + 1, n);
+  if (sea_head_ == 0) {  // re-summed once per window: no drift of the running sums
+    sea_long_sum_ = sea_all_sum_ = 0.0;
+    for (std::size_t i = 0; i < sea_count_; ++i) {
+      sea_long_sum_ += sea_long_[i];
+      sea_all_sum_ += sea_all_[i];
+    }
+  }
+  if (sea_count_ < n) return;
+  const double share = sea_long_sum_ / std::max(sea_all_sum_, 1e-12);
+  if (output_.sea && share > kNoSeaShare) output_.sea = false;
+  if (!output_.sea && share < kSeaShare) output_.sea = true;
 }
 
 double HeaveFilter::detrendDelayed() {

@@ -124,6 +124,17 @@ struct HeaveOptions {
   // that moved no parameter by 2 % keeps its gain (a 13-state Riccati solve).
   // 0: always the one section (session 6).
   double wave_model_shape = 1.0;
+  // 1: no sea is declared while most of the delayed heave's variance lies at
+  // periods beyond twice max_wave_period (a fourth-order low-pass at
+  // 0.5 x 2 pi / max_wave_period: a land vehicle's terrain, which the
+  // real-time filter would follow as metres of heave); then the real-time
+  // heave is held at 0 and reported not valid.  The share over the last
+  // 100 s of delayed heave: above 0.25 declares no sea, below 0.03 a sea
+  // again (measured: the 8 ship seas <= 0.015; vn-sim drives mostly 0.15-0.7,
+  // but some dip below 0.03 on a stretch and count as a sea again there).
+  // Until 100 s of delayed heave exist (150 s after a start), a sea.
+  // 0: always a sea.
+  double sea_detection = 1.0;
   double accel_noise_density = 1.37e-3;  // m/s^2/sqrt(Hz), white (VN-200: 0.14 mg/sqrt(Hz))
   double accel_bias_walk = 1e-4;         // m/s^2/sqrt(s), the bias state's random walk
 };
@@ -141,6 +152,9 @@ struct HeaveOutput {
   bool has_delayed = false;    // false until the delay line has filled
   double delayed_time = 0.0;   // s, device time the delayed heave refers to
   double delayed_heave = 0.0;  // m, positive down
+  // false while the delayed heave shows no sea (see HeaveOptions::sea_detection):
+  // the real-time heave and rate are then held at 0 and `valid` is false.
+  bool sea = true;
 };
 
 class HeaveFilter {
@@ -177,6 +191,7 @@ class HeaveFilter {
   double zeroCrossingFrequency() const;
   void recordDelayedForFit();
   void updateMoments(double dt, double z, double rate, double accel);
+  void updateSeaDetection(double step);
 
   HeaveOptions options_;
   HeaveOutput output_;
@@ -234,6 +249,13 @@ class HeaveFilter {
   HeaveSpectrumFitter fitter_{0};
   HeaveSpectrumFit fit_;
   bool have_fit_ = false;
+  // Sea detection: the delayed heave through two second-order low-pass
+  // sections (x, x' each); the squares of the result and of the delayed
+  // heave over the last 100 s (rings) and their sums.
+  double long_x_[4] = {0.0, 0.0, 0.0, 0.0};
+  std::vector<double> sea_long_, sea_all_;
+  std::size_t sea_head_ = 0, sea_count_ = 0;
+  double sea_long_sum_ = 0.0, sea_all_sum_ = 0.0;  // m^2 s / step
 };
 
 }  // namespace vn::nav
