@@ -28,6 +28,27 @@ constexpr std::size_t kFitRecord = 4096;     // delayed heave samples (204.8 s) 
 constexpr std::size_t kMinFitRecord = 1200;  // 60 s of them before the first fit
 constexpr std::size_t kFitBlocks = 200;      // blocks (10 s) between fits
 constexpr double kMaxFitDamping = 0.7;       // of a fitted section
+// The two-section JONSWAP shape (HeaveOptions::wave_model_shape): frequencies
+// as ratios of the zero-crossing frequency, dampings, the tail's share of the
+// variance; the widths between which it is blended in.
+constexpr double kPeakRatio = 0.784, kPeakDamping = 0.115;
+constexpr double kTailRatio = 1.228, kTailDamping = 0.25, kTailShare = 0.33;
+constexpr double kNarrowWidth = 0.4, kJonswapWidth = 0.6;
+// Sea detection (HeaveOptions::sea_detection): shares of the delayed heave's
+// variance beyond twice max_wave_period that declare no sea / a sea again
+// (the ship seas measure <= 0.015).
+constexpr double kNoSeaShare = 0.25, kSeaShare = 0.03;
+constexpr std::size_t kSeaWindow = 2000;  // delayed heave samples (100 s) the shares are taken over
+
+// Relative change of any two-section model parameter that re-derives the gain.
+constexpr double kMinModelChange = 0.02;
+
+bool modelMoved(const WaveModel& a, const WaveModel& b) {
+  const auto moved = [](double x, double y) { return std::abs(x - y) > kMinModelChange * std::abs(y); };
+  return moved(a.omega, b.omega) || moved(a.damping, b.damping) || moved(a.heave_variance, b.heave_variance) ||
+         moved(a.second_omega, b.second_omega) || moved(a.second_damping, b.second_damping) ||
+         moved(a.second_variance, b.second_variance);
+}
 
 std::size_t windowFor(const HeaveOptions& o) {
   return static_cast<std::size_t>(std::ceil(2.0 * o.delay / kDecimatedStep)) + 1;
@@ -58,6 +79,8 @@ Result<HeaveOptions> heaveOptionsFromYaml(const YAML::Node& node) {
                                 {"wave_model_zeros", &o.wave_model_zeros, 1.0, 3.0},
                                 {"moment_time_constant", &o.moment_time_constant, 0.0, 1e6},
                                 {"wave_model_fit", &o.wave_model_fit, 0.0, 1.0},
+                                {"wave_model_shape", &o.wave_model_shape, 0.0, 1.0},
+                                {"sea_detection", &o.sea_detection, 0.0, 1.0},
                                 {"accel_noise_density", &o.accel_noise_density, 0.0, 1.0},
                                 {"accel_bias_walk", &o.accel_bias_walk, 0.0, 1.0}});
       !s.ok())
@@ -110,6 +133,10 @@ Status validate(const HeaveOptions& o) {
     return Status::Error("heave.moment_time_constant must be >= 10 s");
   if (o.wave_model_fit != 0.0 && o.wave_model_fit != 1.0)
     return Status::Error("heave.wave_model_fit must be 0 (the moments' model) or 1 (fitted to the delayed heave)");
+  if (o.wave_model_shape != 0.0 && o.wave_model_shape != 1.0)
+    return Status::Error("heave.wave_model_shape must be 0 (one section) or 1 (JONSWAP's two sections for a wide sea)");
+  if (o.sea_detection != 0.0 && o.sea_detection != 1.0)
+    return Status::Error("heave.sea_detection must be 0 (always a sea) or 1 (no sea while the motion is terrain)");
   if (!finite(o.accel_noise_density) || o.accel_noise_density <= 0.0)
     return Status::Error("heave.accel_noise_density must be > 0 m/s^2/sqrt(Hz) (VN-200: 1.37e-3)");
   if (!finite(o.accel_bias_walk) || o.accel_bias_walk < 0.0)
@@ -135,6 +162,8 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   fit_record_.assign(kFitRecord, 0.0);
   fit_work_.assign(kFitRecord, 0.0);
   fitter_ = HeaveSpectrumFitter(kFitRecord);
+  sea_long_.assign(kSeaWindow, 0.0);
+  sea_all_.assign(kSeaWindow, 0.0);
   reset();
 }
 
@@ -175,6 +204,9 @@ void HeaveFilter::reset() {
   delayed_history_ = 0;
   fit_head_ = fit_count_ = 0;
   fit_record_time_ = -1.0;
+  for (double& x : long_x_) x = 0.0;
+  sea_head_ = sea_count_ = 0;
+  sea_long_sum_ = sea_all_sum_ = 0.0;
   fit_ = HeaveSpectrumFit{};
   fit_.zeros = static_cast<int>(options_.wave_model_zeros);
   have_fit_ = false;
@@ -203,6 +235,22 @@ WaveModel HeaveFilter::waveModel() const {
   m.spread = options_.wave_model_spread;
   m.zeros = static_cast<int>(options_.wave_model_zeros);
   m.heave_variance = std::max(m0, 0.5 * options_.min_wave_amplitude * options_.min_wave_amplitude);
+  if (options_.wave_model_shape != 0.0 && moments_from_delayed_ && !have_fit_) {
+    // JONSWAP's proportions (see HeaveOptions::wave_model_shape), reached
+    // linearly in the width between a swell and the JONSWAP sea.
+    const double s = std::clamp((width - kNarrowWidth) / (kJonswapWidth - kNarrowWidth), 0.0, 1.0);
+    if (s > 0.0) {
+      const double wz = zeroCrossingFrequency();
+      const double max_omega = kTwoPi / kShortestPeriod, min_omega = 0.5 * kTwoPi / options_.max_wave_period;
+      const double variance = m.heave_variance;
+      m.omega = std::clamp(wz * (1.0 + s * (kPeakRatio - 1.0)), min_omega, max_omega);
+      m.damping = m.damping + s * (kPeakDamping - m.damping);
+      m.heave_variance = variance * (1.0 - s * kTailShare);
+      m.second_omega = std::clamp(wz * kTailRatio, min_omega, max_omega);
+      m.second_damping = kTailDamping;
+      m.second_variance = variance * s * kTailShare;
+    }
+  }
   if (have_fit_) {
     // The fitted sections replace the moments' one (same zeros, no spread).
     const double min_variance = 0.25 * options_.min_wave_amplitude * options_.min_wave_amplitude;
@@ -333,6 +381,13 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   output_.wave_period = kalman ? kTwoPi / std::clamp(zeroCrossingFrequency(), kTwoPi / options_.max_wave_period,
                                                      kTwoPi / kShortestPeriod)
                                : kTwoPi / omega0_;
+  // No sea (a land vehicle: see HeaveOptions::sea_detection): the filters
+  // keep running, so a sea that appears is followed at once, but what they
+  // report is the terrain.
+  if (!output_.sea) {
+    output_.heave = output_.heave_rate = 0.0;
+    output_.valid = false;
+  }
 
   block_sum_ += a * dt;
   block_bias_ += bias_ * dt;
@@ -357,7 +412,15 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     // every 20 Hz block costs nothing in accuracy and most of the filter's
     // time (0.66 us per 800 Hz sample in vn-estimator --log).
     if (kalman) recordDelayedForFit();
-    if (kalman && blocks_ % kModelBlocks == 0) kalman_.setModel(waveModel());
+    if (kalman && blocks_ % kModelBlocks == 0) {
+      // Two sections make a model change a 13-state Riccati solve (by
+      // doubling) and matrix exponential; one that moved every parameter by
+      // less than kMinModelChange keeps the gain it has.
+      const WaveModel next = waveModel();
+      if (next.second_variance <= 0.0 || kalman_.model().second_variance <= 0.0 ||
+          modelMoved(next, kalman_.model()))
+        kalman_.setModel(next);
+    }
     block_bias_ = 0.0;
     block_sum_ = block_time_ = 0.0;
     snapshot_taken_ = false;
@@ -442,6 +505,7 @@ void HeaveFilter::computeDelayed() {
         dm2_ += step / tau * (rate * rate - dm2_);
         dm4_ += step / tau * (accel * accel - dm4_);
         if (delayed_moment_time_ >= kMinDelayedMomentTime) moments_from_delayed_ = true;
+        updateSeaDetection(step);
       }
       last_delayed_rate_ = rate;
     }
@@ -451,6 +515,51 @@ void HeaveFilter::computeDelayed() {
   output_.delayed_time = at(centre).time;
   output_.has_delayed = true;
   fitToDelayed(output_.delayed_heave);
+}
+
+void HeaveFilter::updateSeaDetection(double step) {
+  if (options_.sea_detection == 0.0) return;
+  // Fourth-order Butterworth low-pass (sections of damping 0.383 and 0.924)
+  // at half the lowest wave frequency the tracker accepts: a JONSWAP sea at
+  // max_wave_period has its peak at twice that frequency (1/257 of the power
+  // passes there) and nothing below 0.6 of its peak.  Semi-implicit Euler:
+  // w step ~ 0.01.
+  const double w = 0.5 * kTwoPi / options_.max_wave_period;
+  double u = output_.delayed_heave;
+  for (int k = 0; k < 2; ++k) {
+    const double zeta = k == 0 ? 0.3827 : 0.9239;
+    double& x = long_x_[2 * k];
+    double& v = long_x_[2 * k + 1];
+    v += step * (w * w * (u - x) - 2.0 * zeta * w * v);
+    x += step * v;
+    u = x;
+  }
+  // Both mean squares over the same last kSeaWindow samples (a box, not an
+  // exponential memory: the terrain's metres leave it whole when a sea
+  // begins, instead of decaying for several memories).
+  const double z = output_.delayed_heave;
+  const std::size_t n = sea_long_.size();
+  if (sea_count_ == n) {
+    sea_long_sum_ -= sea_long_[sea_head_];
+    sea_all_sum_ -= sea_all_[sea_head_];
+  }
+  sea_long_[sea_head_] = u * u;
+  sea_all_[sea_head_] = z * z;
+  sea_long_sum_ += u * u;
+  sea_all_sum_ += z * z;
+  sea_head_ = (sea_head_ + 1) % n;
+  sea_count_ = std::min(sea_count_ + 1, n);
+  if (sea_head_ == 0) {  // re-summed once per window: no drift of the running sums
+    sea_long_sum_ = sea_all_sum_ = 0.0;
+    for (std::size_t i = 0; i < sea_count_; ++i) {
+      sea_long_sum_ += sea_long_[i];
+      sea_all_sum_ += sea_all_[i];
+    }
+  }
+  if (sea_count_ < n) return;
+  const double share = sea_long_sum_ / std::max(sea_all_sum_, 1e-12);
+  if (output_.sea && share > kNoSeaShare) output_.sea = false;
+  if (!output_.sea && share < kSeaShare) output_.sea = true;
 }
 
 double HeaveFilter::detrendDelayed() {
