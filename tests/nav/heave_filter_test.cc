@@ -78,7 +78,8 @@ TEST_P(HeaveSine, RealTimeHeaveWithinOneCentimetre) {
 // At 15 s (measured, defaults, RMS 200-400 s): delayed 0.69 mm with the
 // Wiener smoother (session 6; the quadratic detrend of sessions 3-5 gave
 // 8.6 mm against the 5 mm bound: its window's detrend takes part of a 15 s
-// wave), real time 4.4 mm, tracked period 14.90 s (within its 2 %).
+// wave), real time 7.82 mm (session 7; the 4.4 mm once here was older code),
+// tracked period 14.90 s (within its 2 %).
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSine, ::testing::Values(4.0, 8.0));
 INSTANTIATE_TEST_SUITE_P(LongPeriod, HeaveSine, ::testing::Values(15.0));
 
