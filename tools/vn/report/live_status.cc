@@ -44,7 +44,7 @@ namespace vn::report {
 
 std::string formatHeaveStatus(const HeaveSample& heave, const std::optional<TruthSample>& truth) {
   char line[128];
-  if (!heave.valid) return "heave: initializing";
+  if (!heave.valid) return "heave: not valid (initializing, or no sea: heave_t.lcm)";
   if (truth)
     std::snprintf(line, sizeof line, "heave %+.2f m (true %+.2f, err %.2f)", heave.heave_m, truth->heave_m,
                   std::abs(heave.heave_m - truth->heave_m));
