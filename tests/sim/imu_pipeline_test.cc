@@ -102,24 +102,6 @@ TEST(ImuPipeline, DynamicCalibrationOnlyInCompensatedOutputs) {
   EXPECT_EQ(out.mag, s.mag);
 }
 
-TEST(Boxcar, AveragesTheLastNSamples) {
-  Boxcar<1> b;
-  b.configure(4);
-  double expected[] = {1.0, 1.5, 2.0, 2.5, 3.5, 4.5, 5.5, 6.5};  // means of 1..k, then of the last 4
-  for (int k = 1; k <= 8; ++k)
-    EXPECT_DOUBLE_EQ(b.add(Eigen::Matrix<double, 1, 1>(k))(0), expected[k - 1]) << k;
-  b.configure(0);  // 0 means no averaging
-  EXPECT_DOUBLE_EQ(b.add(Eigen::Matrix<double, 1, 1>(42.0))(0), 42.0);
-}
-
-TEST(Boxcar, LongRunKeepsExactMean) {
-  Boxcar<1> b;
-  b.configure(7);
-  double last = 0;
-  for (int k = 0; k < 100000; ++k) last = b.add(Eigen::Matrix<double, 1, 1>(1e6 + (k % 7) * 0.1))(0);
-  EXPECT_NEAR(last, 1e6 + 0.3, 1e-9);  // the mean of one full period 0..0.6
-}
-
 TEST(ImuPipeline, FilterModesSelectOutputs) {
   RegisterFile regs;
   // Gyro window 4: mode 1 uncompensated only; accel window 4 mode 2 compensated only;

@@ -162,8 +162,7 @@ HeaveFilter::HeaveFilter(const HeaveOptions& options) : options_(options) {
   fit_record_.assign(kFitRecord, 0.0);
   fit_work_.assign(kFitRecord, 0.0);
   fitter_ = HeaveSpectrumFitter(kFitRecord);
-  sea_long_.assign(kSeaWindow, 0.0);
-  sea_all_.assign(kSeaWindow, 0.0);
+  sea_power_.configure(static_cast<int>(kSeaWindow));
   reset();
 }
 
@@ -205,8 +204,7 @@ void HeaveFilter::reset() {
   fit_head_ = fit_count_ = 0;
   fit_record_time_ = -1.0;
   for (double& x : long_x_) x = 0.0;
-  sea_head_ = sea_count_ = 0;
-  sea_long_sum_ = sea_all_sum_ = 0.0;
+  sea_power_.clear();
   fit_ = HeaveSpectrumFit{};
   fit_.zeros = static_cast<int>(options_.wave_model_zeros);
   have_fit_ = false;
@@ -538,26 +536,9 @@ void HeaveFilter::updateSeaDetection(double step) {
   // exponential memory: the terrain's metres leave it whole when a sea
   // begins, instead of decaying for several memories).
   const double z = output_.delayed_heave;
-  const std::size_t n = sea_long_.size();
-  if (sea_count_ == n) {
-    sea_long_sum_ -= sea_long_[sea_head_];
-    sea_all_sum_ -= sea_all_[sea_head_];
-  }
-  sea_long_[sea_head_] = u * u;
-  sea_all_[sea_head_] = z * z;
-  sea_long_sum_ += u * u;
-  sea_all_sum_ += z * z;
-  sea_head_ = (sea_head_ + 1) % n;
-  sea_count_ = std::min(sea_count_ + 1, n);
-  if (sea_head_ == 0) {  // re-summed once per window: no drift of the running sums
-    sea_long_sum_ = sea_all_sum_ = 0.0;
-    for (std::size_t i = 0; i < sea_count_; ++i) {
-      sea_long_sum_ += sea_long_[i];
-      sea_all_sum_ += sea_all_[i];
-    }
-  }
-  if (sea_count_ < n) return;
-  const double share = sea_long_sum_ / std::max(sea_all_sum_, 1e-12);
+  const Eigen::Vector2d power = sea_power_.add(Eigen::Vector2d(u * u, z * z));
+  if (!sea_power_.full()) return;
+  const double share = power(0) / std::max(power(1), 1e-12 / static_cast<double>(kSeaWindow));
   if (output_.sea && share > kNoSeaShare) output_.sea = false;
   if (!output_.sea && share < kSeaShare) output_.sea = true;
 }

@@ -47,6 +47,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vn/nav/boxcar.h"
 #include "vn/nav/heave_delayed_wiener.h"
 #include "vn/nav/heave_spectrum_fit.h"
 #include "vn/nav/heave_wave_kalman.h"
@@ -250,12 +251,10 @@ class HeaveFilter {
   HeaveSpectrumFit fit_;
   bool have_fit_ = false;
   // Sea detection: the delayed heave through two second-order low-pass
-  // sections (x, x' each); the squares of the result and of the delayed
-  // heave over the last 100 s (rings) and their sums.
+  // sections (x, x' each); the mean squares of the result and of the
+  // delayed heave over the last 100 s.
   double long_x_[4] = {0.0, 0.0, 0.0, 0.0};
-  std::vector<double> sea_long_, sea_all_;
-  std::size_t sea_head_ = 0, sea_count_ = 0;
-  double sea_long_sum_ = 0.0, sea_all_sum_ = 0.0;  // m^2 s / step
+  Boxcar<2> sea_power_;  // (low-passed^2, delayed heave^2), m^2
 };
 
 }  // namespace vn::nav

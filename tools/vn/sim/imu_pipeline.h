@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "vn/nav/boxcar.h"
 #include "vn/protocol/register_value.h"
 #include "vn/sim/imu_error_model.h"
 
@@ -56,25 +57,7 @@ struct ImuFilterConfig {
 };
 ImuFilterConfig imuFilterConfigFromRegister(const protocol::RegisterValue& value);
 
-// Uniformly weighted moving window over the last `window` samples of a
-// Dim-vector (while fewer have arrived, the mean of those).  The running sum
-// is recomputed from the buffer once per window so rounding cannot build up.
-template <int Dim>
-class Boxcar {
- public:
-  using Vec = Eigen::Matrix<double, Dim, 1>;
-  // Clears the history; allocates only when the window grows beyond the buffer.
-  void configure(int window);
-  int window() const { return window_; }
-  Vec add(const Vec& x);
-  void clear();
-
- private:
-  int window_ = 1;
-  std::vector<Vec> buffer_;
-  int next_ = 0, count_ = 0;
-  Vec sum_ = Vec::Zero();
-};
+using vn::nav::Boxcar;  // the filter windows of register 85
 
 // The raw inputs of one sample.
 struct ImuSample {
