@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fcntl.h>
+#include <limits>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -151,38 +152,37 @@ void navigatorOnly(benchmark::State& state) {
 }
 BENCHMARK(navigatorOnly)->Unit(benchmark::kMillisecond);
 
-void logFile(benchmark::State& state) {
-  const Inputs& in = inputs();
+// `vn-estimator --log IN [--out OUT]` on `in` as a whole, once per iteration:
+// reading, decoding, the pipeline and, with the output, encoding and writing
+// every input event and every INS_STATE/HEAVE (a run that wrote more than
+// max_ins_state INS_STATE is an error too).
+void processLogRuns(benchmark::State& state, const Inputs& in, bool with_output,
+                    const vn::estimator::EstimatorConfig& config = {},
+                    std::size_t max_ins_state = std::numeric_limits<std::size_t>::max()) {
   auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   const auto channels = vn::estimator::channelNames("VN200", "");
+  const std::string out = with_output ? in.log_path + ".out" : std::string();
   for (auto _ : state) {
-    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
-    auto stats = vn::estimator::processLog(in.log_path, "", channels, **pipeline);
-    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
+    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
+    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
+    if (!stats || stats->imu != in.imu.size() || stats->ins_state_written > max_ins_state)
+      state.SkipWithError("processLog failed");
   }
-  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
+  if (with_output) std::remove(out.c_str());
+  state.counters["x_real_time"] = benchmark::Counter(in.seconds * static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);
 }
+
+void logFile(benchmark::State& state) { processLogRuns(state, inputs(), false); }
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
 
 // `--log` and `--log --out` with the covariance propagated every 40 ms / 100 ms
 // (navigator.covariance_interval; the default is 40 ms): the accuracy cost
 // of the coarser step is in the README's speed section.
 void logFileCovarianceInterval(benchmark::State& state) {
-  const Inputs& in = inputs();
-  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
-  const auto channels = vn::estimator::channelNames("VN200", "");
-  const std::string out = state.range(1) != 0 ? in.log_path + ".outc" : std::string();
   vn::estimator::EstimatorConfig config;
   config.navigator.covariance_interval = static_cast<double>(state.range(0)) * 1e-3;
-  for (auto _ : state) {
-    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
-    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
-    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
-  }
-  if (!out.empty()) std::remove(out.c_str());
-  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  processLogRuns(state, inputs(), state.range(1) != 0, config);
 }
 // Arguments: covariance interval [ms], with the output log (1) or without (0).
 BENCHMARK(logFileCovarianceInterval)->Args({40, 0})->Args({100, 0})->Args({40, 1})->Args({100, 1})
@@ -228,40 +228,13 @@ BENCHMARK(readDecodeBuffered)->Unit(benchmark::kMillisecond);
 
 // `vn-estimator --log IN --out OUT` as a whole: reading, decoding, the
 // pipeline, encoding and writing every input event and every INS_STATE/HEAVE.
-void logFileWithOutput(benchmark::State& state) {
-  const Inputs& in = inputs();
-  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
-  const auto channels = vn::estimator::channelNames("VN200", "");
-  const std::string out = in.log_path + ".out";
-  for (auto _ : state) {
-    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
-    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
-    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
-  }
-  std::remove(out.c_str());
-  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
-}
+void logFileWithOutput(benchmark::State& state) { processLogRuns(state, inputs(), true); }
 BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
 
 // `vn-estimator --log` and `--log --out` on the 240 s drive: the cost per
 // second of a log past the start-up (x_real_time over the whole log).
-void longLog(benchmark::State& state, bool with_output) {
-  const Inputs& in = longInputs();
-  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
-  const auto channels = vn::estimator::channelNames("VN200", "");
-  const std::string out = with_output ? in.log_path + ".out" : "";
-  for (auto _ : state) {
-    auto pipeline = vn::estimator::EstimatorPipeline::create({}, &*wmm);
-    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
-    if (!stats || stats->imu != in.imu.size()) state.SkipWithError("processLog failed");
-  }
-  if (with_output) std::remove(out.c_str());
-  state.counters["x_real_time"] = benchmark::Counter(in.seconds * static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
-}
-void logFile240s(benchmark::State& state) { longLog(state, false); }
-void logFileWithOutput240s(benchmark::State& state) { longLog(state, true); }
+void logFile240s(benchmark::State& state) { processLogRuns(state, longInputs(), false); }
+void logFileWithOutput240s(benchmark::State& state) { processLogRuns(state, longInputs(), true); }
 BENCHMARK(logFile240s)->Unit(benchmark::kMillisecond);
 BENCHMARK(logFileWithOutput240s)->Unit(benchmark::kMillisecond);
 
@@ -310,21 +283,9 @@ BENCHMARK(writeOutputBytesOnly)->Arg(128)->Arg(16)->Arg(1024)->Arg(8192)->Unit(b
 // the heave filter still at 800 Hz): the solution is assembled only for the
 // published samples.
 void logFileWithOutputDivisor8(benchmark::State& state) {
-  const Inputs& in = inputs();
-  auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
-  const auto channels = vn::estimator::channelNames("VN200", "");
-  const std::string out = in.log_path + ".out8";
   vn::estimator::EstimatorConfig config;
   config.output_divisor = 8;
-  for (auto _ : state) {
-    auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
-    auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
-    if (!stats || stats->imu != in.imu.size() || stats->ins_state_written > in.imu.size() / 8 + 1)
-      state.SkipWithError("processLog failed");
-  }
-  std::remove(out.c_str());
-  state.counters["x_real_time"] = benchmark::Counter(kSeconds * static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  processLogRuns(state, inputs(), true, config, inputs().imu.size() / 8 + 1);
 }
 BENCHMARK(logFileWithOutputDivisor8)->Unit(benchmark::kMillisecond);
 
