@@ -15,7 +15,7 @@
 
 #include "vn/estimator/estimator_config.h"
 #include "vn/estimator/estimator_pipeline.h"
-#include "vn/estimator/file_replacement.h"
+#include "vn/protocol/file_replacement.h"
 #include "vn/estimator/i2nav_format.h"
 #include "vn/estimator/log_processing.h"
 #include "vn/lcm_log_io.h"
@@ -238,7 +238,11 @@ int main(int argc, char** argv) {
       spdlog::error("{}", gnss.message());
       return kExitConfig;
     }
-    vn::estimator::FileReplacement nav_file(out_path);  // out_path is replaced only by a complete result
+    vn::protocol::FileReplacement nav_file(out_path);  // out_path is replaced only by a complete result
+    if (auto folder = nav_file.checkFolder(); !folder.ok()) {
+      spdlog::error("{}", folder.message());
+      return kExitRuntime;
+    }
     std::ofstream nav(nav_file.partialPath());
     if (!nav) {
       spdlog::error("{}: cannot open for writing", nav_file.partialPath());

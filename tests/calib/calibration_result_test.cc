@@ -57,7 +57,7 @@ TEST(CalibrationResult, WriteThenReadRoundTripsEveryField) {
   gyro.verdict = Verdict::kMarginal;
   file.gyro = gyro;
   ASSERT_TRUE(writeCalibrationFile(path, file).ok());
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp")) << "the temporary file is renamed away";
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial")) << "the partial file is renamed away";
   auto back = readCalibrationFile(path);
   ASSERT_TRUE(back.ok()) << back.message();
   ASSERT_TRUE(back->mag && back->gyro);

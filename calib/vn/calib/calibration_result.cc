@@ -3,9 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include "vn/protocol/file_replacement.h"
 
 namespace vn::calib {
 namespace {
@@ -226,19 +227,7 @@ Status writeCalibrationFile(const std::string& path, const CalibrationFile& file
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << root;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) return Status::Error("cannot write " + tmp + ": check that the folder exists and is writable");
-    f << out.c_str() << "\n";
-    f.flush();
-    if (!f) return Status::Error("writing " + tmp + " failed (disk full?)");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::Error("cannot rename " + tmp + " to " + path);
-  }
-  return Status::Ok();
+  return vn::protocol::replaceFile(path, std::string(out.c_str()) + "\n");
 }
 
 Result<CalibrationFile> parseCalibrationYaml(const std::string& text, const std::string& origin) {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <optional>
 
-#include "vn/estimator/file_replacement.h"
+#include "vn/protocol/file_replacement.h"
 #include "vn/lcm_log_io.h"
 
 #include "vn/reg_request_t.hpp"
@@ -93,10 +93,11 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
   if (!in) return in.status();
   // Declared before the writer, so that an early return closes the writer
   // first, then removes the partial file.
-  std::optional<FileReplacement> out_file;
+  std::optional<vn::protocol::FileReplacement> out_file;
   std::unique_ptr<LcmLogWriter> out;
   if (!out_path.empty()) {
     out_file.emplace(out_path);
+    if (Status s = out_file->checkFolder(); !s.ok()) return s;
     auto created = LcmLogWriter::create(out_file->partialPath());
     if (!created) return created.status();
     out = std::move(*created);

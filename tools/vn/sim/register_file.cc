@@ -4,10 +4,11 @@
 
 #include <cerrno>
 #include <charconv>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include "vn/protocol/file_replacement.h"
 
 namespace vn::sim {
 
@@ -77,19 +78,7 @@ protocol::Status RegisterFile::save(const std::string& path) const {
       text << ',' << protocol::formatAsciiFields(get(spec.id, port)) << '\n';
     }
   }
-  std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) return protocol::Status::Error("cannot write " + tmp + ": " + std::strerror(errno));
-    out << text.str();
-    out.flush();
-    if (!out) return protocol::Status::Error("write to " + tmp + " failed: " + std::strerror(errno));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return protocol::Status::Error("cannot replace " + path + ": " + std::strerror(errno));
-  }
-  return protocol::Status::Ok();
+  return protocol::replaceFile(path, text.str());
 }
 
 protocol::Result<bool> RegisterFile::load(const std::string& path) {

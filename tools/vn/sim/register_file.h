@@ -41,8 +41,8 @@ class RegisterFile {
   void restoreFactory();
 
   // Non-volatile memory: a text file, one "<id>,<parameters>" line per
-  // writable register (the per-port ones as "<id>@<port>,..."), written to a
-  // temporary file and renamed so a crash never leaves half a file.
+  // writable register (the per-port ones as "<id>@<port>,..."), replaced
+  // through a FileReplacement so a crash never leaves half a file.
   protocol::Status save(const std::string& path) const;
   // Loads a file written by save(); on any error nothing is changed and the
   // message names the line and what was wrong with it.  A missing file is
