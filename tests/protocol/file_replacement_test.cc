@@ -1,4 +1,4 @@
-// Every file vnstack writes replaces its path only when complete: a write
+// A result file replaces its path only when complete: a write
 // that fails half way leaves the previous file as it was and no partial file.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-// An output file that takes its path only when it is complete.  Every file
-// vnstack writes (vn-estimator's --out LCM log and .nav file, vn-calib's
-// calibration YAML, vn-sim's non-volatile settings) is written as
+// An output file that takes its path only when it is complete.  The results
+// that replace a previous one (vn-estimator's --out LCM log and .nav file,
+// vn-calib's calibration YAML, vn-sim's non-volatile settings) are written as
 // PATH.partial beside PATH (the same folder, so the rename is atomic) and
 // renamed onto PATH by commit().  Destroyed uncommitted (an input that fails
 // to read half way, a full disk, a crash's unwinding) it removes the partial
