@@ -178,7 +178,7 @@ BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
 
 // `--log` and `--log --out` with the covariance propagated every 40 ms / 100 ms
 // (navigator.covariance_interval; the default is 40 ms): the accuracy cost
-// of the coarser step is in the README's speed section.
+// of the coarser step is in docs/estimator-speed.md (session 5).
 void logFileCovarianceInterval(benchmark::State& state) {
   vn::estimator::EstimatorConfig config;
   config.navigator.covariance_interval = static_cast<double>(state.range(0)) * 1e-3;
