@@ -6,7 +6,8 @@ navigator:                     # the INS filter's options, every one in estimato
   handover_blend_time: 2.0     #   s the attitude output blends in the new filter after an AHRS <-> INS hand-over (0: off)
   land_vehicle: false          #   a car: zero lateral/vertical body velocity as a pseudo-measurement (body axes = vehicle's)
   land_vehicle_lateral_sigma: 0.1   # m/s, side slip and the axle lever arm in turns
-  land_vehicle_vertical_sigma: 0.3  # m/s, suspension, pitch while braking
+  land_vehicle_vertical_sigma: 0.03 # m/s, suspension at steady speed
+  land_vehicle_pitch_per_accel: 1.0 # deg per m/s^2: the vertical sigma grows by speed x |forward accel| x this (squat, dive)
   land_vehicle_interval: 0.1        # s between constraint updates
   land_vehicle_without_gnss: true   # only while GNSS is out (false: always, also sharpens heading)
   land_vehicle_after_fix_gap: 0.5   # s without a fix before "GNSS is out"

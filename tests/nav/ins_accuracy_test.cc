@@ -301,32 +301,6 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
   }
 }
 
-// The outage test below on six seeds, with the land-vehicle constraint.
-// DISABLED (not met on every seed): worst horizontal error 1.57, 2.21, 3.21,
-// 1.99, 3.53, 6.89 m for seeds 1-6 (without the constraint 8.84, 2.84, 5.64,
-// 3.67, 3.34, 7.27 m).  Seed 6's second outage ends with a 0.23 deg pitch
-// error, an along-track drift no velocity constraint bounds (that needs an
-// odometer); with the simulated gyro in-run bias (Gauss-Markov, 16 deg/h
-// sigma, 100 s) set to zero it is 5.07 m without the constraint.
-TEST(InsAccuracy, DISABLED_ThirtySecondOutagesOnSixSeedsWithTheLandVehicleConstraint) {
-  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
-    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
-    NavigatorOptions o = navOptions(c);
-    o.land_vehicle = true;
-    const RunResult r = runNavigator(c, o, HarnessOptions{});
-    double worst = 0.0, after = 0.0;
-    for (const Epoch& e : r.epochs) {
-      if (e.in_outage) worst = std::max(worst, e.pos_err.head<2>().norm());
-      if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) after = std::max(after, e.pos_err.head<2>().norm());
-    }
-    std::printf("outages, land vehicle, seed %d: worst %.2f m in the outages, %.2f m from 10 s after\n",
-                static_cast<int>(seed), worst, after);
-    std::fflush(stdout);
-    EXPECT_LE(worst, 5.0) << "seed " << seed;
-    EXPECT_LE(after, 1.05) << "seed " << seed;
-  }
-}
-
 TEST(InsAccuracy, DriveFilterIsConsistent) {
   const auto c = config(driveYaml(240.0, 2));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
@@ -337,31 +311,43 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
   EXPECT_GE(s.nees_att, 0.9) << "target: attitude NEES inside its 95 % interval >= 90 % of the run";
 }
 
-// 30 s outages during the drive's manoeuvres with the land-vehicle
-// constraint on (navigator option land_vehicle, vehicle_constraint_update.h:
-// a car's body velocity has no lateral or vertical part, used while GNSS is
-// out).  Measured (seed 3): worst 3.21 m in the outages, 0.37 m from 10 s
-// after the return.  Without the constraint it is 5.64 m, not met: the
+// 30 s outages during the drive's manoeuvres (turns, braking, stops) with the
+// land-vehicle constraint on (navigator option land_vehicle,
+// vehicle_constraint_update.h: a car's body velocity has no lateral or
+// vertical part, used while GNSS is out), on six seeds.  Measured worst
+// horizontal error in the outages, seeds 1-6: 2.24, 1.15, 1.29, 1.81, 1.89,
+// 4.40 m; from 10 s after the return 0.32, 0.32, 0.37, 0.37, 0.38, 0.46 m.
+// Session 8: the vertical sigma went from 0.3 to 0.03 m/s with the squat
+// term (land_vehicle_pitch_per_accel 1 deg per m/s^2, tuned on seeds 1-3,
+// seeds 4-6 held out); before, 1.57, 2.21, 3.21, 1.99, 3.53, 6.89 m: seed 6's
+// second outage ended with a 0.23 deg pitch error (a y-gyro bias 20 deg/h
+// off), which 0.3 m/s could not see -- vn-sim's body vertical velocity is
+// 0.01 m/s RMS at steady speed and speed x 0.3 deg x forward acceleration
+// (up to 0.35 m/s) in squat and dive, so a tight sigma needs that term.
+// Without the constraint: 8.84, 2.84, 5.64, 3.67, 3.34, 7.27 m, not met: the
 // error budget (DISABLED_ErrorBudgetOutagesBySource) puts it on the
-// simulated in-run biases (with them zero the second outage gives 2.70 m,
-// the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.  Other seeds: the DISABLED six-seed test above.
+// simulated in-run biases (seed 3 with them zero: the second outage 2.70 m,
+// the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.
 TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
-  const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
-  NavigatorOptions o = navOptions(c);
-  o.land_vehicle = true;
-  const RunResult r = runNavigator(c, o, HarnessOptions{});
-  double worst_outage = 0.0, worst_after = 0.0;
-  for (const Epoch& e : r.epochs) {
-    const double h = e.pos_err.head<2>().norm();
-    if (e.in_outage) worst_outage = std::max(worst_outage, h);
-    // Re-converged: back within three times the steady-state target from 10 s after the return.
-    const bool settled = (e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0;
-    if (settled) worst_after = std::max(worst_after, h);
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+    NavigatorOptions o = navOptions(c);
+    o.land_vehicle = true;
+    const RunResult r = runNavigator(c, o, HarnessOptions{});
+    double worst_outage = 0.0, worst_after = 0.0;
+    for (const Epoch& e : r.epochs) {
+      const double h = e.pos_err.head<2>().norm();
+      if (e.in_outage) worst_outage = std::max(worst_outage, h);
+      // Re-converged: back within three times the steady-state target from 10 s after the return.
+      const bool settled = (e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0;
+      if (settled) worst_after = std::max(worst_after, h);
+    }
+    std::printf("outages, land vehicle, seed %d: worst horizontal error during 30 s outages %.2f m, worst 10 s after return %.2f m\n",
+                static_cast<int>(seed), worst_outage, worst_after);
+    std::fflush(stdout);
+    EXPECT_LE(worst_outage, 5.0) << "seed " << seed << ": target: horizontal error <= 5 m at every instant of a 30 s outage";
+    EXPECT_LE(worst_after, 1.05) << "seed " << seed << ": target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
   }
-  std::printf("outages: worst horizontal error during 30 s outages %.2f m, worst 10 s after return %.2f m\n",
-              worst_outage, worst_after);
-  EXPECT_LE(worst_outage, 5.0) << "target: horizontal error <= 5 m at every instant of a 30 s outage";
-  EXPECT_LE(worst_after, 1.05) << "target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
 }
 
 // DISABLED until met: horizontal 0.62 m, vertical 0.35 m, velocity 0.116 m/s,

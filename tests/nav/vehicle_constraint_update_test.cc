@@ -68,7 +68,8 @@ TEST(LandVehicleConstraint, OffByDefaultAndReadFromYaml) {
   EXPECT_FALSE(d.land_vehicle) << "a generic INS must not assume a car";
   auto o = navigatorOptionsFromYaml(YAML::Load(
       "{land_vehicle: true, land_vehicle_lateral_sigma: 0.05, land_vehicle_vertical_sigma: 0.2, "
-      "land_vehicle_interval: 0.2, land_vehicle_without_gnss: false, land_vehicle_after_fix_gap: 1.5}"));
+      "land_vehicle_interval: 0.2, land_vehicle_without_gnss: false, land_vehicle_after_fix_gap: 1.5, "
+      "land_vehicle_pitch_per_accel: 0.5}"));
   ASSERT_TRUE(o.ok()) << o.message();
   EXPECT_TRUE(o->land_vehicle);
   EXPECT_EQ(o->land_vehicle_lateral_sigma, 0.05);
@@ -76,6 +77,9 @@ TEST(LandVehicleConstraint, OffByDefaultAndReadFromYaml) {
   EXPECT_EQ(o->land_vehicle_interval, 0.2);
   EXPECT_FALSE(o->land_vehicle_without_gnss);
   EXPECT_EQ(o->land_vehicle_after_fix_gap, 1.5);
+  EXPECT_EQ(o->land_vehicle_pitch_per_accel, 0.5);
+  auto zero = navigatorOptionsFromYaml(YAML::Load("{land_vehicle_pitch_per_accel: 0}"));
+  ASSERT_TRUE(zero.ok()) << "0: a constant vertical sigma";
   auto bad = navigatorOptionsFromYaml(YAML::Load("{land_vehicle_lateral_sigma: 0}"));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.message().find("land_vehicle_lateral_sigma"), std::string::npos) << bad.message();

@@ -142,6 +142,7 @@ class InsNavigator final : public Navigator {
     baro_n_ = 0;
     baro_t_ = 0.0;
     vehicle_t_ = 0.0;
+    vehicle_vx_valid_ = false;
     baro_initialized_ = false;
     ref_valid_ = false;
     ref_time_ = -1e300;
@@ -863,11 +864,26 @@ class InsNavigator final : public Navigator {
   // filter tracks; with land_vehicle_without_gnss only while no fix came for
   // land_vehicle_after_fix_gap s.
   void landVehicleUpdate() {
+    const double interval = vehicle_t_;
     vehicle_t_ = 0.0;
-    if (!o_.land_vehicle || mode_ == InsMode::kAligning || mode_ == InsMode::kNotTracking) return;
+    if (!o_.land_vehicle || mode_ == InsMode::kAligning || mode_ == InsMode::kNotTracking) {
+      vehicle_vx_valid_ = false;
+      return;
+    }
+    // The forward acceleration over the last interval: the body pitches with
+    // it (squat and dive), which gives the body velocity a vertical part of
+    // speed x pitch that the constraint's vertical sigma must cover.
+    const double v_x = (x_.q_nb.conjugate() * x_.v_n).x();
+    const bool have_accel = vehicle_vx_valid_ && interval > 0.0;
+    const double a_x = have_accel ? (v_x - vehicle_vx_) / interval : 0.0;
+    vehicle_vx_ = v_x;
+    vehicle_vx_valid_ = true;
+    if (!have_accel) return;
     if (o_.land_vehicle_without_gnss && ever_fix_ && last_imu_time_ - last_fix_imu_time_ < o_.land_vehicle_after_fix_gap) return;
     propagateCovariance();
-    const Measurement<2> m = landVehicleMeasurement(x_, o_.land_vehicle_lateral_sigma, o_.land_vehicle_vertical_sigma);
+    const double squat = o_.land_vehicle_pitch_per_accel * kDeg * std::abs(v_x * a_x);
+    const Measurement<2> m =
+        landVehicleMeasurement(x_, o_.land_vehicle_lateral_sigma, std::hypot(o_.land_vehicle_vertical_sigma, squat));
     const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
     if (d2 < 0.0 || d2 > 13.82) return;  // chi-square, 2 dof, 99.9 %
     applyUpdate(m);
@@ -1042,6 +1058,8 @@ class InsNavigator final : public Navigator {
   double baro_t_ = 0.0;
   bool baro_initialized_ = false;
   double vehicle_t_ = 0.0;
+  double vehicle_vx_ = 0.0;  // m/s, forward body velocity at the last constraint interval
+  bool vehicle_vx_valid_ = false;
 
   bool kmd_ = false, kad_ = false;
   bool imu_error_ = false, mag_error_ = false, gnss_error_ = false;
@@ -1096,6 +1114,7 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"land_vehicle", boolean(o.land_vehicle)},
       {"land_vehicle_lateral_sigma", positive(o.land_vehicle_lateral_sigma)},
       {"land_vehicle_vertical_sigma", positive(o.land_vehicle_vertical_sigma)},
+      {"land_vehicle_pitch_per_accel", nonneg(o.land_vehicle_pitch_per_accel)},
       {"land_vehicle_interval", positive(o.land_vehicle_interval)},
       {"land_vehicle_without_gnss", boolean(o.land_vehicle_without_gnss)},
       {"land_vehicle_after_fix_gap", positive(o.land_vehicle_after_fix_gap)},

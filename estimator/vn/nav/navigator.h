@@ -66,7 +66,17 @@ struct NavigatorOptions {
   // boat or aircraft).  Bounds the cross-track drift in GNSS outages.
   bool land_vehicle = false;
   double land_vehicle_lateral_sigma = 0.1;   // m/s, side slip and the axle lever arm in turns
-  double land_vehicle_vertical_sigma = 0.3;  // m/s, suspension and the pitch of braking at speed
+  // Vertical: the suspension's motion at steady speed (vn-sim's drive: 0.01
+  // m/s RMS), tight enough that a pitch error shows against the baro-held
+  // vertical velocity (speed x pitch: 0.02 m/s for 0.1 deg at 12 m/s).  The
+  // body also pitches with the forward acceleration (squat, dive: a car
+  // about 0.3 deg per m/s^2), which gives the body velocity a vertical part
+  // of speed x that pitch; the sigma grows by speed x |forward accel| x
+  // land_vehicle_pitch_per_accel.  That error is one sign for a whole
+  // manoeuvre, not independent per update, so the figure is a bound above a
+  // car's (3x), not its value.
+  double land_vehicle_vertical_sigma = 0.03;   // m/s
+  double land_vehicle_pitch_per_accel = 1.0;   // deg per m/s^2 of forward acceleration
   double land_vehicle_interval = 0.1;        // s between constraint updates
   bool land_vehicle_without_gnss = true;     // only while GNSS is out (no fix for land_vehicle_after_fix_gap)
   double land_vehicle_after_fix_gap = 0.5;   // s
