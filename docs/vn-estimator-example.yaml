@@ -11,6 +11,11 @@ navigator:                     # the INS filter's options, every one in estimato
   land_vehicle_interval: 0.1        # s between constraint updates
   land_vehicle_without_gnss: true   # only while GNSS is out (false: always, also sharpens heading)
   land_vehicle_after_fix_gap: 0.5   # s without a fix before "GNSS is out"
+  zero_velocity: false         #   detect rest from the IMU (its noise alone) and measure zero velocity
+  zero_velocity_window: 0.5    #   s per detector window (two still windows in a row = at rest)
+  zero_velocity_threshold: 1.3 #   x the detector statistic's at-rest value (raise it for an IMU an idling engine shakes)
+  zero_velocity_sigma: 0.01    #   m/s
+  zero_velocity_max_speed: 0.5 #   m/s: a faster INS is not at rest whatever the IMU reads
 # heave:                       # register 116's parameters: see estimator/vn/nav/heave_filter.h
 #   delay: 50                  #   s
 heave_enabled: true            # run the heave filter, publish HEAVE

@@ -328,6 +328,7 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
 // error budget (DISABLED_ErrorBudgetOutagesBySource) puts it on the
 // simulated in-run biases (seed 3 with them zero: the second outage 2.70 m,
 // the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.
+// With the zero-velocity update as well: DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate.
 TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
   for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
     const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
@@ -347,6 +348,39 @@ TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSecon
     std::fflush(stdout);
     EXPECT_LE(worst_outage, 5.0) << "seed " << seed << ": target: horizontal error <= 5 m at every instant of a 30 s outage";
     EXPECT_LE(worst_after, 1.05) << "seed " << seed << ": target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
+  }
+}
+
+// The same six seeds with the zero-velocity update (navigator option
+// zero_velocity, zero_velocity_update.h) -- with and without the land-vehicle
+// constraint; run by hand (DISABLED_ only for the suite's time: 12 runs).
+// Measured worst horizontal error in the outages, seeds 1-6: with both
+// 0.57, 1.19, 1.41, 1.71, 2.07, 2.84 m (0.32-0.56 m from 10 s after); with
+// the zero-velocity update alone 8.71, 2.18, 5.74, 3.26, 3.48, 7.20 m (seeds
+// 1, 3, 6 not met).  The cars stop in some outages (seed 1 at 85-94 s, seed
+// 6 at 193-202 s): at rest the velocity error the outage built (0.1-0.3
+// m/s) no longer moves the position.  Alone it cannot stop what the gyro's
+// in-run bias does to the tilt while the car moves.
+TEST(InsAccuracy, DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate) {
+  for (bool land_vehicle : {true, false}) {
+    for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+      const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+      NavigatorOptions o = navOptions(c);
+      o.land_vehicle = land_vehicle;
+      o.zero_velocity = true;
+      const RunResult r = runNavigator(c, o, HarnessOptions{});
+      double worst_outage = 0.0, worst_after = 0.0;
+      for (const Epoch& e : r.epochs) {
+        const double h = e.pos_err.head<2>().norm();
+        if (e.in_outage) worst_outage = std::max(worst_outage, h);
+        if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) worst_after = std::max(worst_after, h);
+      }
+      std::printf("outages, zero velocity%s, seed %d: worst %.2f m in the outages, %.2f m from 10 s after\n",
+                  land_vehicle ? " + land vehicle" : "", static_cast<int>(seed), worst_outage, worst_after);
+      std::fflush(stdout);
+      EXPECT_LE(worst_outage, 5.0) << "seed " << seed << (land_vehicle ? " with the land-vehicle constraint" : "");
+      EXPECT_LE(worst_after, 1.05) << "seed " << seed;
+    }
   }
 }
 

@@ -23,6 +23,7 @@
 #include "vn/nav/rotations.h"
 #include "vn/nav/vehicle_constraint_update.h"
 #include "vn/nav/wgs84.h"
+#include "vn/nav/zero_velocity_update.h"
 
 namespace vn::nav {
 namespace {
@@ -97,7 +98,9 @@ class InsNavigator final : public Navigator {
         align_(AlignmentOptions{o.alignment_level_time, 0.02, 0.2, o.alignment_min_speed,
                                 o.alignment_position_fit_time}),
         ahrs_(o.ahrs),
-        mag_variance_(std::pow(o.mag_heading_sigma * kDeg, 2), 50.0) {
+        mag_variance_(std::pow(o.mag_heading_sigma * kDeg, 2), 50.0),
+        still_(o.gyro_noise_density * kDeg, o.accel_noise_density * kMg, o.zero_velocity_window,
+               o.zero_velocity_threshold) {
     const double gyro_bias_sigma = o.gyro_bias_instability * kDeg / 3600.0 / kGaussMarkovAllanPeak;
     const double accel_bias_sigma = o.accel_bias_instability * kMg / kGaussMarkovAllanPeak;
     noise_.angle_random_walk = o.gyro_noise_density * kDeg;
@@ -143,6 +146,8 @@ class InsNavigator final : public Navigator {
     baro_t_ = 0.0;
     vehicle_t_ = 0.0;
     vehicle_vx_valid_ = false;
+    still_.reset();
+    was_still_ = false;
     baro_initialized_ = false;
     ref_valid_ = false;
     ref_time_ = -1e300;
@@ -326,6 +331,7 @@ class InsNavigator final : public Navigator {
     if (baro_t_ >= o_.baro_interval) baroUpdate();
     vehicle_t_ += imu.dt;
     if (vehicle_t_ >= o_.land_vehicle_interval) landVehicleUpdate();
+    if (o_.zero_velocity && still_.add(w_ib_, f_b_, imu.dt)) zeroVelocityUpdate();
 
     updateMode();
     sol_dirty_ = true;
@@ -889,6 +895,25 @@ class InsNavigator final : public Navigator {
     applyUpdate(m);
   }
 
+  // At rest (zero_velocity_update.h): two still detector windows in a row
+  // and a slow INS; once tracking.  Zero velocity only: the zero-rate update
+  // (the gyro biases measured at rest) was tried and dropped -- the last
+  // windows of a stop that the detector takes for rest still carry the pitch
+  // rate of the suspension settling (0.3 deg per m/s^2 times the jerk, up to
+  // 0.1 deg/s), which the rate update, with the white-noise sigma of a mean
+  // of 400 samples (0.005 deg/s), wrote into the biases: seeds 1-3 worst
+  // outage 6.16, 11.01, 1.76 m against 0.57, 1.19, 1.41 without it.
+  void zeroVelocityUpdate() {
+    const bool still = still_.still() && was_still_;
+    was_still_ = still_.still();
+    if (!still || mode_ == InsMode::kAligning || mode_ == InsMode::kNotTracking) return;
+    if (x_.v_n.norm() > o_.zero_velocity_max_speed) return;
+    propagateCovariance();
+    const Measurement<3> m = zeroVelocityMeasurement(x_, o_.zero_velocity_sigma);
+    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+    if (d2 >= 0.0 && d2 < 16.27) applyUpdate(m);  // chi-square, 3 dof, 99.9 %
+  }
+
   // ---------------------------------------------------------------- modes and outputs
   void updateMode() {
     if (!running_) {
@@ -1058,6 +1083,8 @@ class InsNavigator final : public Navigator {
   double baro_t_ = 0.0;
   bool baro_initialized_ = false;
   double vehicle_t_ = 0.0;
+  StationaryDetector still_;
+  bool was_still_ = false;  // the previous detector window was still
   double vehicle_vx_ = 0.0;  // m/s, forward body velocity at the last constraint interval
   bool vehicle_vx_valid_ = false;
 
@@ -1118,6 +1145,11 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"land_vehicle_interval", positive(o.land_vehicle_interval)},
       {"land_vehicle_without_gnss", boolean(o.land_vehicle_without_gnss)},
       {"land_vehicle_after_fix_gap", positive(o.land_vehicle_after_fix_gap)},
+      {"zero_velocity", boolean(o.zero_velocity)},
+      {"zero_velocity_window", positive(o.zero_velocity_window)},
+      {"zero_velocity_threshold", positive(o.zero_velocity_threshold)},
+      {"zero_velocity_sigma", positive(o.zero_velocity_sigma)},
+      {"zero_velocity_max_speed", positive(o.zero_velocity_max_speed)},
       {"use_mag", boolean(o.use_mag)},
       {"mag_heading_sigma", positive(o.mag_heading_sigma)},
       {"mag_interval", positive(o.mag_interval)},

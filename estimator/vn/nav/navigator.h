@@ -81,6 +81,19 @@ struct NavigatorOptions {
   bool land_vehicle_without_gnss = true;     // only while GNSS is out (no fix for land_vehicle_after_fix_gap)
   double land_vehicle_after_fix_gap = 0.5;   // s
 
+  // A vehicle at rest (zero_velocity_update.h): when the IMU reads only its
+  // white noise for two windows in a row (the SHOE statistic under
+  // zero_velocity_threshold x its at-rest value) and the INS speed is below
+  // zero_velocity_max_speed, zero velocity is measured at the end of every
+  // still window.  Off by default: an IMU that an idling engine shakes never
+  // reads as still at the datasheet noise (then raise the threshold), and a
+  // smooth creep below ~0.3 m/s reads as rest (the IMU cannot tell).
+  bool zero_velocity = false;
+  double zero_velocity_window = 0.5;         // s per detector window
+  double zero_velocity_threshold = 1.3;      // x the statistic's at-rest value (6)
+  double zero_velocity_sigma = 0.01;         // m/s per axis
+  double zero_velocity_max_speed = 0.5;      // m/s
+
   // Magnetometer heading (when samples carry mag and the WMM is given).
   bool use_mag = true;
   double mag_heading_sigma = 2.0;           // deg, nominal; adapts upwards to the innovation statistics
