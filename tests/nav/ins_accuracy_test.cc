@@ -120,6 +120,29 @@ TEST(InsAccuracy, DISABLED_DriveWithGnssMagAndBaroMeetsTheTargets) {
   }
 }
 
+// The drive with the land-vehicle constraint applied always, also while
+// GNSS is there (land_vehicle_without_gnss: false), seeds 1-3.  DISABLED:
+// not every tilt target is met.  Measured (session 8, vertical sigma 0.03
+// m/s with the squat term): pitch 0.0200 / 0.0201 / 0.0172 deg, roll 0.0696 /
+// 0.0181 / 0.0311 deg, heading 0.052 / 0.042 / 0.039 deg, attitude NEES
+// 0.37 / 0.97 / 0.97 (with 0.3 m/s: 0.021/0.052, 0.025/0.021, 0.034/0.026 deg
+// tilt, heading 0.052 / 0.041 / 0.038 deg).  Seed 1's roll is the
+// accelerometer-misalignment offset (-S_a(2,1) = -0.083 deg), which the
+// tighter vertical constraint now pulls harder on.
+TEST(InsAccuracy, DISABLED_DriveWithTheLandVehicleConstraintAlwaysOn) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const auto c = config(driveYaml(240.0, seed));
+    NavigatorOptions o = navOptions(c);
+    o.land_vehicle = true;
+    o.land_vehicle_without_gnss = false;
+    const RunResult r = runNavigator(c, o, HarnessOptions{});
+    EXPECT_FALSE(r.any_nan);
+    const Scores s = score(r, 60.0);
+    print(("drive, land-vehicle constraint always, seed " + std::to_string(seed)).c_str(), s);
+    expectTargets(s);
+  }
+}
+
 // The diagnosis above as a reproducible run: the same drive with an ideally
 // aligned accelerometer triad.  DISABLED: measured pitch 0.0215, roll 0.0288
 // deg RMS (still above 0.02); the rest met.
