@@ -120,6 +120,29 @@ TEST(InsAccuracy, DISABLED_DriveWithGnssMagAndBaroMeetsTheTargets) {
   }
 }
 
+// The drive with the land-vehicle constraint applied always, also while
+// GNSS is there (land_vehicle_without_gnss: false), seeds 1-3.  DISABLED:
+// not every tilt target is met.  Measured (session 8, vertical sigma 0.03
+// m/s with the squat term): pitch 0.0200 / 0.0201 / 0.0172 deg, roll 0.0696 /
+// 0.0181 / 0.0311 deg, heading 0.052 / 0.042 / 0.039 deg, attitude NEES
+// 0.37 / 0.97 / 0.97 (with 0.3 m/s: 0.021/0.052, 0.025/0.021, 0.034/0.026 deg
+// tilt, heading 0.052 / 0.041 / 0.038 deg).  Seed 1's roll is the
+// accelerometer-misalignment offset (-S_a(2,1) = -0.083 deg), which the
+// tighter vertical constraint now pulls harder on.
+TEST(InsAccuracy, DISABLED_DriveWithTheLandVehicleConstraintAlwaysOn) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const auto c = config(driveYaml(240.0, seed));
+    NavigatorOptions o = navOptions(c);
+    o.land_vehicle = true;
+    o.land_vehicle_without_gnss = false;
+    const RunResult r = runNavigator(c, o, HarnessOptions{});
+    EXPECT_FALSE(r.any_nan);
+    const Scores s = score(r, 60.0);
+    print(("drive, land-vehicle constraint always, seed " + std::to_string(seed)).c_str(), s);
+    expectTargets(s);
+  }
+}
+
 // The diagnosis above as a reproducible run: the same drive with an ideally
 // aligned accelerometer triad.  DISABLED: measured pitch 0.0215, roll 0.0288
 // deg RMS (still above 0.02); the rest met.
@@ -301,32 +324,6 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
   }
 }
 
-// The outage test below on six seeds, with the land-vehicle constraint.
-// DISABLED (not met on every seed): worst horizontal error 1.57, 2.21, 3.21,
-// 1.99, 3.53, 6.89 m for seeds 1-6 (without the constraint 8.84, 2.84, 5.64,
-// 3.67, 3.34, 7.27 m).  Seed 6's second outage ends with a 0.23 deg pitch
-// error, an along-track drift no velocity constraint bounds (that needs an
-// odometer); with the simulated gyro in-run bias (Gauss-Markov, 16 deg/h
-// sigma, 100 s) set to zero it is 5.07 m without the constraint.
-TEST(InsAccuracy, DISABLED_ThirtySecondOutagesOnSixSeedsWithTheLandVehicleConstraint) {
-  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
-    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
-    NavigatorOptions o = navOptions(c);
-    o.land_vehicle = true;
-    const RunResult r = runNavigator(c, o, HarnessOptions{});
-    double worst = 0.0, after = 0.0;
-    for (const Epoch& e : r.epochs) {
-      if (e.in_outage) worst = std::max(worst, e.pos_err.head<2>().norm());
-      if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) after = std::max(after, e.pos_err.head<2>().norm());
-    }
-    std::printf("outages, land vehicle, seed %d: worst %.2f m in the outages, %.2f m from 10 s after\n",
-                static_cast<int>(seed), worst, after);
-    std::fflush(stdout);
-    EXPECT_LE(worst, 5.0) << "seed " << seed;
-    EXPECT_LE(after, 1.05) << "seed " << seed;
-  }
-}
-
 TEST(InsAccuracy, DriveFilterIsConsistent) {
   const auto c = config(driveYaml(240.0, 2));
   const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
@@ -337,31 +334,77 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
   EXPECT_GE(s.nees_att, 0.9) << "target: attitude NEES inside its 95 % interval >= 90 % of the run";
 }
 
-// 30 s outages during the drive's manoeuvres with the land-vehicle
-// constraint on (navigator option land_vehicle, vehicle_constraint_update.h:
-// a car's body velocity has no lateral or vertical part, used while GNSS is
-// out).  Measured (seed 3): worst 3.21 m in the outages, 0.37 m from 10 s
-// after the return.  Without the constraint it is 5.64 m, not met: the
+// 30 s outages during the drive's manoeuvres (turns, braking, stops) with the
+// land-vehicle constraint on (navigator option land_vehicle,
+// vehicle_constraint_update.h: a car's body velocity has no lateral or
+// vertical part, used while GNSS is out), on six seeds.  Measured worst
+// horizontal error in the outages, seeds 1-6: 2.24, 1.15, 1.29, 1.81, 1.89,
+// 4.40 m; from 10 s after the return 0.32, 0.32, 0.37, 0.37, 0.38, 0.46 m.
+// Session 8: the vertical sigma went from 0.3 to 0.03 m/s with the squat
+// term (land_vehicle_pitch_per_accel 1 deg per m/s^2, tuned on seeds 1-3,
+// seeds 4-6 held out); before, 1.57, 2.21, 3.21, 1.99, 3.53, 6.89 m: seed 6's
+// second outage ended with a 0.23 deg pitch error (a y-gyro bias 20 deg/h
+// off), which 0.3 m/s could not see -- vn-sim's body vertical velocity is
+// 0.01 m/s RMS at steady speed and speed x 0.3 deg x forward acceleration
+// (up to 0.35 m/s) in squat and dive, so a tight sigma needs that term.
+// Without the constraint: 8.84, 2.84, 5.64, 3.67, 3.34, 7.27 m, not met: the
 // error budget (DISABLED_ErrorBudgetOutagesBySource) puts it on the
-// simulated in-run biases (with them zero the second outage gives 2.70 m,
-// the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.  Other seeds: the DISABLED six-seed test above.
+// simulated in-run biases (seed 3 with them zero: the second outage 2.70 m,
+// the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.
+// With the zero-velocity update as well: DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate.
 TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
-  const auto c = config(driveYaml(260.0, 3, ", outages: [\"90:30\", \"170:30\"]"));
-  NavigatorOptions o = navOptions(c);
-  o.land_vehicle = true;
-  const RunResult r = runNavigator(c, o, HarnessOptions{});
-  double worst_outage = 0.0, worst_after = 0.0;
-  for (const Epoch& e : r.epochs) {
-    const double h = e.pos_err.head<2>().norm();
-    if (e.in_outage) worst_outage = std::max(worst_outage, h);
-    // Re-converged: back within three times the steady-state target from 10 s after the return.
-    const bool settled = (e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0;
-    if (settled) worst_after = std::max(worst_after, h);
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+    NavigatorOptions o = navOptions(c);
+    o.land_vehicle = true;
+    const RunResult r = runNavigator(c, o, HarnessOptions{});
+    double worst_outage = 0.0, worst_after = 0.0;
+    for (const Epoch& e : r.epochs) {
+      const double h = e.pos_err.head<2>().norm();
+      if (e.in_outage) worst_outage = std::max(worst_outage, h);
+      // Re-converged: back within three times the steady-state target from 10 s after the return.
+      const bool settled = (e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0;
+      if (settled) worst_after = std::max(worst_after, h);
+    }
+    std::printf("outages, land vehicle, seed %d: worst horizontal error during 30 s outages %.2f m, worst 10 s after return %.2f m\n",
+                static_cast<int>(seed), worst_outage, worst_after);
+    std::fflush(stdout);
+    EXPECT_LE(worst_outage, 5.0) << "seed " << seed << ": target: horizontal error <= 5 m at every instant of a 30 s outage";
+    EXPECT_LE(worst_after, 1.05) << "seed " << seed << ": target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
   }
-  std::printf("outages: worst horizontal error during 30 s outages %.2f m, worst 10 s after return %.2f m\n",
-              worst_outage, worst_after);
-  EXPECT_LE(worst_outage, 5.0) << "target: horizontal error <= 5 m at every instant of a 30 s outage";
-  EXPECT_LE(worst_after, 1.05) << "target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
+}
+
+// The same six seeds with the zero-velocity update (navigator option
+// zero_velocity, zero_velocity_update.h) -- with and without the land-vehicle
+// constraint; run by hand (DISABLED_ only for the suite's time: 12 runs).
+// Measured worst horizontal error in the outages, seeds 1-6: with both
+// 0.57, 1.19, 1.41, 1.71, 2.07, 2.84 m (0.32-0.56 m from 10 s after); with
+// the zero-velocity update alone 8.71, 2.18, 5.74, 3.26, 3.48, 7.20 m (seeds
+// 1, 3, 6 not met).  The cars stop in some outages (seed 1 at 85-94 s, seed
+// 6 at 193-202 s): at rest the velocity error the outage built (0.1-0.3
+// m/s) no longer moves the position.  Alone it cannot stop what the gyro's
+// in-run bias does to the tilt while the car moves.
+TEST(InsAccuracy, DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate) {
+  for (bool land_vehicle : {true, false}) {
+    for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+      const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+      NavigatorOptions o = navOptions(c);
+      o.land_vehicle = land_vehicle;
+      o.zero_velocity = true;
+      const RunResult r = runNavigator(c, o, HarnessOptions{});
+      double worst_outage = 0.0, worst_after = 0.0;
+      for (const Epoch& e : r.epochs) {
+        const double h = e.pos_err.head<2>().norm();
+        if (e.in_outage) worst_outage = std::max(worst_outage, h);
+        if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) worst_after = std::max(worst_after, h);
+      }
+      std::printf("outages, zero velocity%s, seed %d: worst %.2f m in the outages, %.2f m from 10 s after\n",
+                  land_vehicle ? " + land vehicle" : "", static_cast<int>(seed), worst_outage, worst_after);
+      std::fflush(stdout);
+      EXPECT_LE(worst_outage, 5.0) << "seed " << seed << (land_vehicle ? " with the land-vehicle constraint" : "");
+      EXPECT_LE(worst_after, 1.05) << "seed " << seed;
+    }
+  }
 }
 
 // DISABLED until met: horizontal 0.62 m, vertical 0.35 m, velocity 0.116 m/s,

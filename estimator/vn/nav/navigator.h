@@ -66,10 +66,33 @@ struct NavigatorOptions {
   // boat or aircraft).  Bounds the cross-track drift in GNSS outages.
   bool land_vehicle = false;
   double land_vehicle_lateral_sigma = 0.1;   // m/s, side slip and the axle lever arm in turns
-  double land_vehicle_vertical_sigma = 0.3;  // m/s, suspension and the pitch of braking at speed
+  // Vertical: the suspension's motion at steady speed (vn-sim's drive: 0.01
+  // m/s RMS), tight enough that a pitch error shows against the baro-held
+  // vertical velocity (speed x pitch: 0.02 m/s for 0.1 deg at 12 m/s).  The
+  // body also pitches with the forward acceleration (squat, dive: a car
+  // about 0.3 deg per m/s^2), which gives the body velocity a vertical part
+  // of speed x that pitch; the sigma grows by speed x |forward accel| x
+  // land_vehicle_pitch_per_accel.  That error is one sign for a whole
+  // manoeuvre, not independent per update, so the figure is a bound above a
+  // car's (3x), not its value.
+  double land_vehicle_vertical_sigma = 0.03;   // m/s
+  double land_vehicle_pitch_per_accel = 1.0;   // deg per m/s^2 of forward acceleration
   double land_vehicle_interval = 0.1;        // s between constraint updates
   bool land_vehicle_without_gnss = true;     // only while GNSS is out (no fix for land_vehicle_after_fix_gap)
   double land_vehicle_after_fix_gap = 0.5;   // s
+
+  // A vehicle at rest (zero_velocity_update.h): when the IMU reads only its
+  // white noise for two windows in a row (the SHOE statistic under
+  // zero_velocity_threshold x its at-rest value) and the INS speed is below
+  // zero_velocity_max_speed, zero velocity is measured at the end of every
+  // still window.  Off by default: an IMU that an idling engine shakes never
+  // reads as still at the datasheet noise (then raise the threshold), and a
+  // smooth creep below ~0.3 m/s reads as rest (the IMU cannot tell).
+  bool zero_velocity = false;
+  double zero_velocity_window = 0.5;         // s per detector window
+  double zero_velocity_threshold = 1.3;      // x the statistic's at-rest value (6)
+  double zero_velocity_sigma = 0.01;         // m/s per axis
+  double zero_velocity_max_speed = 0.5;      // m/s
 
   // Magnetometer heading (when samples carry mag and the WMM is given).
   bool use_mag = true;
