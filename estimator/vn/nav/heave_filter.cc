@@ -12,6 +12,7 @@ namespace {
 constexpr double kPi = 3.141592653589793;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kDecimatedStep = 0.05;  // s: 20 Hz for the delayed heave (waves are below 1 Hz)
+constexpr double kKalmanStep = 0.01;     // s: ~100 Hz for the real-time oscillator filter (see updateKalman)
 constexpr double kShortestPeriod = 1.0;  // s, the tracker's lower bound
 constexpr double kMaxGap = 1.0;          // s without samples restarts the filter
 constexpr double kMinFitTime = 30.0;     // s of delayed heave before the fit replaces the blend
@@ -178,6 +179,8 @@ void HeaveFilter::reset() {
   peak_ = 0.0;
   was_positive_ = false;
   block_sum_ = block_time_ = block_bias_ = 0.0;
+  step_sum_ = step_dt_ = 0.0;
+  step_time_ = step_heave_ = step_rate_ = step_accel_ = 0.0;
   ring_head_ = ring_count_ = 0;
   if (enabled_) wiener_.reset();
   window_bias_ = 0.0;
@@ -314,71 +317,17 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   elapsed_ += dt;
 
   // The mean of the input is sensor bias (wave acceleration averages to zero):
-  // a running mean at first, then exponential.
+  // a running mean at first, then exponential.  Per sample: it is removed
+  // from the delayed heave's blocks, which stay exact at any step.
   const double tau = std::min(options_.bias_time_constant, elapsed_);
   bias_ += dt / tau * (accel_down - bias_);
   const double a = accel_down - bias_;
 
-  // The chain sees the input with the bias estimate removed (a bias left in
-  // it rests as b / w_c^5 and rings at every change of w_c): before the first
-  // delayed window the running mean, after it the window's own (see
-  // computeDelayed), which does not wander with the waves.
-  const double raw = accel_down - (have_window_bias_ ? window_bias_ : bias_);
-  const auto step = [raw, dt](Chain& c, double w) {
-    double* x = c.x;
-    const double w2 = w * w, w3 = w2 * w;
-    const double x5 = raw - 5.0 * w * x[4] - 10.0 * w2 * x[3] - 10.0 * w3 * x[2] - 5.0 * w2 * w2 * x[1] -
-                      w3 * w2 * x[0];
-    x[4] += dt * x5;
-    x[3] += dt * x[4];
-    x[2] += dt * x[3];
-    x[1] += dt * x[2];
-    x[0] += dt * x[1];
-  };
-  // The adaptive cut-off follows the tracked period slowly: every change of
-  // w_c is a transient through the slow (s + w_c)^5 chain (a cut-off that
-  // moved with each zero crossing of an irregular sea kept the chain ringing:
-  // 27 cm RMS against 6 cm with it fixed, Hs 5 m Tp 10 s, noise-free input).
-  if (output_.valid) heave_ms_ += dt / kCutoffTimeConstant * (output_.heave * output_.heave - heave_ms_);
-  adaptive_cutoff_ += dt / kCutoffTimeConstant * (targetCutoff() - adaptive_cutoff_);
-  const double wh = cutoff(options_.heave_cutoff_freq);
-  const double wr = cutoff(options_.heave_rate_cutoff_freq);
-  // The chain runs only when it is the design (the Kalman filter needs none).
-  const bool kalman = useKalman();
-  if (!kalman) step(heave_chain_, wh);
-  if (!fitted_) blendCoefficients(wh, g_);
-  const double* h = heave_chain_.x;
-  const double c0 = g_[0] * wh * wh * wh, c1 = g_[1] * wh * wh, c2 = g_[2] * wh;
-  if (kalman) {
-    kalman_.update(dt, accel_down);
-    output_.heave = kalman_.heave();
-    updateMoments(dt, kalman_.heave(), kalman_.heaveRate(), kalman_.waveAcceleration());
+  if (useKalman()) {
+    updateKalman(time, dt, accel_down);
   } else {
-    output_.heave = h[3] + c2 * h[2] + c1 * h[1] + c0 * h[0];
+    updateChain(time, dt, accel_down);
   }
-  if (kalman && options_.heave_rate_cutoff_freq <= 0.0) {
-    output_.heave_rate = kalman_.heaveRate();
-  } else if (wr == wh) {
-    // The rate is s times the heave filter: the same coefficients one
-    // derivative up the same chain.
-    output_.heave_rate = h[4] + c2 * h[3] + c1 * h[2] + c0 * h[1];
-  } else {
-    // A rate cut-off of its own (register 116): the blend on its own chain.
-    step(rate_chain_, wr);
-    double gr[3];
-    blendCoefficients(wr, gr);
-    const double* r = rate_chain_.x;
-    output_.heave_rate = r[4] + gr[2] * wr * r[3] + gr[1] * wr * wr * r[2] + gr[0] * wr * wr * wr * r[1];
-  }
-  output_.time = time;
-  // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
-  output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
-  trackPeriod(time);
-  // The tracked period is the zero-crossing one in both designs (the wave
-  // model's centre is wave_frequency_ratio times its frequency).
-  output_.wave_period = kalman ? kTwoPi / std::clamp(zeroCrossingFrequency(), kTwoPi / options_.max_wave_period,
-                                                     kTwoPi / kShortestPeriod)
-                               : kTwoPi / omega0_;
   // No sea (a land vehicle: see HeaveOptions::sea_detection): the filters
   // keep running, so a sea that appears is followed at once, but what they
   // report is the terrain.
@@ -392,6 +341,8 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
   block_time_ += dt;
   // The block's centre (its delayed heave's time) is the sample half way in.
   if (!snapshot_taken_ && block_time_ + 0.5 * dt >= 0.5 * kDecimatedStep) {
+    const double* h = heave_chain_.x;
+    const double wh = cutoff(options_.heave_cutoff_freq);
     Snapshot& snap = snapshots_[blocks_ % snapshots_.size()];
     snap.q[0] = h[0] * wh * wh * wh;
     snap.q[1] = h[1] * wh * wh;
@@ -409,6 +360,7 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     // Lyapunov solve and a matrix exponential) once a second instead of at
     // every 20 Hz block costs nothing in accuracy and most of the filter's
     // time (0.66 us per 800 Hz sample in vn-estimator --log).
+    const bool kalman = useKalman();
     if (kalman) recordDelayedForFit();
     if (kalman && blocks_ % kModelBlocks == 0) {
       // Two sections make a model change a 13-state Riccati solve (by
@@ -423,6 +375,108 @@ void HeaveFilter::update(double time, double dt, double accel_down) {
     block_sum_ = block_time_ = 0.0;
     snapshot_taken_ = false;
   }
+}
+
+void HeaveFilter::updateKalman(double time, double dt, double accel_down) {
+  // The oscillator filter, the moments, the adaptive cut-off and the period
+  // tracker run once per kKalmanStep of samples, on their mean acceleration
+  // (waves are below ~1.6 Hz: 800 Hz buys them nothing; WaveKalman::update
+  // takes the mean as the change of z' over the step, so its filter does not
+  // depend on the step, and its noise variance density^2 / step is that of a
+  // mean of the samples); 1:1 up to 1 / kKalmanStep Hz.  The step
+  // closes at the sample nearest to kKalmanStep (as the blocks do: 8 samples
+  // at 800 Hz, 5 steps to a 20 Hz block).
+  step_sum_ += accel_down * dt;
+  step_dt_ += dt;
+  if (step_dt_ + 0.5 * dt >= kKalmanStep) {
+    const double step = step_dt_;
+    kalman_.update(step, step_sum_ / step);
+    step_sum_ = step_dt_ = 0.0;
+    step_time_ = time;
+    step_heave_ = kalman_.heave();
+    step_rate_ = kalman_.heaveRate();
+    step_accel_ = kalman_.waveAcceleration();
+    updateMoments(step, step_heave_, step_rate_, step_accel_);
+    // The cut-off is the chain's; here it sets only when the output is valid.
+    if (output_.valid) heave_ms_ += step / kCutoffTimeConstant * (step_heave_ * step_heave_ - heave_ms_);
+    adaptive_cutoff_ += step / kCutoffTimeConstant * (targetCutoff() - adaptive_cutoff_);
+    trackPeriod(time, step_heave_);
+    // The tracked period is the zero-crossing one (the wave model's centre
+    // is wave_frequency_ratio times its frequency).
+    output_.wave_period = kTwoPi / std::clamp(zeroCrossingFrequency(), kTwoPi / options_.max_wave_period,
+                                              kTwoPi / kShortestPeriod);
+  }
+  // Between steps the output is the last step's heave carried forward on its
+  // rate and acceleration (at most 10 ms: 0.5 a s^2 <= 3e-5 m for a 1 m wave
+  // at 1 rad/s), so it stays continuous and stamped with the sample's time.
+  const double s = time - step_time_;
+  output_.heave = step_heave_ + s * (step_rate_ + 0.5 * s * step_accel_);
+  const double wh = cutoff(options_.heave_cutoff_freq);
+  const double wr = cutoff(options_.heave_rate_cutoff_freq);
+  if (options_.heave_rate_cutoff_freq <= 0.0) {
+    output_.heave_rate = step_rate_ + s * step_accel_;
+  } else {
+    output_.heave_rate = rateChain(dt, accel_down, wr);
+  }
+  output_.time = time;
+  output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
+}
+
+double HeaveFilter::chainInput(double accel_down) const {
+  // The chain sees the input with the bias estimate removed (a bias left in
+  // it rests as b / w_c^5 and rings at every change of w_c): before the first
+  // delayed window the running mean, after it the window's own (see
+  // computeDelayed), which does not wander with the waves.
+  return accel_down - (have_window_bias_ ? window_bias_ : bias_);
+}
+
+void HeaveFilter::stepChain(Chain& c, double w, double dt, double raw) {
+  double* x = c.x;
+  const double w2 = w * w, w3 = w2 * w;
+  const double x5 =
+      raw - 5.0 * w * x[4] - 10.0 * w2 * x[3] - 10.0 * w3 * x[2] - 5.0 * w2 * w2 * x[1] - w3 * w2 * x[0];
+  x[4] += dt * x5;
+  x[3] += dt * x[4];
+  x[2] += dt * x[3];
+  x[1] += dt * x[2];
+  x[0] += dt * x[1];
+}
+
+double HeaveFilter::rateChain(double dt, double accel_down, double wr) {
+  // A rate cut-off of its own (register 116): the blend on its own chain.
+  stepChain(rate_chain_, wr, dt, chainInput(accel_down));
+  double gr[3];
+  blendCoefficients(wr, gr);
+  const double* r = rate_chain_.x;
+  return r[4] + gr[2] * wr * r[3] + gr[1] * wr * wr * r[2] + gr[0] * wr * wr * wr * r[1];
+}
+
+void HeaveFilter::updateChain(double time, double dt, double accel_down) {
+  // The adaptive cut-off follows the tracked period slowly: every change of
+  // w_c is a transient through the slow (s + w_c)^5 chain (a cut-off that
+  // moved with each zero crossing of an irregular sea kept the chain ringing:
+  // 27 cm RMS against 6 cm with it fixed, Hs 5 m Tp 10 s, noise-free input).
+  if (output_.valid) heave_ms_ += dt / kCutoffTimeConstant * (output_.heave * output_.heave - heave_ms_);
+  adaptive_cutoff_ += dt / kCutoffTimeConstant * (targetCutoff() - adaptive_cutoff_);
+  const double wh = cutoff(options_.heave_cutoff_freq);
+  const double wr = cutoff(options_.heave_rate_cutoff_freq);
+  stepChain(heave_chain_, wh, dt, chainInput(accel_down));
+  if (!fitted_) blendCoefficients(wh, g_);
+  const double* h = heave_chain_.x;
+  const double c0 = g_[0] * wh * wh * wh, c1 = g_[1] * wh * wh, c2 = g_[2] * wh;
+  output_.heave = h[3] + c2 * h[2] + c1 * h[1] + c0 * h[0];
+  if (wr == wh) {
+    // The rate is s times the heave filter: the same coefficients one
+    // derivative up the same chain.
+    output_.heave_rate = h[4] + c2 * h[3] + c1 * h[2] + c0 * h[1];
+  } else {
+    output_.heave_rate = rateChain(dt, accel_down, wr);
+  }
+  output_.time = time;
+  // Valid once the chain's start-up transient (time constant 1 / w_c) is gone.
+  output_.valid = elapsed_ >= 5.0 / std::min(wh, wr);
+  trackPeriod(time, output_.heave);
+  output_.wave_period = kTwoPi / omega0_;
 }
 
 void HeaveFilter::recordDelayedForFit() {
@@ -446,8 +500,7 @@ void HeaveFilter::recordDelayedForFit() {
   }
 }
 
-void HeaveFilter::trackPeriod(double time) {
-  const double z = output_.heave;
+void HeaveFilter::trackPeriod(double time, double z) {
   peak_ = std::max(peak_, std::abs(z));
   const bool positive = z > 0.0;
   if (positive == was_positive_) return;

@@ -7,7 +7,10 @@
 //
 // Real time, default (realtime_kalman = 1): the oscillator Kalman filter of
 // heave_wave_kalman.h on a wave model whose frequency and width follow the
-// spectral moments of the delayed heave (see the options below).  With
+// spectral moments of the delayed heave (see the options below), stepped
+// once per ~10 ms of samples on their mean acceleration (1:1 up to 100 Hz),
+// its heave carried forward on its rate and acceleration to each sample in
+// between (the output is per sample, stamped with its time).  With
 // realtime_kalman = 0, or a fixed heave_cutoff_freq (register 116):
 // Real time: the bias-removed acceleration drives one fifth-order chain
 // X = a / (s + w_c)^5; the heave is a fixed-pole filter on it,
@@ -181,7 +184,14 @@ class HeaveFilter {
   };
   double cutoff(double fixed) const;
   double targetCutoff() const;
-  void trackPeriod(double time);
+  // The real-time designs, per sample: the oscillator filter (stepped every
+  // ~10 ms of samples, the output carried between steps) or the chain.
+  void updateKalman(double time, double dt, double accel_down);
+  void updateChain(double time, double dt, double accel_down);
+  double chainInput(double accel_down) const;
+  static void stepChain(Chain& c, double w, double dt, double raw);
+  double rateChain(double dt, double accel_down, double wr);  // the rate on its own cut-off
+  void trackPeriod(double time, double heave);
   void pushDelayed(double time, double accel, double bias);
   void computeDelayed();
   double detrendDelayed();  // the quadratic detrend's centre value; sets window_bias_
@@ -235,6 +245,10 @@ class HeaveFilter {
   std::size_t freeze_block_ = 0;     // first block whose snapshot used it
   // Oscillator Kalman filter and the spectral moments its model follows.
   WaveKalman kalman_;
+  double step_sum_ = 0.0, step_dt_ = 0.0;  // the step being accumulated: sum of a dt, of dt
+  // The last step: its sample's time, and the filter's heave, rate and wave
+  // acceleration there (the output between steps is carried from them).
+  double step_time_ = 0.0, step_heave_ = 0.0, step_rate_ = 0.0, step_accel_ = 0.0;
   double m0_ = 0.0, m2_ = 0.0, m4_ = 0.0;  // mean squares of heave, rate, acceleration
   double moment_time_ = 0.0;         // s accumulated in m0_, m2_
   bool moments_from_delayed_ = false;

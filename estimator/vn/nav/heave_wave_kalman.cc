@@ -176,6 +176,7 @@ void WaveKalman::reset(const WaveModel& model, double bias, double bias_sigma) {
   setModel(model);
   x_.setZero();
   x_(kBias) = bias;
+  clone_ = 0.0;
   time_varying_ = 0.0;
   p_.setZero();
   p_.topLeftCorner<kSection, kSection>() = section(model_, model_.heave_variance).sigma;
@@ -237,6 +238,9 @@ void WaveKalman::setModel(const WaveModel& model) {
   // Back to one section from two: the time-varying filter starts from the
   // steady state it leaves.
   if (was_steady && !steadyState()) p_ = p_post_.topLeftCorner<kSmall, kSmall>();
+  // The clone is z' at the last update as the new model's states give it
+  // (a section that went took its part of z' with it).
+  clone_ = heaveRate();
   phi_dt_ = gain_dt_ = -1.0;
 }
 
@@ -250,20 +254,52 @@ void WaveKalman::discretise(double dt) {
   phi_dt_ = dt;
 }
 
+// The measurement: y, the mean of z'' + b over the dt since the previous
+// update, is exactly (z'(t) - z'(t - dt)) / dt + b (up to the bias's walk
+// within dt) whatever z'' does in between, so the previous z' is a state of
+// the measurement: c = out1 x of the previous update, the clone.  The mean
+// taken as the value of z'' at the end instead (the filter of sessions 5-7,
+// one IMU sample per update) made the filter depend on its rate: the model's
+// z'' has a white-driven part (relative degree 1 from u), which a 10 ms
+// mean smooths, and on a sine between the two sections (1 m, 4 s) the heave
+// error went from 1.17 cm at 800 Hz to 1.77 cm at 400 Hz and 4.99 cm at
+// 100 Hz; with the clone it is 0.80 cm at every one of those rates
+// (measured: a scratch run of WaveKalman alone).
 void WaveKalman::solveGain(double dt) {
-  Vector h = out_.row(2).transpose();
-  h(kBias) = 1.0;
+  // The filter on [x; c]: c_k = out1 x_(k-1), y = (out1 x - c) / dt + b + n.
+  using Aug = Eigen::Matrix<double, kStates + 1, kStates + 1>;
+  using AugVector = Eigen::Matrix<double, kStates + 1, 1>;
   const double r = model_.noise_density * model_.noise_density / dt;
-  Matrix p = Matrix::Zero();
+  AugVector h = AugVector::Zero();
+  h.head<kStates>() = out_.row(1).transpose() / dt;
+  h(kBias) = 1.0;
+  h(kStates) = -1.0 / dt;
+  Aug p = Aug::Zero();
   if (model_.second_variance > 0.0) {
-    p = steadyStateCovariance(phi_, qd_, h, r);
-  } else {  // one section: the first section and the bias alone
-    p.topLeftCorner<kSmall, kSmall>() = doubling<kSmall>(phi_.topLeftCorner<kSmall, kSmall>(),
-                                                         qd_.topLeftCorner<kSmall, kSmall>(), h.head<kSmall>(), r);
+    Aug a = Aug::Zero(), q = Aug::Zero();
+    a.topLeftCorner<kStates, kStates>() = phi_;
+    a.block<1, kStates>(kStates, 0) = out_.row(1);
+    q.topLeftCorner<kStates, kStates>() = qd_;
+    p = doubling<kStates + 1>(a, q, h, r);
+  } else {  // one section: the first section, the bias and the clone alone
+    using SmallAug = Eigen::Matrix<double, kSmall + 1, kSmall + 1>;
+    SmallAug a = SmallAug::Zero(), q = SmallAug::Zero();
+    a.topLeftCorner<kSmall, kSmall>() = phi_.topLeftCorner<kSmall, kSmall>();
+    a.block<1, kSmall>(kSmall, 0) = out_.block<1, kSmall>(1, 0);
+    q.topLeftCorner<kSmall, kSmall>() = qd_.topLeftCorner<kSmall, kSmall>();
+    Eigen::Matrix<double, kSmall + 1, 1> hs;
+    hs.head<kSmall>() = h.head<kSmall>();
+    hs(kSmall) = h(kStates);
+    const SmallAug ps = doubling<kSmall + 1>(a, q, hs, r);
+    p.topLeftCorner<kSmall, kSmall>() = ps.topLeftCorner<kSmall, kSmall>();
+    p.block<kSmall, 1>(0, kStates) = ps.block<kSmall, 1>(0, kSmall);
+    p.block<1, kSmall>(kStates, 0) = ps.block<1, kSmall>(kSmall, 0);
+    p(kStates, kStates) = ps(kSmall, kSmall);
   }
-  const Vector ph = p * h;
-  gain_ = ph / (h.dot(ph) + r);
-  p_post_ = p - gain_ * ph.transpose();
+  const AugVector ph = p * h;
+  const AugVector k = ph / (h.dot(ph) + r);
+  gain_ = k.head<kStates>();  // the clone's own update is never used: the next c is out1 x
+  p_post_ = (p - k * ph.transpose()).topLeftCorner<kStates, kStates>();
   gain_dt_ = dt;
 }
 
@@ -273,20 +309,32 @@ void WaveKalman::update(double dt, double y) {
   // IMU intervals arrive as floats: a relative change under 1e-6 keeps Phi.
   if (phi_dt_ <= 0.0 || std::abs(dt - phi_dt_) > 1e-6 * phi_dt_) discretise(dt);
   if (!steadyState()) {
-    // One section: the time-varying filter on the first section and the bias.
+    // One section: the time-varying filter on the first section, the bias
+    // and the clone (see solveGain), its covariance built from the last
+    // posterior's: c = out1 x there.
+    using SmallAug = Eigen::Matrix<double, kSmall + 1, kSmall + 1>;
     const Small phi = phi_.topLeftCorner<kSmall, kSmall>();
+    const Eigen::Matrix<double, kSmall, 1> o1 = out_.block<1, kSmall>(1, 0).transpose();
+    const Eigen::Matrix<double, kSmall, 1> po1 = p_ * o1;
+    SmallAug pa;
+    pa.topLeftCorner<kSmall, kSmall>() = phi * p_ * phi.transpose() + qd_.topLeftCorner<kSmall, kSmall>();
+    pa.block<kSmall, 1>(0, kSmall) = phi * po1;
+    pa.block<1, kSmall>(kSmall, 0) = pa.block<kSmall, 1>(0, kSmall).transpose();
+    pa(kSmall, kSmall) = o1.dot(po1);
     x_.head<kSmall>() = phi * x_.head<kSmall>();
-    p_ = phi * p_ * phi.transpose() + qd_.topLeftCorner<kSmall, kSmall>();
-    Eigen::Matrix<double, kSmall, 1> h = out_.block<1, kSmall>(2, 0).transpose();
+    Eigen::Matrix<double, kSmall + 1, 1> h;
+    h.head<kSmall>() = o1 / dt;
     h(kBias) = 1.0;
-    const Eigen::Matrix<double, kSmall, 1> ph = p_ * h;
-    const Eigen::Matrix<double, kSmall, 1> k = ph / (h.dot(ph) + r_);
-    x_.head<kSmall>() += k * (y - h.dot(x_.head<kSmall>()));
-    p_ -= k * ph.transpose();
+    h(kSmall) = -1.0 / dt;
+    const Eigen::Matrix<double, kSmall + 1, 1> ph = pa * h;
+    const Eigen::Matrix<double, kSmall + 1, 1> k = ph / (h.dot(ph) + r_);
+    x_.head<kSmall>() += k.head<kSmall>() * (y - ((heaveRate() - clone_) / dt + x_(kBias)));
+    p_ = (pa - k * ph.transpose()).topLeftCorner<kSmall, kSmall>();
     // Pair by pair: p_ = 0.5 (p_ + p_^T) would read elements it has already
     // overwritten (Eigen evaluates it in place: transpose aliasing).
     for (int i = 1; i < kSmall; ++i)
       for (int j = 0; j < i; ++j) p_(i, j) = p_(j, i) = 0.5 * (p_(i, j) + p_(j, i));
+    clone_ = heaveRate();
     return;
   }
   // The gain is r-limited, so proportional to dt: within 10 % it is scaled,
@@ -297,9 +345,10 @@ void WaveKalman::update(double dt, double y) {
   // them) and its block of Phi is the identity: nothing to propagate.
   if (model_.second_variance > 0.0)
     x_.segment<kSection>(kSecond) = phi_.block<kSection, kSection>(kSecond, kSecond) * x_.segment<kSection>(kSecond);
-  // y = z'' + b.
-  const double innovation = y - (waveAcceleration() + x_(kBias));
+  // y = (z' - c) / dt + b.
+  const double innovation = y - ((heaveRate() - clone_) / dt + x_(kBias));
   x_ += (dt == gain_dt_ ? innovation : innovation * dt / gain_dt_) * gain_;
+  clone_ = heaveRate();
 }
 
 double WaveKalman::heaveSigma() const {

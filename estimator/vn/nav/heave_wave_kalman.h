@@ -20,8 +20,11 @@
 // whose spectrum is not one resonator (JONSWAP: a sharp peak and a w^-5 tail
 // above it) is a peak section and a tail section (heave_spectrum_fit.h fits
 // them to the delayed heave).  The last state is the accelerometer bias (a
-// random walk); the measurement is y = z'' + b + n (white noise of the
-// sensor's density).
+// random walk); the measurement is the mean of z'' + b + n over the
+// interval since the last one (n white noise of the sensor's density), taken
+// as what it exactly is, the change of z' over the interval divided by it,
+// plus b: the previous z' (a clone of it) is part of the measurement, so the
+// filter is the same at 800 Hz and on 10 ms means (HeaveFilter's steps).
 //
 // Where the wave model has no power the filter does not trust the
 // acceleration, so the double-integrated accelerometer noise below the wave
@@ -33,7 +36,7 @@
 // initial covariance allows.  After that, and with two sections, the
 // filter runs on the steady-state gain of the time-invariant model (the
 // discrete Riccati equation solved by doubling when the model or dt
-// changes): a state step and a gain per sample, no covariance step.  States: the first section, the
+// changes): a state step and a gain per update, no covariance step.  States: the first section, the
 // bias, the second section; a section's states are its canonical ones
 // scaled to metres (state k is w^(2 zeros - k) xi_k: z, z' / w, z'' / w^2
 // are states).  Fixed-size, allocation-free.
@@ -75,7 +78,9 @@ class WaveKalman {
   // acceleration, so that z, z' and z'' keep their values.  A model equal
   // to the one in use changes nothing.
   void setModel(const WaveModel& model);
-  // One sample of down acceleration `y` [m/s^2], `dt` [s] since the last.
+  // One measurement: `y` [m/s^2] the mean down acceleration over the `dt` [s]
+  // since the last (one IMU sample's, or HeaveFilter's mean of several): the
+  // change of z' over dt, plus the bias (see solveGain).
   void update(double dt, double y);
 
   double heave() const { return out_.row(0).dot(x_); }
@@ -107,7 +112,8 @@ class WaveKalman {
   Matrix p_post_ = Matrix::Zero();      // steady-state covariance after an update
   using Small = Eigen::Matrix<double, kSectionStates + 1, kSectionStates + 1>;
   Small p_ = Small::Zero();             // time-varying covariance of the first section and the bias
-  double r_ = 0.0;         // per-sample measurement variance at phi_dt_
+  double r_ = 0.0;         // measurement variance of a mean over phi_dt_ (density^2 / dt)
+  double clone_ = 0.0;     // m/s, z' at the last update (the measurement's previous velocity)
   double time_varying_ = 0.0;  // s of samples since reset()
   double phi_dt_ = -1.0;   // dt the discretisation is for; < 0: stale
   double gain_dt_ = -1.0;  // dt the gain was solved for; < 0: stale
