@@ -91,6 +91,29 @@ TEST_P(HeaveSineLongPeriod, RealTimeHeaveWithinOneCentimetre) {
 }
 INSTANTIATE_TEST_SUITE_P(Periods, HeaveSineLongPeriod, ::testing::Values(15.0));
 
+// The oscillator filter steps once per 10 ms of samples (8 at 800 Hz); in
+// between, the output is carried on the step's rate and acceleration: per
+// sample it is stamped with the sample's time, and the change from one
+// sample to the next follows the truth's (1 m, 8 s sine: 1 mm per sample)
+// within 0.1 mm, at the steps' updates too.
+TEST(HeaveFilter, OutputPerSampleIsContinuousBetweenTheFiltersSteps) {
+  HeaveFilter f(HeaveOptions{});
+  const double w = kTwoPi / 8.0, dt = 1.0 / 800.0;
+  double last = 0.0, worst = 0.0;
+  for (int i = 1; i <= 800 * 250; ++i) {
+    const double t = i * dt;
+    f.update(t, dt, -w * w * std::cos(w * t));
+    ASSERT_EQ(f.output().time, t);
+    const double z = f.output().heave;
+    if (t > 200.0) worst = std::max(worst, std::abs((z - last) - (std::cos(w * t) - std::cos(w * (t - dt)))));
+    last = z;
+  }
+  std::printf("[ HEAVE ] 1 m 8 s sine at 800 Hz: largest per-sample change of the heave off the truth's %.2e m\n",
+              worst);
+  EXPECT_TRUE(f.output().valid);
+  EXPECT_LT(worst, 1e-4);
+}
+
 // Register 116: a non-zero HeaveCutoffFreq is "used instead of the adaptive
 // cut-off frequency" whatever the design: the chain at that cut-off, the
 // same output bit for bit as with the chain chosen explicitly.

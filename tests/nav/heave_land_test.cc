@@ -71,7 +71,8 @@ LandScore runDrive(const HeaveOptions& options, int seed, double duration, doubl
 // one-section model, wave_model_shape: 0 as well: 6.26 m, max 20.4 m); with
 // it no sea from 217.8 s (the delayed heave is 50 s old, the shares need
 // 100 s of it, then the terrain's share must pass 0.25) to the end: RMS over
-// 100-600 s 3.85 m, all of it before 217.8 s; 0 from there on.
+// 100-600 s 3.85 m (session 8, the filter stepped on 10 ms means: 3.83 m),
+// all of it before 217.8 s; 0 from there on.
 TEST(HeaveLand, DriveIsNoSeaAndTheHeaveIsHeldAtZero) {
   const LandScore off = runDrive([] {
     HeaveOptions o;

@@ -144,7 +144,9 @@ TEST_P(HeaveShipRealTime, RealTimeHeaveWithinTheTarget) {
 // 200-500 s: Hs 0.5 m Tp 4 s 0.62 cm, 2 m / 4 s 1.06, 1 m / 6 s 1.05,
 // 2 m / 8 s 2.19, 0.5 m / 20 s 2.89 (limit 4); 5 m / 10 s 4.03 (limit 10);
 // 3 m / 14 s 5.55 (limit 6, not met before session 7); 5 m / 20 s 8.53
-// (limit 10).  Session 6 (one section from the moments, wave_model_shape 0):
+// (limit 10).  Session 8 (the filter stepped on 10 ms means, WaveKalman's
+// measurement the change of z' over the step): the same but 2 m / 4 s 1.09
+// (max 3.60 against 3.64 cm).  Session 6 (one section from the moments, wave_model_shape 0):
 // 0.69, 1.22, 1.22, 2.42, 3.21, 4.67, 6.61 (NOT met), 9.21 cm.  With
 // wave_model_fit 1 (session 6: fitted to the delayed heave's spectrum every
 // 10 s, two double-resonator sections, heave_spectrum_fit.h; noise-free input

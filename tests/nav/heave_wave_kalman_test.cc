@@ -99,6 +99,55 @@ TEST(WaveKalman, ModelChangeKeepsHeaveAndRate) {
   }
 }
 
+// The measurement is a mean taken as the change of z' over its interval
+// (the clone of the previous z'), so means of 8 samples (HeaveFilter's
+// 10 ms steps at 800 Hz) give the filter of the samples themselves: on a
+// noisy 4 s sine between the two sections of a JONSWAP-like model (peak at
+// 0.8 w, tail at 1.2 w), the heaves at the common instants after 100 s
+// within 1 mm RMS of each other, through the time-varying start (one
+// section, the first 30 s) and the steady state (two sections).  Taking the
+// mean as z'' at the interval's end instead (sessions 5-7) gave 1.17 cm of
+// error against the sine per sample and 4.99 cm on the means.
+TEST(WaveKalman, MeansOfSamplesGiveTheFilterOfTheSamples) {
+  for (const bool two : {false, true}) {
+    WaveModel m = resonator(3, 4.0, 0.1);
+    const double w = m.omega;
+    if (two) {
+      m.omega = 0.8 * w;
+      m.damping = 0.115;
+      m.second_omega = 1.2 * w;
+      m.second_damping = 0.25;
+      m.second_variance = 0.2;
+    }
+    WaveKalman each, mean;
+    each.reset(m, 0.0, 0.05);
+    mean.reset(m, 0.0, 0.05);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, m.noise_density * std::sqrt(800.0));
+    const double dt = 1.0 / 800.0;
+    double sum = 0.0, sd = 0.0, se = 0.0;
+    int n = 0;
+    for (int i = 1; i <= 800 * 300; ++i) {
+      const double t = i * dt;
+      const double y = -w * w * std::cos(w * t) + noise(rng);
+      each.update(dt, y);
+      sum += y;
+      if (i % 8 != 0) continue;
+      mean.update(8.0 * dt, sum / 8.0);
+      sum = 0.0;
+      if (t < 100.0) continue;
+      sd += std::pow(each.heave() - mean.heave(), 2);
+      se += std::pow(mean.heave() - std::cos(w * t), 2);
+      ++n;
+    }
+    const double rms_difference = std::sqrt(sd / n);
+    std::printf("[ HEAVE ] WaveKalman %s section(s), 800 Hz against 8-sample means: heave RMS difference %.6f m "
+                "(means' error against the sine %.5f m)\n", two ? "two" : "one", rms_difference, std::sqrt(se / n));
+    EXPECT_LT(rms_difference, 0.001) << two;
+    EXPECT_TRUE(mean.steadyState());
+  }
+}
+
 // The doubling solution against the filter's own covariance step repeated
 // until it stops changing: five damped oscillators (2 x 2 rotations with
 // decay) and a random-walk bias, the measurement one state of each plus the
