@@ -43,7 +43,8 @@ Wave companion(const double a[kSection], int n) {
 }
 
 // exp(m) by scaling and squaring with a sixth-order Taylor series.
-Matrix expm(const Matrix& m) {
+template <typename M>
+M expm(const M& m) {
   const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
   int squarings = 0;
   double scale = 1.0;
@@ -51,8 +52,8 @@ Matrix expm(const Matrix& m) {
     scale *= 0.5;
     ++squarings;
   }
-  const Matrix a = m * scale;
-  Matrix term = Matrix::Identity(), sum = Matrix::Identity();
+  const M a = m * scale;
+  M term = M::Identity(), sum = M::Identity();
   for (int k = 1; k <= 6; ++k) {
     term = term * a / static_cast<double>(k);
     sum += term;
@@ -109,29 +110,36 @@ Eigen::Matrix<double, WaveKalman::kSectionStates, WaveKalman::kSectionStates> wa
   double a[kSection];
   const int n = denominator(model, a);
   const Wave f = companion(a, n);
-  // (I (x) F + F (x) I) vec(P) = -vec(e_n e_n^T), column-major vec; unused
-  // states (i or j >= n) are pinned to zero.
-  constexpr int kN = kSection;
-  Eigen::Matrix<double, kN * kN, kN * kN> k = Eigen::Matrix<double, kN * kN, kN * kN>::Zero();
-  Eigen::Matrix<double, kN * kN, 1> rhs = Eigen::Matrix<double, kN * kN, 1>::Zero();
+  // F P + P F^T = -e_n e_n^T on the upper triangle of the symmetric P
+  // (21 unknowns for 6 states, not the 36 of vec(P): a fifth of the LU, which
+  // was most of a model change's cost); unused states (i or j >= n) are
+  // pinned to zero.
+  constexpr int kN = kSection, kU = kN * (kN + 1) / 2;
+  const auto index = [](int i, int j) {
+    if (i > j) std::swap(i, j);
+    return i * kN - i * (i - 1) / 2 + (j - i);
+  };
+  Eigen::Matrix<double, kU, kU> k = Eigen::Matrix<double, kU, kU>::Zero();
+  Eigen::Matrix<double, kU, 1> rhs = Eigen::Matrix<double, kU, 1>::Zero();
   for (int i = 0; i < kN; ++i)
-    for (int j = 0; j < kN; ++j) {
+    for (int j = i; j < kN; ++j) {
+      const int row = index(i, j);
       if (i >= n || j >= n) {
-        k(j * kN + i, j * kN + i) = 1.0;
+        k(row, row) = 1.0;
         continue;
       }
-      // P(i, j) index j kN + i; (F P)(i, j) = F(i, l) P(l, j); (P F^T)(i, j) = P(i, l) F(j, l).
+      // (F P)(i, j) = F(i, l) P(l, j); (P F^T)(i, j) = P(i, l) F(j, l).
       for (int l = 0; l < n; ++l) {
-        k(j * kN + i, j * kN + l) += f(i, l);
-        k(j * kN + i, l * kN + i) += f(j, l);
+        k(row, index(l, j)) += f(i, l);
+        k(row, index(i, l)) += f(j, l);
       }
     }
-  rhs((n - 1) * kN + (n - 1)) = -1.0;
-  const Eigen::Matrix<double, kN * kN, 1> p = k.partialPivLu().solve(rhs);
+  rhs(index(n - 1, n - 1)) = -1.0;
+  const Eigen::Matrix<double, kU, 1> p = k.partialPivLu().solve(rhs);
   Wave out;
   for (int i = 0; i < kN; ++i)
-    for (int j = 0; j < kN; ++j) out(i, j) = p(j * kN + i);
-  return 0.5 * (out + out.transpose());
+    for (int j = 0; j < kN; ++j) out(i, j) = p(index(i, j));
+  return out;
 }
 
 namespace {
@@ -245,11 +253,25 @@ void WaveKalman::setModel(const WaveModel& model) {
 }
 
 void WaveKalman::discretise(double dt) {
-  phi_ = expm(f_ * dt);
-  // int_0^dt Phi(s) Qc Phi(s)^T ds to third order in dt.
-  const Matrix fq = f_ * qc_;
-  qd_ = qc_ * dt + 0.5 * dt * dt * (fq + fq.transpose()) +
-        (dt * dt * dt / 6.0) * (f_ * fq + (f_ * fq).transpose() + 2.0 * fq * f_.transpose());
+  // F and Qc are block diagonal (the sections; the bias: F 0, Qc its walk),
+  // so Phi and Qd are, section by section: two 6 x 6 exponentials (one
+  // without a second section, whose block stays the identity) instead of a
+  // 13 x 13 one, at every model change.
+  phi_.setIdentity();
+  qd_.setZero();
+  const auto section_block = [this, dt](int at) {
+    const Wave f = f_.block<kSection, kSection>(at, at);
+    const Wave qc = qc_.block<kSection, kSection>(at, at);
+    phi_.block<kSection, kSection>(at, at) = expm<Wave>(f * dt);
+    // int_0^dt Phi(s) Qc Phi(s)^T ds to third order in dt.
+    const Wave fq = f * qc;
+    qd_.block<kSection, kSection>(at, at) =
+        qc * dt + 0.5 * dt * dt * (fq + fq.transpose()) +
+        (dt * dt * dt / 6.0) * (f * fq + (f * fq).transpose() + 2.0 * fq * f.transpose());
+  };
+  section_block(0);
+  if (model_.second_variance > 0.0) section_block(kSecond);
+  qd_(kBias, kBias) = qc_(kBias, kBias) * dt;
   r_ = model_.noise_density * model_.noise_density / dt;
   phi_dt_ = dt;
 }
