@@ -1,6 +1,7 @@
 // HeaveFilter::update per 800 Hz sample, including the delayed heave's window
-// work (one recomputation per 20 Hz decimated sample, amortised); and one
-// AhrsFilter propagate + accel + mag update.
+// work (one recomputation per 20 Hz decimated sample, amortised) and the
+// oscillator filter's 10 ms steps (one per 8 samples); and one AhrsFilter
+// propagate + accel + mag update.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -69,6 +70,25 @@ void BM_HeaveUpdateSea(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_HeaveUpdateSea)->Arg(1)->Arg(0);
+
+// The first 60 s after a start, per 800 Hz sample (the length of
+// estimator_offline_bench's log): the wave model's 30 s time-varying start
+// (a covariance step per filter step) and no delayed heave yet.
+void BM_HeaveUpdateFirstMinute(benchmark::State& state) {
+  vn::nav::HeaveFilter f{vn::nav::HeaveOptions{}};
+  const double dt = 1.0 / 800.0, w = 6.283185307179586 / 8.0;
+  for (auto _ : state) {
+    f.reset();
+    double t = 0.0;
+    for (int i = 0; i < 800 * 60; ++i) {
+      t += dt;
+      f.update(t, dt, -w * w * std::cos(w * t));
+    }
+    benchmark::DoNotOptimize(f.output().heave);
+  }
+  state.SetItemsProcessed(state.iterations() * 800 * 60);
+}
+BENCHMARK(BM_HeaveUpdateFirstMinute)->Unit(benchmark::kMillisecond);
 
 void BM_AhrsPropagateAndUpdate(benchmark::State& state) {
   vn::nav::AhrsFilter ahrs(vn::nav::AhrsOptions{});
