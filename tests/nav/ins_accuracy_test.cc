@@ -16,6 +16,8 @@ namespace {
 struct Scores {
   double h_pos = 0, v_pos = 0, h_vel = 0, pitch = 0, roll = 0, heading = 0;
   double nees_pos = 0, nees_vel = 0, nees_att = 0;  // fraction inside the 95 % interval
+  // Fractions below / above it (pos, vel, att): an inflated sigma shows below.
+  Eigen::Vector3d nees_below = Eigen::Vector3d::Zero(), nees_above = Eigen::Vector3d::Zero();
   int n = 0;
   int invalid = 0;  // epochs after the start of scoring without an INS solution
 };
@@ -26,6 +28,7 @@ constexpr double kChi3Low = 0.2158, kChi3High = 9.348;
 Scores score(const RunResult& r, double after, bool skip_outages = false) {
   std::vector<double> hp, vp, hv, p, ro, y;
   int in_pos = 0, in_vel = 0, in_att = 0, invalid = 0;
+  Eigen::Vector3d below = Eigen::Vector3d::Zero(), above = Eigen::Vector3d::Zero();
   for (const Epoch& e : r.epochs) {
     if (e.time < after || (skip_outages && e.in_outage)) continue;
     if (!e.valid || e.ahrs) {
@@ -41,6 +44,9 @@ Scores score(const RunResult& r, double after, bool skip_outages = false) {
     in_pos += e.nees_pos > kChi3Low && e.nees_pos < kChi3High;
     in_vel += e.nees_vel > kChi3Low && e.nees_vel < kChi3High;
     in_att += e.nees_att > kChi3Low && e.nees_att < kChi3High;
+    const Eigen::Vector3d nees(e.nees_pos, e.nees_vel, e.nees_att);
+    below += (nees.array() <= kChi3Low).cast<double>().matrix();
+    above += (nees.array() >= kChi3High).cast<double>().matrix();
   }
   Scores s;
   s.n = static_cast<int>(hp.size());
@@ -55,6 +61,8 @@ Scores score(const RunResult& r, double after, bool skip_outages = false) {
   s.nees_pos = in_pos / n;
   s.nees_vel = in_vel / n;
   s.nees_att = in_att / n;
+  s.nees_below = below / n;
+  s.nees_above = above / n;
   return s;
 }
 
@@ -325,13 +333,48 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
 }
 
 TEST(InsAccuracy, DriveFilterIsConsistent) {
-  const auto c = config(driveYaml(240.0, 2));
-  const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
-  const Scores s = score(r, 60.0);
-  print("drive consistency (seed 2)", s);
-  EXPECT_GE(s.nees_pos, 0.9) << "target: position NEES inside its 95 % interval >= 90 % of the run";
-  EXPECT_GE(s.nees_vel, 0.9) << "target: velocity NEES inside its 95 % interval >= 90 % of the run";
-  EXPECT_GE(s.nees_att, 0.9) << "target: attitude NEES inside its 95 % interval >= 90 % of the run";
+  for (std::uint64_t seed : {1, 2}) {
+    const auto c = config(driveYaml(240.0, seed));
+    const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+    const Scores s = score(r, 60.0);
+    print(("drive consistency (seed " + std::to_string(seed) + ")").c_str(), s);
+    EXPECT_GE(s.nees_pos, 0.9) << "seed " << seed << ": target: position NEES inside its 95 % interval >= 90 % of the run";
+    EXPECT_GE(s.nees_vel, 0.9) << "seed " << seed << ": target: velocity NEES inside its 95 % interval >= 90 % of the run";
+    EXPECT_GE(s.nees_att, 0.9) << "seed " << seed << ": target: attitude NEES inside its 95 % interval >= 90 % of the run";
+  }
+}
+
+// Consistency on seeds 1-6, the accelerometer-misalignment consider term off
+// (accel_misalignment_sigma 0: the filter's P alone) and at its default, run
+// by hand (12 drives).  The term changes only what is reported, so every
+// accuracy figure is the same to the last digit (asserted); printed are the
+// fractions of the run with NEES inside, below and above the two-sided 95 %
+// interval.  Seeds 4-6 are held out: nothing was tuned on them.
+TEST(InsAccuracy, DISABLED_DriveConsistencyBySeedWithAndWithoutTheConsiderTerm) {
+  for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+    const auto c = config(driveYaml(240.0, seed));
+    Scores by_sigma[2];
+    for (int k = 0; k < 2; ++k) {
+      NavigatorOptions o = navOptions(c);
+      if (k == 0) o.accel_misalignment_sigma = 0.0;
+      const Scores s = score(runNavigator(c, o, HarnessOptions{}), 60.0);
+      by_sigma[k] = s;
+      std::printf("seed %d sigma %.2f deg: pitch %.6f roll %.6f heading %.6f deg, h %.6f v %.6f m, vel %.6f m/s\n"
+                  "  NEES inside pos %.3f vel %.3f att %.3f | below pos %.3f vel %.3f att %.3f | above pos %.3f vel %.3f att %.3f\n",
+                  static_cast<int>(seed), o.accel_misalignment_sigma, s.pitch, s.roll, s.heading, s.h_pos, s.v_pos,
+                  s.h_vel, s.nees_pos, s.nees_vel, s.nees_att, s.nees_below.x(), s.nees_below.y(), s.nees_below.z(),
+                  s.nees_above.x(), s.nees_above.y(), s.nees_above.z());
+      std::fflush(stdout);
+    }
+    EXPECT_EQ(by_sigma[0].pitch, by_sigma[1].pitch) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].roll, by_sigma[1].roll) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].heading, by_sigma[1].heading) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].h_pos, by_sigma[1].h_pos) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].v_pos, by_sigma[1].v_pos) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].h_vel, by_sigma[1].h_vel) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].nees_pos, by_sigma[1].nees_pos) << "seed " << seed << ": position P is the filter's";
+    EXPECT_EQ(by_sigma[0].nees_vel, by_sigma[1].nees_vel) << "seed " << seed << ": velocity P is the filter's";
+  }
 }
 
 // 30 s outages during the drive's manoeuvres (turns, braking, stops) with the

@@ -104,6 +104,80 @@ TEST(NavigatorOptions, YamlReadsEveryKeyAndNamesAnUnknownOne) {
   EXPECT_NE(vec.message().find("3 numbers"), std::string::npos);
 }
 
+TEST(NavigatorOptions, AccelMisalignmentSigmaDefaultsToTheDatasheetAndRefusesNegativeOrNonFinite) {
+  EXPECT_EQ(NavigatorOptions{}.accel_misalignment_sigma, 0.05) << "vn-sim's typ. figure (manual-errata IMU row)";
+  auto o = navigatorOptionsFromYaml(YAML::Load("{accel_misalignment_sigma: 0}"));
+  ASSERT_TRUE(o.ok()) << o.message();
+  EXPECT_EQ(o->accel_misalignment_sigma, 0.0);
+  for (const char* bad : {"{accel_misalignment_sigma: -0.01}", "{accel_misalignment_sigma: .nan}",
+                          "{accel_misalignment_sigma: .inf}"}) {
+    auto r = navigatorOptionsFromYaml(YAML::Load(bad));
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.message().find("accel_misalignment_sigma"), std::string::npos) << r.message();
+  }
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    NavigatorOptions n;
+    n.accel_misalignment_sigma = bad;
+    auto r = Navigator::create(n, nullptr);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.message().find("accel_misalignment_sigma"), std::string::npos) << r.message();
+  }
+}
+
+// The accelerometer-misalignment consider term is reported only: the same
+// inputs give the same estimate bit for bit with it off and on, and the
+// reported covariance differs by a body-fixed tilt about body x and y of
+// sigma each (in NED: s^2 (I - z z^T), z the body's z axis), nothing else.
+TEST(Navigator, AccelMisalignmentConsiderTermOnlyWidensTheReportedTilt) {
+  NavigatorOptions off = initialised(), on = initialised();
+  off.accel_misalignment_sigma = 0.0;
+  on.accel_misalignment_sigma = 0.2;
+  // Tilted, so that I - z z^T is not the horizontal identity.
+  off.initial_ypr = on.initial_ypr = Eigen::Vector3d(30.0, 10.0, -20.0);
+  auto a = make(off), b = make(on);
+  // At rest in that attitude: the level increments resolved in the body.
+  const Eigen::Quaterniond q_bn = quaternionFromYpr(on.initial_ypr * kDeg).conjugate();
+  const double dt = 1.0 / 800.0;
+  int k = 0;
+  for (double t = dt; t <= 20.0 + 1e-9; t += dt, ++k) {
+    ImuSample imu = restingImu(t);
+    imu.delta_theta = q_bn * imu.delta_theta;
+    imu.delta_v = q_bn * imu.delta_v;
+    for (Navigator* n : {a.get(), b.get()}) {
+      n->addImu(imu);
+      if (k % 160 == 159) n->addGnss(fixAt(t - 0.05));
+    }
+  }
+  const NavSolution& sa = a->solution();
+  const NavSolution& sb = b->solution();
+  ASSERT_TRUE(sa.valid && sb.valid);
+  EXPECT_EQ(sa.q_nb.coeffs(), sb.q_nb.coeffs());
+  EXPECT_EQ(sa.latitude, sb.latitude);
+  EXPECT_EQ(sa.height, sb.height);
+  EXPECT_EQ(sa.velocity_ned, sb.velocity_ned);
+  EXPECT_EQ(sa.gyro_bias, sb.gyro_bias);
+  EXPECT_EQ(sa.position_sigma, sb.position_sigma);
+  EXPECT_EQ(sa.attitude_sigma.x(), sb.attitude_sigma.x()) << "yaw: level approximation, no term";
+
+  const double var = std::pow(0.2 * kDeg, 2);
+  const Eigen::MatrixXd Pa = a->covariance(), Pb = b->covariance();
+  ASSERT_EQ(Pa.rows(), 25);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(25, 25);
+  const Eigen::Vector3d z = sb.q_nb * Eigen::Vector3d::UnitZ();
+  ASSERT_LT(z.z(), 0.99) << "tilted: z is not down";
+  expected.block<3, 3>(6, 6) = var * (Eigen::Matrix3d::Identity() - z * z.transpose());
+  EXPECT_LT((Pb - Pa - expected).cwiseAbs().maxCoeff(), 1e-6 * var);
+  // In the body frame: +s^2 about x and y, none about z.
+  const Eigen::Matrix3d C_nb = sb.q_nb.toRotationMatrix();
+  const Eigen::Matrix3d body = C_nb.transpose() * (Pb - Pa).block<3, 3>(6, 6) * C_nb;
+  EXPECT_NEAR(body(0, 0), var, 1e-6 * var);
+  EXPECT_NEAR(body(1, 1), var, 1e-6 * var);
+  EXPECT_NEAR(body(2, 2), 0.0, 1e-6 * var);
+  // The solution's pitch and roll sigma carry it (level approximation: + s^2 each).
+  EXPECT_NEAR(std::pow(sb.attitude_sigma.y(), 2) - std::pow(sa.attitude_sigma.y(), 2), var, 1e-9 * var + 1e-18);
+  EXPECT_NEAR(std::pow(sb.attitude_sigma.z(), 2) - std::pow(sa.attitude_sigma.z(), 2), var, 1e-9 * var + 1e-18);
+}
+
 TEST(Navigator, ChiSquareGateRejectsAFiftyMetreJumpAndAcceptsAConsistentFix) {
   auto nav = make(initialised());
   run(*nav, 0.0, 20.0);

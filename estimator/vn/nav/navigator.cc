@@ -94,6 +94,7 @@ class InsNavigator final : public Navigator {
  public:
   InsNavigator(const NavigatorOptions& o, const MagneticModel* wmm)
       : o_(o),
+        tilt_consider_variance_(std::pow(o.accel_misalignment_sigma * kDeg, 2)),
         wmm_(wmm),
         align_(AlignmentOptions{o.alignment_level_time, 0.02, 0.2, o.alignment_min_speed,
                                 o.alignment_position_fit_time}),
@@ -224,7 +225,15 @@ class InsNavigator final : public Navigator {
   }
   Eigen::MatrixXd covariance() const override {
     if (!running_) return Eigen::MatrixXd();
-    return kf_.covariance();
+    Eigen::MatrixXd P = kf_.covariance();
+    if (tilt_consider_variance_ > 0.0) {
+      // A body-fixed tilt about body x and y, sigma each, as the NED attitude
+      // error of the reported attitude (phi = C_nb delta_body):
+      // C_nb diag(s^2, s^2, 0) C_bn = s^2 (I - z z^T), z the body's z axis in NED.
+      const Eigen::Vector3d z = (blend_q_ * x_.q_nb).normalized() * Eigen::Vector3d::UnitZ();
+      P.block<3, 3>(ekf::kAtt, ekf::kAtt) += tilt_consider_variance_ * (Eigen::Matrix3d::Identity() - z * z.transpose());
+    }
+    return P;
   }
 
   bool addImu(const ImuSample& imu) override {
@@ -1029,11 +1038,17 @@ class InsNavigator final : public Navigator {
     }
     const Eigen::Matrix2d Pnh = P.block<2, 2>(ekf::kAtt, ekf::kAtt);
     const Eigen::Vector2d fwd(c, sn), right(-sn, c);
+    // Pitch and roll carry the accelerometer-misalignment consider term
+    // (covariance()), level approximation: s^2 about each horizontal axis.
+    const double tc = tilt_consider_variance_;
     s.attitude_sigma = Eigen::Vector3d(std::sqrt(P(ekf::kAtt + 2, ekf::kAtt + 2)),
-                                       std::sqrt(right.dot(Pnh * right)), std::sqrt(fwd.dot(Pnh * fwd)));
+                                       std::sqrt(right.dot(Pnh * right) + tc), std::sqrt(fwd.dot(Pnh * fwd) + tc));
   }
 
   NavigatorOptions o_;
+  // rad^2: the accelerometer-misalignment tilt reported on top of P (options
+  // accel_misalignment_sigma); never fed back into the filter.
+  double tilt_consider_variance_ = 0.0;
   const MagneticModel* wmm_;
   ProcessNoise noise_;
   ErrorVector qc_;
@@ -1123,6 +1138,7 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"initial_accel_bias_sigma", positive(o.initial_accel_bias_sigma)},
       {"initial_gyro_scale_sigma", positive(o.initial_gyro_scale_sigma)},
       {"initial_gyro_misalignment_sigma", positive(o.initial_gyro_misalignment_sigma)},
+      {"accel_misalignment_sigma", nonneg(o.accel_misalignment_sigma)},
       {"increments_coning_corrected", boolean(o.increments_coning_corrected)},
       {"covariance_interval", positive(o.covariance_interval)},
       {"gnss_position_sigma_floor", positive(o.gnss_position_sigma_floor)},
@@ -1198,6 +1214,9 @@ Result<std::unique_ptr<Navigator>> Navigator::create(const NavigatorOptions& o, 
   if (!positive(o.gyro_noise_density) || !positive(o.accel_noise_density) || !positive(o.gyro_bias_instability) ||
       !positive(o.accel_bias_instability) || !positive(o.bias_correlation_time)) {
     return Status::Error("navigator: sensor noise figures must all be > 0");
+  }
+  if (!std::isfinite(o.accel_misalignment_sigma) || o.accel_misalignment_sigma < 0.0) {
+    return Status::Error("navigator.accel_misalignment_sigma: must be finite and >= 0 deg (0: off)");
   }
   if (!positive(o.covariance_interval) || o.covariance_interval > 1.0) {
     return Status::Error("navigator.covariance_interval: must be in (0, 1] s");

@@ -38,6 +38,15 @@ struct NavigatorOptions {
   double initial_accel_bias_sigma = 1.5;    // mg
   double initial_gyro_scale_sigma = 1000.0; // ppm, gyro scale-factor uncertainty (1 sigma)
   double initial_gyro_misalignment_sigma = 0.1;  // deg, per cross-axis term (1 sigma)
+  // Accelerometer misalignment (1 sigma per cross-axis term, the datasheet's
+  // typical figure vn-sim draws): reported only, not estimated.  The z row's
+  // S_a(2,0), S_a(2,1) read on a level drive exactly as a body-fixed pitch /
+  // roll error (docs/ins-accuracy.md), which no state can separate, so the
+  // filter's own P does not carry it.  covariance() and the solution's
+  // attitude_sigma add it as a consider term: a tilt about the body's x and y
+  // axes of this sigma each; the filter's P, gains and estimate do not change.
+  // 0: off (the filter's P as it is).
+  double accel_misalignment_sigma = 0.05;   // deg
   bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
   double covariance_interval = 0.04;        // s between covariance propagations (and always before an update)
 
@@ -167,7 +176,10 @@ class Navigator {
   virtual bool solutionCertainlyFinite() const { return false; }
 
   // The full error covariance (25 x 25, order of ins_state.h), for
-  // consistency checks and smoothers.  Empty before the filter runs.
+  // consistency checks.  Empty before the filter runs.  Its attitude block
+  // is the filter's plus the accelerometer-misalignment consider term
+  // (options accel_misalignment_sigma): what the attitude is uncertain by,
+  // not only what the filter estimates it to be.
   virtual Eigen::MatrixXd covariance() const = 0;
 
   // Offline smoothing (rts_smoother.h): the observer sees every prediction,
