@@ -3,7 +3,7 @@
 navigator:                     # the INS filter's options, every one in estimator/vn/nav/navigator.h
   antenna_offset: [0, 0, 0]    #   m, body (register 57)
   gnss_loss_timeout: 45        #   s without fixes -> Loss of GNSS
-  accel_misalignment_sigma: 0.05  # deg, 1 sigma: reported attitude sigma only (a tilt no state can tell; 0: the filter's P alone)
+  accel_misalignment_sigma: 0.03  # deg, 1 sigma: reported pitch/roll sigma only (the misalignment tilt no state can tell; 0: the filter's P alone)
   handover_blend_time: 2.0     #   s the attitude output blends in the new filter after an AHRS <-> INS hand-over (0: off)
   land_vehicle: false          #   a car: zero lateral/vertical body velocity as a pseudo-measurement (body axes = vehicle's)
   land_vehicle_lateral_sigma: 0.1   # m/s, side slip and the axle lever arm in turns

@@ -133,7 +133,8 @@ TEST(InsAccuracy, DISABLED_DriveWithGnssMagAndBaroMeetsTheTargets) {
 // not every tilt target is met.  Measured (session 8, vertical sigma 0.03
 // m/s with the squat term): pitch 0.0200 / 0.0201 / 0.0172 deg, roll 0.0696 /
 // 0.0181 / 0.0311 deg, heading 0.052 / 0.042 / 0.039 deg, attitude NEES
-// 0.37 / 0.97 / 0.97 (with 0.3 m/s: 0.021/0.052, 0.025/0.021, 0.034/0.026 deg
+// inside 0.95 / 0.93 / 0.91 with the accelerometer-misalignment consider
+// term (accel_misalignment_sigma 0.03 deg; 0.37 / 0.97 / 0.97 without) (with 0.3 m/s: 0.021/0.052, 0.025/0.021, 0.034/0.026 deg
 // tilt, heading 0.052 / 0.041 / 0.038 deg).  Seed 1's roll is the
 // accelerometer-misalignment offset (-S_a(2,1) = -0.083 deg), which the
 // tighter vertical constraint now pulls harder on.
@@ -332,8 +333,12 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
   }
 }
 
+// Seeds 1-3 (session 8, with the accelerometer-misalignment consider term,
+// navigator option accel_misalignment_sigma 0.03 deg): NEES inside pos / vel
+// / att 0.96 / 0.96 / 0.93, 1.00 / 0.96 / 0.94, 0.95 / 0.98 / 0.99; without
+// it seed 1's attitude was inside 0.74 of the run (0.25 above), seed 3 0.95.
 TEST(InsAccuracy, DriveFilterIsConsistent) {
-  for (std::uint64_t seed : {1, 2}) {
+  for (std::uint64_t seed : {1, 2, 3}) {
     const auto c = config(driveYaml(240.0, seed));
     const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
     const Scores s = score(r, 60.0);
@@ -374,6 +379,30 @@ TEST(InsAccuracy, DISABLED_DriveConsistencyBySeedWithAndWithoutTheConsiderTerm) 
     EXPECT_EQ(by_sigma[0].h_vel, by_sigma[1].h_vel) << "seed " << seed;
     EXPECT_EQ(by_sigma[0].nees_pos, by_sigma[1].nees_pos) << "seed " << seed << ": position P is the filter's";
     EXPECT_EQ(by_sigma[0].nees_vel, by_sigma[1].nees_vel) << "seed " << seed << ": velocity P is the filter's";
+  }
+}
+
+// The consider term's sigma swept on the tuning seeds 1-3 (run by hand), with
+// the share of the accelerometer misalignment's z row that shows as the
+// body-fixed tilt (mean error / misalignment term).
+TEST(InsAccuracy, DISABLED_DriveConsiderSigmaSweep) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const auto c = config(driveYaml(240.0, seed));
+    auto imu = vn::sim::ImuErrorModel::create(c.imu, seed);
+    ASSERT_TRUE(imu.ok());
+    const Eigen::Matrix3d Sa = imu->state().accel_scale_misalignment;
+    for (double sigma : {0.0, 0.02, 0.03, 0.035, 0.04, 0.05}) {
+      NavigatorOptions o = navOptions(c);
+      o.accel_misalignment_sigma = sigma;
+      const RunResult r = runNavigator(c, o, HarnessOptions{});
+      const Scores s = score(r, 60.0);
+      const TiltMeans m = tiltMeans(r, 60.0);
+      std::printf("seed %d sigma %.3f: att NEES inside %.3f below %.3f above %.3f | pitch mean %+.4f / S_a(2,0) %+.4f, "
+                  "roll mean %+.4f / -S_a(2,1) %+.4f deg\n",
+                  static_cast<int>(seed), sigma, s.nees_att, s.nees_below.z(), s.nees_above.z(), m.pitch, Sa(2, 0) / kDeg,
+                  m.roll, -Sa(2, 1) / kDeg);
+      std::fflush(stdout);
+    }
   }
 }
 

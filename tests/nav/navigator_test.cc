@@ -105,7 +105,7 @@ TEST(NavigatorOptions, YamlReadsEveryKeyAndNamesAnUnknownOne) {
 }
 
 TEST(NavigatorOptions, AccelMisalignmentSigmaDefaultsToTheDatasheetAndRefusesNegativeOrNonFinite) {
-  EXPECT_EQ(NavigatorOptions{}.accel_misalignment_sigma, 0.05) << "vn-sim's typ. figure (manual-errata IMU row)";
+  EXPECT_EQ(NavigatorOptions{}.accel_misalignment_sigma, 0.03) << "0.6 x vn-sim's typ. 0.05 (navigator.h)";
   auto o = navigatorOptionsFromYaml(YAML::Load("{accel_misalignment_sigma: 0}"));
   ASSERT_TRUE(o.ok()) << o.message();
   EXPECT_EQ(o->accel_misalignment_sigma, 0.0);
