@@ -104,7 +104,7 @@ TEST(NavigatorOptions, YamlReadsEveryKeyAndNamesAnUnknownOne) {
   EXPECT_NE(vec.message().find("3 numbers"), std::string::npos);
 }
 
-TEST(NavigatorOptions, AccelMisalignmentSigmaDefaultsToTheDatasheetAndRefusesNegativeOrNonFinite) {
+TEST(NavigatorOptions, AccelMisalignmentSigmaDefaultAndRefusalOfNegativeOrNonFinite) {
   EXPECT_EQ(NavigatorOptions{}.accel_misalignment_sigma, 0.03) << "0.6 x vn-sim's typ. 0.05 (navigator.h)";
   auto o = navigatorOptionsFromYaml(YAML::Load("{accel_misalignment_sigma: 0}"));
   ASSERT_TRUE(o.ok()) << o.message();
