@@ -271,21 +271,40 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetDriveBySource) {
   }
 }
 
-// The same by source for the outage drive (seeds 3, 1 and 6, outages at 90 s and 170 s).
+// The outage drive: 260 s with two 30 s GNSS outages, at 90 s and 170 s.
+std::string outageDriveYaml(std::uint64_t seed) { return driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"); }
+
+// What an outage drive is scored by.
+struct OutageScores {
+  double worst[2] = {0, 0};  // m, largest horizontal error inside outage 1 / 2
+  double tilt[2] = {0, 0};   // deg, largest pitch or roll error inside outage 1 / 2
+  // m, largest horizontal error from 10 s after each return (130-170 s, from
+  // 210 s): re-converged when within three times the 0.35 m target.
+  double worst_after = 0.0;
+  double worstInOutages() const { return std::max(worst[0], worst[1]); }
+};
+
+OutageScores outageScores(const RunResult& r) {
+  OutageScores o;
+  for (const Epoch& e : r.epochs) {
+    const double h = e.pos_err.head<2>().norm();
+    if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) o.worst_after = std::max(o.worst_after, h);
+    if (!e.in_outage) continue;
+    const int k = e.time < 150.0 ? 0 : 1;
+    o.worst[k] = std::max(o.worst[k], h);
+    o.tilt[k] = std::max({o.tilt[k], std::abs(e.att_err.y()) / kDeg, std::abs(e.att_err.z()) / kDeg});
+  }
+  return o;
+}
+
+// The same by source for the outage drive (seeds 3, 1 and 6).
 TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySource) {
   for (std::uint64_t seed : {3, 1, 6})
   for (const BudgetCase& b : kBudgetCases) {
-    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]") + b.yaml);
-    const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
-    double worst[2] = {0, 0}, tilt_end[2] = {0, 0};
-    for (const Epoch& e : r.epochs) {
-      if (!e.in_outage) continue;
-      const int k = e.time < 150.0 ? 0 : 1;
-      worst[k] = std::max(worst[k], e.pos_err.head<2>().norm());
-      tilt_end[k] = std::max({tilt_end[k], std::abs(e.att_err.y()) / kDeg, std::abs(e.att_err.z()) / kDeg});
-    }
+    const auto c = config(outageDriveYaml(seed) + b.yaml);
+    const OutageScores o = outageScores(runNavigator(c, navOptions(c), HarnessOptions{}));
     std::printf("  seed %d %-22s outage 1: worst %.2f m, largest tilt %.4f deg;  outage 2: worst %.2f m, largest tilt %.4f deg\n",
-                static_cast<int>(seed), b.name, worst[0], tilt_end[0], worst[1], tilt_end[1]);
+                static_cast<int>(seed), b.name, o.worst[0], o.tilt[0], o.worst[1], o.tilt[1]);
     std::fflush(stdout);
   }
 }
@@ -317,17 +336,10 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
   for (const BudgetCase& b : {BudgetCase{"all errors", ""}, BudgetCase{"gyro in-run bias 0", "imu: {gyro: {bias_instability: 0}}\n"},
                               BudgetCase{"accel in-run bias 0", "imu: {accel: {bias_instability: 0}}\n"}}) {
     for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
-      const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]") + b.yaml);
-      const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
-      double worst[2] = {0, 0}, tilt[2] = {0, 0};
-      for (const Epoch& e : r.epochs) {
-        if (!e.in_outage) continue;
-        const int k = e.time < 150.0 ? 0 : 1;
-        worst[k] = std::max(worst[k], e.pos_err.head<2>().norm());
-        tilt[k] = std::max({tilt[k], std::abs(e.att_err.y()) / kDeg, std::abs(e.att_err.z()) / kDeg});
-      }
+      const auto c = config(outageDriveYaml(seed) + b.yaml);
+      const OutageScores o = outageScores(runNavigator(c, navOptions(c), HarnessOptions{}));
       std::printf("  %-20s seed %d: outage 1 worst %.2f m (tilt %.4f deg), outage 2 worst %.2f m (tilt %.4f deg)\n", b.name,
-                  static_cast<int>(seed), worst[0], tilt[0], worst[1], tilt[1]);
+                  static_cast<int>(seed), o.worst[0], o.tilt[0], o.worst[1], o.tilt[1]);
       std::fflush(stdout);
     }
   }
@@ -426,23 +438,15 @@ TEST(InsAccuracy, DISABLED_DriveConsiderSigmaSweep) {
 // With the zero-velocity update as well: DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate.
 TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSeconds) {
   for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
-    const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+    const auto c = config(outageDriveYaml(seed));
     NavigatorOptions o = navOptions(c);
     o.land_vehicle = true;
-    const RunResult r = runNavigator(c, o, HarnessOptions{});
-    double worst_outage = 0.0, worst_after = 0.0;
-    for (const Epoch& e : r.epochs) {
-      const double h = e.pos_err.head<2>().norm();
-      if (e.in_outage) worst_outage = std::max(worst_outage, h);
-      // Re-converged: back within three times the steady-state target from 10 s after the return.
-      const bool settled = (e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0;
-      if (settled) worst_after = std::max(worst_after, h);
-    }
+    const OutageScores s = outageScores(runNavigator(c, o, HarnessOptions{}));
     std::printf("outages, land vehicle, seed %d: worst horizontal error during 30 s outages %.2f m, worst 10 s after return %.2f m\n",
-                static_cast<int>(seed), worst_outage, worst_after);
+                static_cast<int>(seed), s.worstInOutages(), s.worst_after);
     std::fflush(stdout);
-    EXPECT_LE(worst_outage, 5.0) << "seed " << seed << ": target: horizontal error <= 5 m at every instant of a 30 s outage";
-    EXPECT_LE(worst_after, 1.05) << "seed " << seed << ": target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
+    EXPECT_LE(s.worstInOutages(), 5.0) << "seed " << seed << ": target: horizontal error <= 5 m at every instant of a 30 s outage";
+    EXPECT_LE(s.worst_after, 1.05) << "seed " << seed << ": target: re-converged (<= 3 x 0.35 m) within 10 s of GNSS returning";
   }
 }
 
@@ -459,22 +463,16 @@ TEST(InsAccuracy, ThirtySecondOutagesStayWithinFiveMetresAndReconvergeInTenSecon
 TEST(InsAccuracy, DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate) {
   for (bool land_vehicle : {true, false}) {
     for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
-      const auto c = config(driveYaml(260.0, seed, ", outages: [\"90:30\", \"170:30\"]"));
+      const auto c = config(outageDriveYaml(seed));
       NavigatorOptions o = navOptions(c);
       o.land_vehicle = land_vehicle;
       o.zero_velocity = true;
-      const RunResult r = runNavigator(c, o, HarnessOptions{});
-      double worst_outage = 0.0, worst_after = 0.0;
-      for (const Epoch& e : r.epochs) {
-        const double h = e.pos_err.head<2>().norm();
-        if (e.in_outage) worst_outage = std::max(worst_outage, h);
-        if ((e.time >= 130.0 && e.time < 170.0) || e.time >= 210.0) worst_after = std::max(worst_after, h);
-      }
+      const OutageScores s = outageScores(runNavigator(c, o, HarnessOptions{}));
       std::printf("outages, zero velocity%s, seed %d: worst %.2f m in the outages, %.2f m from 10 s after\n",
-                  land_vehicle ? " + land vehicle" : "", static_cast<int>(seed), worst_outage, worst_after);
+                  land_vehicle ? " + land vehicle" : "", static_cast<int>(seed), s.worstInOutages(), s.worst_after);
       std::fflush(stdout);
-      EXPECT_LE(worst_outage, 5.0) << "seed " << seed << (land_vehicle ? " with the land-vehicle constraint" : "");
-      EXPECT_LE(worst_after, 1.05) << "seed " << seed;
+      EXPECT_LE(s.worstInOutages(), 5.0) << "seed " << seed << (land_vehicle ? " with the land-vehicle constraint" : "");
+      EXPECT_LE(s.worst_after, 1.05) << "seed " << seed;
     }
   }
 }
