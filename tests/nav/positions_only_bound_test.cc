@@ -160,7 +160,9 @@ TEST(InsAccuracy, ErrorBudgetPositionsOnlyIsTheGyroDrivenTiltBound) {
 // interval 0.00 of the run (velocity 0.95, attitude 0.96: the velocity aiding
 // keeps them right); positions only, 200 Hz, seed 4: 2.20 m, velocity
 // 0.29 m/s, pitch/roll 0.16/0.18 deg, NEES inside 0.13 / 0.20 / 0.47 (the
-// wandering error is taken for motion).  Inflating R by the correlation time
+// wandering error is taken for motion).  Session 8, with the accelerometer-
+// misalignment consider term in the reported attitude covariance: attitude
+// NEES 0.93 (seed 2) and 0.51 (positions only, seed 4).  Inflating R by the correlation time
 // alone ((1 + phi) / (1 - phi), 37 m per fix) would not do it either: by a
 // back-of-envelope steady state, with velocity aiding the filter's position
 // sigma would settle near 0.4 m while the error is the GNSS's own 1.5 m.
