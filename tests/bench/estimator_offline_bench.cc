@@ -9,10 +9,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fcntl.h>
 #include <limits>
 #include <string>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 #include "../support/estimator_inputs.h"
@@ -28,7 +30,15 @@ constexpr double kSeconds = 60.0;
 // the 60 s log, an eighth of this one.
 constexpr double kLongSeconds = 240.0;
 
-std::vector<std::string> g_logs_made;  // removed at exit
+std::vector<std::pair<double, std::string>> g_logs_made;  // (seconds, path), removed at exit
+
+// VN_OFFLINE_BENCH_KEEP=DIR keeps the input logs (DIR/drive60.lcm, ...) and
+// logFileWithOutput's output (DIR/drive60.out.lcm), to compare the output of
+// two builds event by event.
+const char* keepDir() { return std::getenv("VN_OFFLINE_BENCH_KEEP"); }
+std::string keptPath(double seconds, const char* suffix) {
+  return std::string(keepDir()) + "/drive" + std::to_string(static_cast<int>(seconds)) + suffix;
+}
 
 struct Inputs {
   double seconds = 0.0;
@@ -60,7 +70,7 @@ Inputs makeInputs(double seconds) {
   }
   r.log_path = "/tmp/vn_estimator_offline_bench_" + std::to_string(::getpid()) + "_" +
                std::to_string(static_cast<int>(seconds)) + ".lcm";
-  g_logs_made.push_back(r.log_path);
+  g_logs_made.emplace_back(seconds, r.log_path);
   lcm::LogFile log(r.log_path, "w");
   std::vector<std::uint8_t> buf(4096);
   auto write = [&](const std::string& channel, const auto& msg) {
@@ -158,7 +168,7 @@ BENCHMARK(navigatorOnly)->Unit(benchmark::kMillisecond);
 // max_ins_state INS_STATE is an error too).
 void processLogRuns(benchmark::State& state, const Inputs& in, bool with_output,
                     const vn::estimator::EstimatorConfig& config = {},
-                    std::size_t max_ins_state = std::numeric_limits<std::size_t>::max()) {
+                    std::size_t max_ins_state = std::numeric_limits<std::size_t>::max(), bool keep_output = false) {
   auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   const auto channels = vn::estimator::channelNames("VN200", "");
   const std::string out = with_output ? in.log_path + ".out" : std::string();
@@ -168,7 +178,11 @@ void processLogRuns(benchmark::State& state, const Inputs& in, bool with_output,
     if (!stats || stats->imu != in.imu.size() || stats->ins_state_written > max_ins_state)
       state.SkipWithError("processLog failed");
   }
-  if (with_output) std::remove(out.c_str());
+  if (with_output && keep_output && keepDir() != nullptr) {
+    std::rename(out.c_str(), keptPath(in.seconds, ".out.lcm").c_str());
+  } else if (with_output) {
+    std::remove(out.c_str());
+  }
   state.counters["x_real_time"] = benchmark::Counter(in.seconds * static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);
 }
@@ -228,7 +242,9 @@ BENCHMARK(readDecodeBuffered)->Unit(benchmark::kMillisecond);
 
 // `vn-estimator --log IN --out OUT` as a whole: reading, decoding, the
 // pipeline, encoding and writing every input event and every INS_STATE/HEAVE.
-void logFileWithOutput(benchmark::State& state) { processLogRuns(state, inputs(), true); }
+void logFileWithOutput(benchmark::State& state) {
+  processLogRuns(state, inputs(), true, {}, std::numeric_limits<std::size_t>::max(), true);
+}
 BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
 
 // `vn-estimator --log` and `--log --out` on the 240 s drive: the cost per
@@ -314,6 +330,12 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  for (const std::string& path : g_logs_made) std::remove(path.c_str());
+  for (const auto& [seconds, path] : g_logs_made) {
+    if (keepDir() != nullptr) {
+      std::rename(path.c_str(), keptPath(seconds, ".lcm").c_str());
+    } else {
+      std::remove(path.c_str());
+    }
+  }
   return 0;
 }
