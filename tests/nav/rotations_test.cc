@@ -1,8 +1,12 @@
 #include "vn/nav/rotations.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -129,6 +133,89 @@ TEST(Rotations, GimbalLock) {
   const Eigen::Matrix3d C_bn = dcmFromYpr({0.4, kPi / 2 - off, -1.1});
   EXPECT_EQ(yprFromDcm(C_bn).z(), 0.0);
   EXPECT_LT((dcmFromYpr(yprFromDcm(C_bn)) - C_bn).norm(), 3 * off);
+}
+
+// yprFromDcm as it was up to session 8 (hypot, and the yaw from the sine and
+// cosine of the roll): the reference the cheaper form is held to.
+Eigen::Vector3d yprFromDcmWithRollSinCos(const Eigen::Matrix3d& C_bn) {
+  const double cos_pitch = std::hypot(C_bn(1, 2), C_bn(2, 2));
+  const double pitch = std::atan2(-C_bn(0, 2), cos_pitch);
+  const double roll = cos_pitch < 1e-10 ? 0.0 : std::atan2(C_bn(1, 2), C_bn(2, 2));
+  const double sr = std::sin(roll), cr = std::cos(roll);
+  const double yaw = std::atan2(sr * C_bn(2, 0) - cr * C_bn(1, 0), cr * C_bn(1, 1) - sr * C_bn(2, 1));
+  return {wrapPi(yaw), pitch, wrapPi(roll)};
+}
+
+// wrapPi as it was: always through fmod.
+double wrapPiByFmod(double angle) {
+  double a = std::fmod(angle + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(Rotations, WrapPiIsTheFmodFormToTheBit) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> in_range(-kPi, kPi), wide(-1e3, 1e3);
+  std::vector<double> angles = {0.0, -0.0, kPi, -kPi, std::nextafter(kPi, 0.0), std::nextafter(-kPi, 0.0),
+                                std::nextafter(kPi, 4.0), std::nextafter(-kPi, -4.0), 1e-300, -1e-300, 1e-20,
+                                2 * kPi, -2 * kPi, 3 * kPi, 1e17, -1e17, NAN, INFINITY, -INFINITY};
+  for (int i = 0; i < 100000; ++i) angles.push_back(in_range(rng));
+  for (int i = 0; i < 10000; ++i) angles.push_back(wide(rng));
+  for (double a : angles) {
+    const double expected = wrapPiByFmod(a);
+    if (std::isnan(expected)) {
+      EXPECT_TRUE(std::isnan(wrapPi(a))) << a;
+    } else {
+      EXPECT_TRUE(sameBits(wrapPi(a), expected)) << a << ": " << wrapPi(a) << " vs " << expected;
+    }
+  }
+}
+
+// The yaw from (C23 C31 - C33 C21, C33 C22 - C23 C32) is the old yaw with
+// (sin, cos) of the roll replaced by (C23, C33) / cos(pitch): the same angle,
+// different rounding.  Both read the same rounded inputs, so they differ by a
+// few rounding errors of numbers of size 1 in atan2's arguments: a few 1e-16
+// rad absolutely, whatever the attitude (near gimbal lock the split between
+// yaw and roll is ill-conditioned, but both forms see the same C23, C33).
+// Measured (session 8): 176 320 of 210 000 attitudes bit-identical, the yaw
+// of the rest within 4 eps (8.9e-16 rad); pitch and roll identical.
+TEST(Rotations, YprFromDcmIsTheSinCosFormWithinRounding) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  std::uniform_real_distribution<double> log_off(-9.7, -1.0), log_off_locked(-13.0, -10.3);
+  double worst[3] = {0, 0, 0};
+  int identical = 0, n = 0;
+  auto check = [&](const Eigen::Vector3d& e) {
+    // As the navigator builds it: a normalised quaternion's matrix.
+    const Eigen::Matrix3d C_bn = quaternionFromYpr(e).normalized().toRotationMatrix().transpose();
+    const Eigen::Vector3d now = yprFromDcm(C_bn), before = yprFromDcmWithRollSinCos(C_bn);
+    ++n;
+    identical += sameBits(now.x(), before.x()) && sameBits(now.y(), before.y()) && sameBits(now.z(), before.z());
+    for (int k = 0; k < 3; ++k) {
+      // Yaw and roll near +-pi may come back on either side of the cut.
+      worst[k] = std::max(worst[k], std::abs(wrapPi(now[k] - before[k])));
+    }
+    if (now.z() != 0.0) {
+      EXPECT_LT((dcmFromYpr(now) - C_bn).norm(), 1e-12) << e.transpose();
+    }
+  };
+  for (int i = 0; i < 100000; ++i) check({u(rng), u(rng) / 2, u(rng)});
+  // Near gimbal lock, pitch = +-(90 deg - 10^-1 .. 2e-10 rad), and inside the
+  // lock band (cos(pitch) < 1e-10, roll 0).
+  for (int i = 0; i < 100000; ++i) {
+    const double off = std::pow(10.0, log_off(rng));
+    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
+  }
+  for (int i = 0; i < 10000; ++i) {
+    const double off = std::pow(10.0, log_off_locked(rng));
+    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_LE(worst[k], 4 * std::numeric_limits<double>::epsilon()) << k;
+  std::printf("yprFromDcm vs the sin/cos form, %d attitudes: %d bit-identical; worst yaw %.3g, pitch %.3g, "
+              "roll %.3g rad\n",
+              n, identical, worst[0], worst[1], worst[2]);
 }
 
 TEST(Rotations, QuaternionDcmRoundTrips) {

@@ -37,7 +37,12 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 }
 
 double wrapPi(double angle) {
-  double a = std::fmod(angle + kPi, 2.0 * kPi);
+  // For 0 <= t < 2 pi, fmod(t, 2 pi) is t itself (exactly), so the common case
+  // -- every atan2 result, at 800 Hz in yprFromDcm -- skips the libm call with
+  // the same bits.
+  const double t = angle + kPi;
+  if (t >= 0.0 && t < 2.0 * kPi) return t - kPi;
+  double a = std::fmod(t, 2.0 * kPi);
   if (a < 0.0) a += 2.0 * kPi;
   return a - kPi;
 }
@@ -55,15 +60,24 @@ Eigen::Matrix3d dcmFromYpr(const Eigen::Vector3d& ypr) {
 }
 
 Eigen::Vector3d yprFromDcm(const Eigen::Matrix3d& C_bn) {
-  const double cos_pitch = std::hypot(C_bn(1, 2), C_bn(2, 2));
+  // Rows 2 and 3 of a rotation are unit vectors, so the square root cannot
+  // overflow or underflow: hypot's scaling is not needed.
+  const double cos_pitch = std::sqrt(C_bn(1, 2) * C_bn(1, 2) + C_bn(2, 2) * C_bn(2, 2));
   const double pitch = std::atan2(-C_bn(0, 2), cos_pitch);
-  const double roll = cos_pitch < kGimbalLockCosPitch ? 0.0 : std::atan2(C_bn(1, 2), C_bn(2, 2));
-  // Yaw from rows 2 and 3 combined with the roll just chosen:
+  // Yaw from rows 2 and 3 combined with the roll:
   //   sin(roll) C31 - cos(roll) C21 = sin(yaw),  cos(roll) C22 - sin(roll) C32 = cos(yaw)
   // for every pitch, so yaw stays consistent with roll even at gimbal lock
   // instead of being read from the vanishing first row.
-  const double sr = std::sin(roll), cr = std::cos(roll);
-  const double yaw = std::atan2(sr * C_bn(2, 0) - cr * C_bn(1, 0), cr * C_bn(1, 1) - sr * C_bn(2, 1));
+  if (cos_pitch < kGimbalLockCosPitch) {
+    // Roll 0: sin 0 = 0, cos 0 = 1.
+    return {wrapPi(std::atan2(-C_bn(1, 0), C_bn(1, 1))), pitch, 0.0};
+  }
+  // Otherwise (sin(roll), cos(roll)) = (C23, C33) / cos_pitch; atan2 does not
+  // see the common positive factor, so yaw needs neither the division nor a
+  // sin/cos of the roll.
+  const double roll = std::atan2(C_bn(1, 2), C_bn(2, 2));
+  const double yaw = std::atan2(C_bn(1, 2) * C_bn(2, 0) - C_bn(2, 2) * C_bn(1, 0),
+                                C_bn(2, 2) * C_bn(1, 1) - C_bn(1, 2) * C_bn(2, 1));
   return {wrapPi(yaw), pitch, wrapPi(roll)};
 }
 
