@@ -111,9 +111,15 @@ Eigen::Quaterniond quaternionFromRotationVector(const Eigen::Vector3d& phi) {
   const double angle = phi.norm();
   // sin(angle/2)/angle, with its series where the division would lose digits
   // (the next term, angle^4/3840, is below 1e-17 there).
-  const double k = angle < 1e-4 ? 0.5 - angle * angle / 48.0 : std::sin(angle / 2) / angle;
-  const Eigen::Vector3d v = k * phi;
-  return Eigen::Quaterniond(std::cos(angle / 2), v.x(), v.y(), v.z());
+  if (angle < 1e-4) {
+    const Eigen::Vector3d v = (0.5 - angle * angle / 48.0) * phi;
+    return Eigen::Quaterniond(std::cos(angle / 2), v.x(), v.y(), v.z());
+  }
+  // sin and cos of the same angle on one path: the compiler makes them one
+  // sincos call (the same values as sin and cos), not two, per IMU sample.
+  const double c = std::cos(angle / 2), s = std::sin(angle / 2);
+  const Eigen::Vector3d v = (s / angle) * phi;
+  return Eigen::Quaterniond(c, v.x(), v.y(), v.z());
 }
 
 Eigen::Vector3d rotationVectorFromQuaternion(const Eigen::Quaterniond& q) {
