@@ -33,6 +33,10 @@ constexpr double kMg = 9.80665e-3;              // m/s^2 per mg
 constexpr double kGaussMarkovAllanPeak = 0.617364;  // Allan peak of a unit Gauss-Markov process
 constexpr double kGpsEpochDecimalYear = 1980.0 + 5.0 / 366.0;  // 1980-01-06 00:00
 constexpr double kSecondsPerYear = 365.2425 * 86400.0;
+// The 99.9 % points of chi-square with 1, 2 and 3 degrees of freedom: the
+// innovation gate of the magnetometer, baro, land-vehicle and zero-velocity
+// updates (GNSS has its own option, gnss_gate, with the same default).
+constexpr double kChiSquare999[] = {0.0, 10.83, 13.82, 16.27};
 constexpr double kAhrsSettleTime = 5.0;  // s after its start before the AHRS tilt is the accelerometer's levelling
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
@@ -399,10 +403,7 @@ class InsNavigator final : public Navigator {
 
     bool used = false;
     {
-      const Measurement<3> m = gnssPositionMeasurement(at_epoch, o_.antenna_offset, lla, sigma_p);
-      const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-      if (d2 >= 0.0 && d2 < o_.gnss_gate) {
-        applyUpdate(m);
+      if (gatedUpdate(gnssPositionMeasurement(at_epoch, o_.antenna_offset, lla, sigma_p), o_.gnss_gate)) {
         rejections_pos_ = 0;
         used = true;
       } else if (++rejections_pos_ >= o_.gnss_max_rejections) {
@@ -412,11 +413,8 @@ class InsNavigator final : public Navigator {
     }
     if (g.has_velocity) {
       stateAt(g.time, at_epoch);
-      const Measurement<3> m =
-          gnssVelocityMeasurement(at_epoch, o_.antenna_offset, w_ib_, g.velocity_ned, sigma_v);
-      const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-      if (d2 >= 0.0 && d2 < o_.gnss_gate) {
-        applyUpdate(m);
+      if (gatedUpdate(gnssVelocityMeasurement(at_epoch, o_.antenna_offset, w_ib_, g.velocity_ned, sigma_v),
+                      o_.gnss_gate)) {
         rejections_vel_ = 0;
         used = true;
       } else {
@@ -715,6 +713,18 @@ class InsNavigator final : public Navigator {
     resetAccumulators();
   }
 
+  // The chi-square gate every measurement passes before it is applied: its
+  // innovation's squared Mahalanobis distance must be below `gate` (a
+  // negative distance means the innovation covariance was not positive
+  // definite: refused too).  True when the update was applied.
+  template <int M>
+  bool gatedUpdate(const Measurement<M>& m, double gate) {
+    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
+    if (d2 < 0.0 || d2 >= gate) return false;
+    applyUpdate(m);
+    return true;
+  }
+
   template <int M>
   void applyUpdate(const Measurement<M>& m) {
     ErrorVector dx;
@@ -841,9 +851,7 @@ class InsNavigator final : public Navigator {
     const double hph = (m.H * kf_.covariance() * m.H.transpose())(0, 0);
     mag_variance_.add(m.dz(0), hph);
     m.R(0, 0) = mag_variance_.variance();
-    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-    if (d2 < 0.0 || d2 > 10.83) return;  // chi-square 1 dof, 99.9 %
-    applyUpdate(m);
+    gatedUpdate(m, kChiSquare999[1]);
   }
 
   void baroUpdate() {
@@ -869,10 +877,7 @@ class InsNavigator final : public Navigator {
       if (observer_ != nullptr) observer_->onRestart();
       return;
     }
-    const Measurement<1> m = baroMeasurement(x_, h_baro, o_.baro_sigma);
-    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-    if (d2 < 0.0 || d2 > 10.83) return;
-    applyUpdate(m);
+    gatedUpdate(baroMeasurement(x_, h_baro, o_.baro_sigma), kChiSquare999[1]);
   }
 
   // The land-vehicle constraint (vehicle_constraint_update.h), once the
@@ -897,11 +902,8 @@ class InsNavigator final : public Navigator {
     if (o_.land_vehicle_without_gnss && ever_fix_ && last_imu_time_ - last_fix_imu_time_ < o_.land_vehicle_after_fix_gap) return;
     propagateCovariance();
     const double squat = o_.land_vehicle_pitch_per_accel * kDeg * std::abs(v_x * a_x);
-    const Measurement<2> m =
-        landVehicleMeasurement(x_, o_.land_vehicle_lateral_sigma, std::hypot(o_.land_vehicle_vertical_sigma, squat));
-    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-    if (d2 < 0.0 || d2 > 13.82) return;  // chi-square, 2 dof, 99.9 %
-    applyUpdate(m);
+    gatedUpdate(landVehicleMeasurement(x_, o_.land_vehicle_lateral_sigma, std::hypot(o_.land_vehicle_vertical_sigma, squat)),
+                kChiSquare999[2]);
   }
 
   // At rest (zero_velocity_update.h): two still detector windows in a row
@@ -918,9 +920,7 @@ class InsNavigator final : public Navigator {
     if (!still || mode_ == InsMode::kAligning || mode_ == InsMode::kNotTracking) return;
     if (x_.v_n.norm() > o_.zero_velocity_max_speed) return;
     propagateCovariance();
-    const Measurement<3> m = zeroVelocityMeasurement(x_, o_.zero_velocity_sigma);
-    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-    if (d2 >= 0.0 && d2 < 16.27) applyUpdate(m);  // chi-square, 3 dof, 99.9 %
+    gatedUpdate(zeroVelocityMeasurement(x_, o_.zero_velocity_sigma), kChiSquare999[3]);
   }
 
   // ---------------------------------------------------------------- modes and outputs
