@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "../ctl/run_program.h"
 #include "vn/protocol/ascii_command.h"
 #include "vn/protocol/binary_output.h"
 #include "vn/protocol/stream_parser.h"
@@ -249,6 +250,35 @@ TEST(VnSimProcess, BadFlagsExitNonZeroWithAMessage) {
   // Trailing text after START:DURATION (sscanf read "4:2s" as 4:2 before).
   SimProcess bad_unplug({"--port", uniquePath("badunplug"), "--unplug", "4:2s"});
   EXPECT_EQ(bad_unplug.waitExit(5s), 1);
+}
+
+// Each refused before the simulation starts, in one line naming the flag (or
+// file) and what would be accepted: no pty, nothing written.
+TEST(VnSimProcess, RefusedValuesSayWhatIsAcceptedBeforeAnythingRuns) {
+  using vn::ctl::testing::runProgram;
+  const std::string exe = VN_BINARY_DIR "/tools/vn-sim";
+  const std::string port = uniquePath("refused"), lcm = uniqueLcm(40);
+  const std::string dir = uniquePath("refused_dir");
+  std::filesystem::create_directories(dir);
+  auto refused = [&](std::vector<std::string> args, const std::string& message) {
+    args.insert(args.end(), {"--port", port, "--lcm-url", lcm, "--duration", "600", "--speed", "1"});
+    const auto r = runProgram(exe, args, 10s);
+    EXPECT_EQ(r.exit, 1) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args[0] << ": " << r.err;
+    EXPECT_LT(r.err.size(), 400u) << "one short line, not CLI11's DBL_MAX in full: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(port)) << "no pty was made for " << args[0];
+  };
+  refused({"--speed", "-1"}, "--speed: -1 is negative; give a number >= 0");
+  refused({"--wave-height", "0"}, "--wave-height: 0 is not positive; give a number > 0");
+  // The NVM file is written at $VNWNV, the stats file at exit: a folder was
+  // accepted (NVM: silently never saved; stats: refused after the whole run).
+  refused({"--nvm", dir}, "--nvm: " + dir + " is a folder; give a file name");
+  refused({"--stats-file", dir + "/no/stats.txt"}, "its folder " + dir + "/no does not exist");
+  refused({"--scenario", "replay"}, "the replay scenario needs --replay-imu FILE and --replay-gnss FILE");
+  const std::string yaml = dir + "/bad.yaml";
+  std::ofstream(yaml) << "imu:\n  gyro:\n    noise_densty: 1\n";
+  refused({"--config", yaml}, yaml + ": ");  // the file named, not only the key
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "vn/protocol/cli_checks.h"
+#include "vn/protocol/stderr_log.h"
 #include "vn/sim/sim_device.h"
 #include "vn/sim/truth_file.h"
 #include "vn/sim/truth_message.h"
@@ -44,10 +46,11 @@ bool appendParsed(const char* flag, const std::vector<std::string>& texts, Parse
 }  // namespace
 
 int main(int argc, char** argv) {
+  vn::cli::logToStderr();  // errors and logs apart from the data on stdout
   CLI::App app{
       "vn-sim: a virtual VN-200 GNSS/INS on a pseudo-terminal.\n"
       "Open --port with any serial program (vn-driver, screen, minicom) as you would /dev/ttyUSB0.\n"
-      "Publishes the true motion and sensor errors on <prefix>SIM_TRUTH.\n\n"
+      "Publishes the true motion and sensor errors on SIM_TRUTH (--truth-channel; --truth-file also as CSV).\n\n"
       "Exit codes: 0 scenario finished or stopped by SIGINT/SIGTERM; 1 bad flags or configuration;\n"
       "2 cannot create the pty or reach LCM."};
   vn::sim::SimDeviceOptions options;
@@ -69,17 +72,17 @@ int main(int argc, char** argv) {
   app.add_option("--replay-imu", replay_imu, "replay: IMU increments file (t dthx dthy dthz [rad] dvx dvy dvz [m/s])");
   app.add_option("--replay-gnss", replay_gnss, "replay: GNSS .pos file (t lat lon h sN sE sD)");
   app.add_option("--duration", duration, "Simulated seconds to run (default: the YAML's, 600)")
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   app.add_option("--lat", latitude, "Start latitude [deg]")->check(CLI::Range(-90.0, 90.0));
   app.add_option("--lon", longitude, "Start longitude [deg]")->check(CLI::Range(-180.0, 180.0));
   app.add_option("--alt", height, "Start height above the WGS-84 ellipsoid [m]");
   app.add_option("--date", year, "Start date as a decimal year, for the WMM (2025.0-2030.0)")
       ->check(CLI::Range(2025.0, 2030.0));
-  app.add_option("--seed", seed, "Random seed (same seed, same run)")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "Random seed (same seed, same run)")->check(vn::cli::NonNegative());
   app.add_option("--speed", options.speed, "Speed-up factor: 1 real time, 10 ten times faster, 0 as fast as possible")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--wave-height", wave_height, "ship: significant wave height Hs [m]")->check(CLI::PositiveNumber);
-  app.add_option("--wave-period", wave_period, "ship: peak period Tp [s]")->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(vn::cli::NonNegative());
+  app.add_option("--wave-height", wave_height, "ship: significant wave height Hs [m]")->check(vn::cli::Positive());
+  app.add_option("--wave-period", wave_period, "ship: peak period Tp [s]")->check(vn::cli::Positive());
   app.add_option("--gnss-outage", outages, "START:DURATION in seconds; repeatable");
   app.add_option("--unplug", unplugs, "START:DURATION in simulated seconds: the cable of port 1 pulled; repeatable");
   app.add_option("--fault", faults,
@@ -91,7 +94,8 @@ int main(int argc, char** argv) {
                  "Per-byte fault rate of the output lines: each byte flipped, dropped or duplicated with this "
                  "probability each (robustness tests)")
       ->check(CLI::Range(0.0, 0.3));
-  app.add_option("--nvm", options.nvm_path, "Non-volatile memory file for Write Settings (none: settings are not kept)");
+  app.add_option("--nvm", options.nvm_path, "Non-volatile memory file for Write Settings (none: settings are not kept)")
+      ->check(vn::cli::OutputFile());
   app.add_option("--data-dir", options.data_dir, "Folder with wmm/ and egm96/")->capture_default_str();
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--truth-channel", truth_channel, "Channel for the truth")->capture_default_str();
@@ -99,7 +103,8 @@ int main(int argc, char** argv) {
   app.add_option("--stats-file", stats_path,
                  "At exit, write serial port 1's line counters to this file (key: value lines): bytes sent, "
                  "bytes the host never read because its buffers overflowed (bytes_undelivered, overruns, and an "
-                 "'overrun: START_S BYTES' line each), corrupted bytes, dropped messages");
+                 "'overrun: START_S BYTES' line each), corrupted bytes, dropped messages")
+      ->check(vn::cli::OutputFile());
   app.add_option("--truth-divisor", truth_divisor, "Publish SIM_TRUTH every N IMU ticks (800/N Hz)")
       ->capture_default_str()->check(CLI::Range(1, 800));
   try {
@@ -116,6 +121,11 @@ int main(int argc, char** argv) {
   if (!scenario.empty()) config->scenario = scenario;
   if (!replay_imu.empty()) config->replay_imu_path = replay_imu;
   if (!replay_gnss.empty()) config->replay_gnss_path = replay_gnss;
+  if (config->scenario == "replay" && (config->replay_imu_path.empty() || config->replay_gnss_path.empty())) {
+    spdlog::error("the replay scenario needs --replay-imu FILE and --replay-gnss FILE (or scenario: replay: "
+                  "{imu: FILE, gnss: FILE} in the --config YAML)");
+    return 1;
+  }
   if (duration > 0) config->scenario_options.duration = duration;
   if (latitude < 999) config->scenario_options.latitude_deg = latitude;
   if (longitude < 999) config->scenario_options.longitude_deg = longitude;
@@ -132,7 +142,7 @@ int main(int argc, char** argv) {
   if (seed >= 0) options.corrupt_seed = static_cast<std::uint64_t>(seed) + 1;
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
-    spdlog::error("cannot open LCM{}", lcm_url.empty() ? "" : " at " + lcm_url);
+    spdlog::error("cannot open LCM{}: {}", lcm_url.empty() ? "" : " at " + lcm_url, vn::cli::kLcmUrlHint);
     return 2;
   }
   auto device = vn::sim::SimDevice::create(*config, options);

@@ -195,7 +195,10 @@ Result<SimConfig> simConfigFromYamlText(const std::string& text) {
 
 Result<SimConfig> loadSimConfig(const std::string& path) {
   try {
-    return simConfigFromYaml(YAML::LoadFile(path));
+    // A key or value error names the file too (the user may pass several YAMLs around).
+    auto config = simConfigFromYaml(YAML::LoadFile(path));
+    if (!config) return Status::Error(path + ": " + config.message());
+    return config;
   } catch (const YAML::BadFile&) {
     return Status::Error(path + ": cannot open the configuration file");
   } catch (const YAML::Exception& e) {
