@@ -18,6 +18,8 @@
 #include <string>
 
 #include "vn/driver/capture_decoder.h"
+#include "vn/protocol/cli_checks.h"
+#include "vn/protocol/stderr_log.h"
 #include "vn/driver/channel_filter.h"
 #include "vn/driver/driver_config.h"
 #include "vn/driver/driver_runtime.h"
@@ -80,6 +82,7 @@ int decode(const std::string& capture, const std::string& out, bool text, bool s
 }  // namespace
 
 int main(int argc, char** argv) {
+  vn::cli::logToStderr();  // errors and logs apart from the data on stdout
   CLI::App app{
       "vn-driver: talks to a VectorNav VN-200 on a serial port, configures its binary outputs, publishes\n"
       "what it sends on <prefix>_IMU, _GNSS, _GNSS_SATINFO, _GNSS_RAW, _INS and _TIME (packets with only\n"
@@ -88,8 +91,9 @@ int main(int argc, char** argv) {
       "when the port vanishes and reconfigures after a device reset.\n"
       "With --decode it reads a --raw-log capture instead: text lines (--text, the default) or an LCM log\n"
       "(--out), and --stats counts messages, CRC/checksum failures and discarded bytes.\n\n"
-      "Exit codes: 0 stopped by SIGINT/SIGTERM (or decode done); 1 bad flags; 2 cannot reach LCM; 3 bad\n"
-      "configuration (config file, rates, outputs the baud cannot carry, --raw-log not writable);\n"
+      "Exit codes: 0 stopped by SIGINT/SIGTERM (or decode done); 1 bad flags (also a --config or --decode\n"
+      "file that does not exist); 2 cannot reach LCM; 3 bad configuration (config file, rates, outputs the\n"
+      "baud cannot carry, --raw-log not writable, a --port that is not a serial port);\n"
       "4 decode failed (capture unreadable, output not writable)."};
   std::string config_path, port, prefix, lcm_url, raw_log, capture, out;
   std::uint32_t baud = 0;
@@ -140,6 +144,12 @@ int main(int argc, char** argv) {
     spdlog::error("no serial port: give --port or 'port:' in the config");
     return kExitUsage;
   }
+  // A folder or a regular file never becomes a serial port: retrying it
+  // with back-off (right for a port that is missing) would hide the typo.
+  if (auto bad = vn::cli::notASerialPort(options.config.port); !bad.empty()) {
+    spdlog::error("{}", bad);
+    return kExitConfig;
+  }
   std::ofstream raw;
   if (!raw_log.empty()) {
     raw.open(raw_log, std::ios::binary | std::ios::app);
@@ -158,7 +168,7 @@ int main(int argc, char** argv) {
   const auto inherited = udp_port ? vn::driver::udpSocketsBoundTo(*udp_port) : std::vector<std::uint64_t>{};
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
-    spdlog::error("cannot reach LCM at '{}'", lcm_url.empty() ? "default" : lcm_url);
+    spdlog::error("cannot reach LCM at '{}': {}", lcm_url.empty() ? "default" : lcm_url, vn::cli::kLcmUrlHint);
     return kExitLcm;
   }
   LcmTransport transport(lcm);

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 
+#include "../ctl/run_program.h"
 #include "sim_process.h"
 #include "vn/driver/driver_config.h"
 #include "vn/protocol/binary_output_config.h"
@@ -275,6 +276,31 @@ TEST(DriverProcess, PortVanishingIsNoticedAndTheDriverReconnects) {
   auto flowing = rig.bus->awaitStatus(
       [](const status_t& s) { return std::abs(s.rates_hz[0] - kDefaultPacketRate) < 0.1 * kDefaultPacketRate; }, 5s);
   EXPECT_TRUE(flowing);
+}
+
+// A folder or a regular file as --port was retried with back-off for ever
+// ("cannot open /tmp/x: Is a directory" at info level); a port that is not
+// there yet still is (the adapter or vn-sim may come later).  A URL LCM
+// refuses gets the form of a right one.
+TEST(DriverProcess, APortThatCannotBeASerialPortExits3AndABadLcmUrlSaysWhatOneIs) {
+  using vn::ctl::testing::runProgram;
+  const std::string dir = testing::uniquePath("notaport");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/capture.bin") << "x";
+  const std::string lcm = testing::uniqueLcm(48);
+  auto r = runProgram(kDriver, {"--port", dir, "--lcm-url", lcm}, 10s);
+  EXPECT_EQ(r.exit, 3) << r.err;
+  EXPECT_NE(r.err.find(dir + " is a folder, not a serial port"), std::string::npos) << r.err;
+  r = runProgram(kDriver, {"--port", dir + "/capture.bin", "--lcm-url", lcm}, 10s);
+  EXPECT_EQ(r.exit, 3) << r.err;
+  EXPECT_NE(r.err.find("is not a character device, not a serial port"), std::string::npos) << r.err;
+  r = runProgram(kDriver, {"--port", dir + "/ttyUSB9", "--lcm-url", "239.255.76.67:7667"}, 10s);
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_NE(r.err.find("an LCM URL is udpm://GROUP:PORT?ttl=N"), std::string::npos) << r.err;
+  // Missing: waits for it (killed at the bound, never exited on its own).
+  r = runProgram(kDriver, {"--port", dir + "/ttyUSB9", "--lcm-url", lcm}, 1500ms);
+  EXPECT_EQ(r.exit, -1) << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(DriverProcess, HelpDocumentsExitCodesAndBadConfigExits3) {
