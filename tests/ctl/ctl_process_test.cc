@@ -218,6 +218,22 @@ TEST(VnctlProcess, NoDriverIsExit2WithTheHint) {
   EXPECT_NE(monitor.err.find("no VN200_STATUS"), std::string::npos) << monitor.err;
 }
 
+// A folder or a regular file as --port: one line saying it is not a serial
+// port, exit 1 (bad usage) - was "cannot make it exclusive (TIOCEXCL):
+// Inappropriate ioctl for device" for a file, exit 2 as if a device were lost.
+TEST(VnctlProcess, APortThatIsNotASerialPortIsBadUsage) {
+  const std::string dir = driver::testing::uniquePath("vnctl_notaport");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/capture.bin") << "x";
+  ProgramRun folder = testing::runProgram(kVnctl, {"--port", dir, "info"});
+  EXPECT_EQ(folder.exit, 1) << folder.err;
+  EXPECT_NE(folder.err.find("--port " + dir + " is a folder, not a serial port"), std::string::npos) << folder.err;
+  ProgramRun file = testing::runProgram(kVnctl, {"--port", dir + "/capture.bin", "read", "23"});
+  EXPECT_EQ(file.exit, 1) << file.err;
+  EXPECT_NE(file.err.find("is not a character device, not a serial port"), std::string::npos) << file.err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(VnctlProcess, DirectToThePortWithoutADriver) {
   Rig rig("direct", 43, false);
   ASSERT_TRUE(rig.ready);

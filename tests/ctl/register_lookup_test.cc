@@ -33,7 +33,14 @@ TEST(RegisterLookup, UnknownNumberNamesTheNeighboursThatExist) {
   ASSERT_FALSE(spec);
   EXPECT_EQ(spec.failure().exit, Exit::kUsage);
   EXPECT_NE(spec.failure().message.find("register 24 does not exist"), std::string::npos) << spec.failure().message;
-  EXPECT_NE(spec.failure().message.find("23 and 25"), std::string::npos) << spec.failure().message;
+  EXPECT_NE(spec.failure().message.find("the nearest are 23 and 25"), std::string::npos) << spec.failure().message;
+}
+
+TEST(RegisterLookup, ANumberPastTheLastRegisterNamesTheOneNearest) {
+  auto spec = resolveRegister("999");
+  ASSERT_FALSE(spec);
+  // Was "the nearest are 240": one neighbour only past the end of the catalogue.
+  EXPECT_NE(spec.failure().message.find("(the nearest is 240)"), std::string::npos) << spec.failure().message;
 }
 
 TEST(RegisterLookup, TypoSuggestsTheClosestName) {

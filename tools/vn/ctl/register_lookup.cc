@@ -98,8 +98,9 @@ Expected<const protocol::RegisterSpec*> resolveRegister(std::string_view text) {
     std::string near;
     if (below >= 0) near += std::to_string(below);
     if (above >= 0) near += (near.empty() ? "" : " and ") + std::to_string(above);
-    return Failure{Exit::kUsage, "register " + std::string(text) + " does not exist on the VN-200 (the nearest are " +
-                                     near + "); `vnctl list` shows every register"};
+    const bool one = below < 0 || above < 0;  // past either end of the catalogue
+    return Failure{Exit::kUsage, "register " + std::string(text) + " does not exist on the VN-200 (the nearest " +
+                                     (one ? "is " : "are ") + near + "); `vnctl list` shows every register"};
   }
   if (const auto* spec = protocol::findRegister(text)) return spec;
   std::string suggestion = closestRegisterName(text);

@@ -5,6 +5,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "vn/driver/device_session.h"
+#include "vn/protocol/cli_checks.h"
 #include "vn/driver/register_service.h"
 
 namespace vn::ctl {
@@ -95,6 +96,7 @@ PortTransport::~PortTransport() = default;
 
 Expected<std::unique_ptr<PortTransport>> PortTransport::open(const PortOptions& options) {
   const std::uint32_t first = options.baud != 0 ? options.baud : 115200;
+  if (auto bad = cli::notASerialPort(options.port); !bad.empty()) return Failure{Exit::kUsage, "--port " + bad};
   auto port = driver::SerialPort::open(options.port, first);
   if (!port)
     return Failure{Exit::kNoDevice, port.message() + " (if vn-driver runs on this port, drop --port to go through it)"};
