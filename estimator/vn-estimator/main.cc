@@ -9,10 +9,13 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "vn/protocol/cli_checks.h"
+#include "vn/protocol/stderr_log.h"
 #include "vn/estimator/estimator_config.h"
 #include "vn/estimator/estimator_pipeline.h"
 #include "vn/protocol/file_replacement.h"
@@ -57,6 +60,21 @@ std::string liveLcmUrl(std::string url, long bytes) {
   }
   if (bytes <= 0 || url.rfind("udpm://", 0) != 0 || url.find("recv_buf_size=") != std::string::npos) return url;
   return url + (url.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" + std::to_string(bytes);
+}
+
+// Why `path` is not an LCM log to read, or empty when it starts like one:
+// the log reader stops quietly at the first bytes without the event sync
+// word (a log cut short by a crash ends that way), so a file of something
+// else would "process" into an empty result and exit 0.
+std::string notAnLcmLog(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[4] = {};
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head))
+    return path + " is empty or shorter than one LCM event: give a log lcm-logger or --record wrote";
+  if (head[0] != 0xED || head[1] != 0xA1 || head[2] != 0xDA || head[3] != 0x01)
+    return path + " is not an LCM log (no event sync word 0xEDA1DA01 at its start): give a log lcm-logger or "
+                  "--record wrote";
+  return {};
 }
 
 // Live: decodes into kept messages and publishes from a kept buffer, so a
@@ -143,6 +161,7 @@ class LiveNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vn::cli::logToStderr();  // errors and logs apart from the data on stdout
   CLI::App app{
       "vn-estimator: the host GNSS/INS filter and heave filter for the VN-200.\n"
       "Live (default): subscribes <prefix>_IMU, <prefix>_GNSS and <prefix>_REG_REQ (KMD/KAD requests), publishes\n"
@@ -180,11 +199,11 @@ int main(int argc, char** argv) {
       "With --log/--out or --imu/--gnss/--out: forward-backward (RTS) smoothed solution in the output (two forward "
       "runs and a backward pass; HEAVE stays the forward one)");
   app.add_option("--stats-interval", stats_interval, "Live: seconds between statistics log lines (0: never)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(vn::cli::NonNegative());
   app.add_option("--recv-buffer", recv_buffer,
                  "Live, udpm: kernel receive buffer in bytes (recv_buf_size; the kernel caps it at "
                  "net.core.rmem_max); 0 keeps the system default; a URL with recv_buf_size keeps its own")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(vn::cli::NonNegative());
   log_opt->excludes(imu_opt)->excludes(gnss_opt)->excludes(record_opt);
   imu_opt->excludes(record_opt);
   imu_opt->needs(gnss_opt);
@@ -203,6 +222,20 @@ int main(int argc, char** argv) {
   if (smooth && out_path.empty()) {
     spdlog::error("--smooth needs --log IN.lcm --out OUT.lcm or --imu/--gnss --out FILE.nav (offline only)");
     return kExitConfig;
+  }
+  if (!log_path.empty() && !out_path.empty()) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(log_path, out_path, ec)) {
+      spdlog::error("--out {} is the --log file itself: give another path (the output holds the inputs and the "
+                    "outputs, so it would replace the recording)", out_path);
+      return kExitConfig;
+    }
+  }
+  if (!log_path.empty()) {
+    if (auto bad = notAnLcmLog(log_path); !bad.empty()) {
+      spdlog::error("{}", bad);
+      return kExitConfig;
+    }
   }
   if (!i2nav && log_path.empty() && !out_path.empty()) {
     spdlog::error("--out needs --log (an LCM log) or --imu/--gnss (i2Nav files)");
@@ -298,7 +331,7 @@ int main(int argc, char** argv) {
   const std::string url = liveLcmUrl(lcm_url, recv_buffer);
   lcm::LCM lcm(url);
   if (!lcm.good()) {
-    spdlog::error("cannot open LCM at {}", url);
+    spdlog::error("cannot open LCM at {}: {}", url, vn::cli::kLcmUrlHint);
     return kExitRuntime;
   }
   std::unique_ptr<vn::lcmlog::LcmLogWriter> record;

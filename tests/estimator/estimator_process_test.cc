@@ -18,6 +18,7 @@
 #include <numbers>
 #include <thread>
 
+#include "../ctl/run_program.h"
 #include "../driver/sim_process.h"
 #include "../support/bus_recorder.h"
 #include "../support/estimator_inputs.h"
@@ -230,6 +231,44 @@ TEST(EstimatorProcess, BadFlagsAndConfigurationExitOne) {
   EXPECT_EQ(run({"--imu", dir + "/imu.txt", "--gnss", dir + "/bad.pos", "--out", dir + "/x.nav"}), 1);  // bad line
   EXPECT_EQ(run({"--out", dir + "/x.lcm"}), 1);  // --out without an input
   EXPECT_EQ(run({"--data-dir", dir, "--lcm-url", uniqueLcm(102)}), 1);  // no wmm/ there
+  std::filesystem::remove_all(dir);
+}
+
+// --log read a file of anything else as a log that ends at once (the
+// reader stops quietly at bytes without the sync word, as at a log cut
+// short): exit 0 and an output with nothing in it.  --out naming the --log
+// file replaced the recording with its own output.
+TEST(EstimatorProcess, ALogThatIsNotAnLcmLogOrIsTheOutputItselfIsRefused) {
+  using vn::ctl::testing::runProgram;
+  const std::string dir = uniquePath("est_notlog");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/notes.txt") << "these are my notes, not an LCM log\n";
+  auto r = runProgram(kEstimator, {"--log", dir + "/notes.txt", "--out", dir + "/out.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("is not an LCM log"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.lcm"));
+  std::ofstream(dir + "/empty.lcm");
+  r = runProgram(kEstimator, {"--log", dir + "/empty.lcm", "--out", dir + "/out.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("is empty or shorter than one LCM event"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.lcm"));
+
+  // A real log (one LCM event) given as its own output, under another spelling.
+  const std::string log = dir + "/run.lcm";
+  {
+    std::ofstream f(log, std::ios::binary);
+    const unsigned char event[] = {0xED, 0xA1, 0xDA, 0x01, 0, 0, 0, 0, 0, 0, 0, 0,  // sync, event number
+                                   0,    0,    0,    0,    0, 0, 0, 1,              // utime
+                                   0,    0,    0,    1,    0, 0, 0, 1, 'X', 'y'};   // channel "X", 1 byte
+    f.write(reinterpret_cast<const char*>(event), sizeof event);
+  }
+  const auto before = std::filesystem::file_size(log);
+  r = runProgram(kEstimator, {"--log", log, "--out", dir + "/./run.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("is the --log file itself"), std::string::npos) << r.err;
+  EXPECT_EQ(std::filesystem::file_size(log), before) << "the recording was replaced";
+  r = runProgram(kEstimator, {"--log", log, "--out", dir + "/out.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 0) << "the same log to another file is fine: " << r.err;
   std::filesystem::remove_all(dir);
 }
 
