@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "vn/calib/calibration_message.h"
+#include "vn/protocol/cli_checks.h"
 #include "vn/calib/imu_calibration.h"
 #include "vn/calib/imu_log.h"
 #include "vn/calib/register_client.h"
@@ -172,7 +173,8 @@ int apply(const ImuArgs& a, const vn::calib::CompensationResult& accel, const vn
   }
   lcm::LCM lcm(a.lcm_url);
   if (!lcm.good()) {
-    std::fprintf(stderr, "vn-calib imu: --apply: cannot open LCM (%s)\n", a.lcm_url.empty() ? "default URL" : a.lcm_url.c_str());
+    std::fprintf(stderr, "vn-calib imu: --apply: cannot open LCM (%s): %s\n", a.lcm_url.empty() ? "default URL" : a.lcm_url.c_str(),
+                 vn::cli::kLcmUrlHint);
     return kExitApply;
   }
   vn::calib::RegisterClientOptions ro;
@@ -204,6 +206,10 @@ int apply(const ImuArgs& a, const vn::calib::CompensationResult& accel, const vn
 }
 
 int run(const ImuArgs& a) {
+  if (auto bad = vn::cli::outputFileProblem(a.out); !bad.empty()) {  // before reading and solving
+    std::fprintf(stderr, "vn-calib imu: --out: %s\n", bad.c_str());
+    return kExitInput;
+  }
   vn::calib::Vector3Series accel, gyro;
   if (Status s = readInput(a, accel, gyro); !s) {
     std::fprintf(stderr, "vn-calib imu: %s\n", s.message().c_str());
@@ -264,8 +270,8 @@ int run(const ImuArgs& a) {
   if (a.publish) {
     lcm::LCM lcm(a.lcm_url);
     if (!lcm.good()) {
-      std::fprintf(stderr, "vn-calib imu: cannot open LCM (%s); check --lcm-url / LCM_DEFAULT_URL\n",
-                   a.lcm_url.empty() ? "default URL" : a.lcm_url.c_str());
+      std::fprintf(stderr, "vn-calib imu: cannot open LCM (%s): %s\n", a.lcm_url.empty() ? "default URL" : a.lcm_url.c_str(),
+                   vn::cli::kLcmUrlHint);
       return kExitInput;
     }
     const std::string source = a.log.empty() ? a.accel : a.log;
@@ -322,21 +328,21 @@ void addImuCommand(CLI::App& app, int& exit_code) {
   gyro->needs(accel);
   cmd->add_option("--gravity", args->gravity, "local gravity the static accelerometer norm is fitted to [m/s^2]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   cmd->add_option("--out", args->out, "result YAML (accel and gyro keys; a mag result already in it is kept)")->required();
   cmd->add_option("--plots", args->plots, "folder for gnuplot PNGs of the per-interval errors before/after");
   cmd->add_option("--threshold-multiple", args->threshold,
                   "static threshold as a multiple of the initial variance; default: scan 2..10 and keep the best fit")
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   cmd->add_option("--initial-static", args->initial_static, "length of the initial rest [s]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   cmd->add_option("--window", args->window, "static detector's variance window [s]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   cmd->add_option("--min-interval", args->min_interval, "shortest static interval used [s]")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(vn::cli::NonNegative());
   cmd->add_flag("--publish", args->publish, "also publish both results as vn.calibration_t on --channel");
   auto* channel = cmd->add_option("--channel", args->channel, "channel for --publish")->capture_default_str();
   cmd->add_option("--output-prefix", args->output_prefix,

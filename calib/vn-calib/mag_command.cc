@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "vn/calib/calibration_message.h"
+#include "vn/protocol/cli_checks.h"
 #include "vn/calib/calibration_plots.h"
 #include "vn/calib/calibration_result.h"
 #include "vn/calib/ellipsoid_fit.h"
@@ -166,6 +167,11 @@ int runMag(const MagArgs& a) {
     spdlog::error("{}", F.message());
     return kExitUsage;
   }
+  // Before a --live recording of minutes, not after it.
+  if (auto bad = vn::cli::outputFileProblem(a.out); !bad.empty()) {
+    spdlog::error("--out: {}", bad);
+    return kExitInput;
+  }
   MagCalibrationOptions co;
   co.reference_norm = *F;
   co.min_samples = a.min_samples;
@@ -179,7 +185,7 @@ int runMag(const MagArgs& a) {
   std::unique_ptr<lcm::LCM> lcm = std::make_unique<lcm::LCM>(a.lcm_url);
   if (!lcm->good()) {
     if (a.live || a.apply) {
-      spdlog::error("cannot open LCM{}", a.lcm_url.empty() ? "" : " at " + a.lcm_url);
+      spdlog::error("cannot open LCM{}: {}", a.lcm_url.empty() ? "" : " at " + a.lcm_url, vn::cli::kLcmUrlHint);
       return kExitInput;
     }
     spdlog::warn("LCM unusable: CALIBRATION will not be published");
@@ -370,7 +376,7 @@ void addMagCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   source->require_option(1);
   mag->add_option("--field-strength", args->field_strength, "The field magnitude to scale to (Gauss for device data)")
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   mag->add_option("--lat", args->lat, "Latitude for WMM2025 [deg]")->check(CLI::Range(-90.0, 90.0));
   mag->add_option("--lon", args->lon, "Longitude for WMM2025 [deg]")->check(CLI::Range(-180.0, 180.0));
   mag->add_option("--alt", args->alt, "Height above the WGS-84 ellipsoid for WMM2025 [m]")->capture_default_str();
@@ -402,9 +408,9 @@ void addMagCommand(CLI::App& app, int& exit_code) {
                   "--continuous: fraction of the way each update moves the published solution (0-1]")
       ->capture_default_str()->check(CLI::Range(0.001, 1.0));
   mag->add_option("--duration", args->duration, "--live: seconds to record")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   mag->add_option("--min-samples", args->min_samples, "Fewer samples than this are rejected")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(vn::cli::Positive());
   mag->add_flag("--align-to-accel", args->align,
                 "Also solve the rotation to the accelerometer frame from gravity directions (live/log: UncompAccel; "
                 "hold the sensor still or turn it slowly)");

@@ -7,8 +7,10 @@
 
 #include "imu_command.h"
 #include "mag_command.h"
+#include "vn/protocol/stderr_log.h"
 
 int main(int argc, char** argv) {
+  vn::cli::logToStderr();  // errors and logs apart from the data on stdout
   CLI::App app{
       "vn-calib: VN-200 sensor calibration in the device's compensation model X = C (raw - B).\n"
       "  vn-calib mag ...   magnetometer hard/soft iron -> register 23\n"

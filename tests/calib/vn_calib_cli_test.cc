@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 
+#include "../ctl/run_program.h"
 #include "../driver/sim_process.h"
 #include <lcm/lcm-cpp.hpp>
 
@@ -170,6 +171,31 @@ TEST(VnCalibCli, LogInput) {
   EXPECT_EQ(run({"mag", "--log", log_path, "--prefix", "VN201", "--field-strength", "0.5", "--out", out}), 2);
   std::filesystem::remove(log_path);
   std::filesystem::remove(out);
+}
+
+// --out was first tried after the solve - for --live after the whole
+// recording (120 s by default, lost): now before anything is read.
+TEST(VnCalibCli, AnOutThatCannotBeWrittenIsRefusedBeforeRecording) {
+  using vn::ctl::testing::runProgram;
+  const std::string dir = vn::driver::testing::uniquePath("cli_out");
+  std::filesystem::create_directories(dir);
+  const std::string lcm = vn::driver::testing::uniqueLcm(47);
+  const auto start = std::chrono::steady_clock::now();
+  auto r = runProgram(kCalib, {"mag", "--live", "--duration", "60", "--field-strength", "0.47", "--lcm-url", lcm,
+                               "--out", dir},
+                      30s);
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_NE(r.err.find("--out: " + dir + " is a folder; give a file name"), std::string::npos) << r.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 20s) << "it recorded first";
+  r = runProgram(kCalib, {"mag", "--live", "--duration", "60", "--field-strength", "0.47", "--lcm-url", lcm, "--out",
+                          dir + "/no/cal.yaml"},
+                 30s);
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_NE(r.err.find("its folder " + dir + "/no does not exist"), std::string::npos) << r.err;
+  r = runProgram(kCalib, {"imu", "--accel", "/etc/hostname", "--gyro", "/etc/hostname", "--out", dir}, 30s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("--out: " + dir + " is a folder"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(VnCalibCli, UnreadableInputExitsTwo) {

@@ -40,7 +40,7 @@ Result<StaticDetector> StaticDetector::create(const Vector3Series& accel, const 
     return Status::Error("static detector: the recording lasts " + std::to_string(duration) +
                          " s, not longer than its initial static period of " +
                          std::to_string(options.initial_static_duration) +
-                         " s; record the initial rest and then the positions (or shorten initial_static_duration)");
+                         " s; record the initial rest and then the positions (or shorten the initial rest: vn-calib imu --initial-static S)");
   }
   const auto half = static_cast<std::size_t>(std::lround(options.window_duration / period / 2.0));
   if (half < 1) {
