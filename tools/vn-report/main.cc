@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "vn/protocol/cli_checks.h"
 #include "vn/report/driver_counters.h"
 #include "vn/report/html_report.h"
 #include "vn/report/live_status.h"
@@ -148,7 +149,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 60.0))
       ->capture_default_str();
   app.add_option("--duration", duration, "--live: stop after this many seconds (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(vn::cli::NonNegative())
       ->capture_default_str();
   try {
     app.parse(argc, argv);
