@@ -104,6 +104,33 @@ TEST(Launch, BadSetFilesStartNothing) {
   EXPECT_NE(out.find("--port /dev/ttyUSB0"), std::string::npos) << out;
 }
 
+// --help printed lines 2-21 of the script, which had become three lines of
+// code after the usage; a missing option value was bash's own
+// "line 39: 2: --config needs a file"; a --speed vn-sim refuses started the
+// set and restarted vn-sim with back-off for ever.
+TEST(Launch, HelpIsTheUsageAndBadValuesStartNothing) {
+  int code = -1;
+  std::string out = run(quote(kLaunch) + " --help", &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("Exit codes: 0 stopped"), std::string::npos) << out;
+  EXPECT_NE(out.find("3 (--status) SET not running"), std::string::npos) << out;
+  EXPECT_EQ(out.find("set -uo pipefail"), std::string::npos) << out;
+  EXPECT_EQ(out.find("root=$("), std::string::npos) << out;
+
+  const fs::path dir = tempDir("launch_values");
+  out = run(quote(kLaunch) + " sim-drive --run-dir " + quote((dir / "run").string()) + " --config", &code);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("launch: --config needs a file (try --help)"), std::string::npos) << out;
+  out = run(quote(kLaunch) + " sim-drive --port --speed 3", &code);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("launch: --port needs a path"), std::string::npos) << out;
+  out = run(quote(kLaunch) + " sim-drive --speed fast --run-dir " + quote((dir / "run").string()), &code);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("--speed (or VN_SPEED) wants a number >= 0, e.g. 10; got 'fast'"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "run" / "vn-sim.state")) << "vn-sim was started";
+  fs::remove_all(dir);
+}
+
 TEST(Launch, ListsTheShippedSets) {
   const std::string out = run(quote(kLaunch) + " --list");
   EXPECT_NE(out.find("sim-drive    vn-sim vn-driver vn-estimator"), std::string::npos) << out;
