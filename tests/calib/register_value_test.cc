@@ -94,6 +94,11 @@ TEST(RegisterValue, UnknownRecordingIsRefusedUnlessAssumed) {
   ASSERT_FALSE(gyro.ok());
   EXPECT_NE(gyro.message().find("register 26"), std::string::npos) << gyro.message();
   EXPECT_NE(gyro.message().find("register 84"), std::string::npos) << gyro.message();
+  // vn-calib imu has no --live (only mag does), and --recorded-with-factory is vn-calib's, not vnctl's.
+  EXPECT_EQ(gyro.message().find("--live"), std::string::npos) << gyro.message();
+  EXPECT_NE(gyro.message().find("solve it again with vn-calib --recorded-with-factory"), std::string::npos)
+      << gyro.message();
+  EXPECT_NE(refused.message().find("vn-calib mag --live"), std::string::npos) << refused.message();
   auto assumed = registerValueFor(fit, RecordingRegisters{});
   ASSERT_TRUE(assumed.ok());
   EXPECT_EQ(assumed->C, fit.C);

@@ -18,9 +18,13 @@ Result<CompensationValue> registerValueFor(const CompensationResult& fit,
                          recordingRegistersText(fit.kind) +
                          " held while its samples were recorded (no recorded_with), so register " +
                          std::to_string(compensationRegister(fit.kind)) +
-                         " cannot be composed from it; record it with vn-calib --live (which reads them), declare "
-                         "them with --recorded-with-factory, or apply with --recorded-with-current if the device "
-                         "still holds what it held while recording");
+                         " cannot be composed from it; " +
+                         (fit.kind == SensorKind::kMag ? std::string("record it with vn-calib mag --live (which reads "
+                                                                     "them) or ")
+                                                       : std::string()) +
+                         "solve it again with vn-calib --recorded-with-factory if the recording was made with the "
+                         "factory registers, or apply it with --recorded-with-current (vnctl apply-cal, vn-calib "
+                         "--apply) if the device still holds what it held while recording");
   }
   if (!fit.C.allFinite() || !fit.B.allFinite()) {
     return Status::Error(std::string(sensorKey(fit.kind)) + " result: C or B is not finite");
