@@ -59,9 +59,11 @@ class LcmTransport : public vn::driver::Transport {
   vn::driver::DriverRuntime* runtime_ = nullptr;
 };
 
-int decode(const std::string& capture, const std::string& out, bool text, bool stats, const std::string& prefix) {
+int decode(const std::string& capture, const std::string& out, bool text, bool stats, const std::string& prefix,
+           bool time_every_packet) {
   vn::driver::CaptureDecoderOptions options;
   if (!prefix.empty()) options.prefix = prefix;
+  options.time_for_every_packet = time_every_packet;
   vn::driver::CaptureDecoder decoder(options);
   if (!out.empty()) {
     if (auto opened = decoder.openLcmLog(out); !opened) {
@@ -107,7 +109,7 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-writes", allow_writes, "Accept register writes and state-changing commands");
   app.add_flag("--time-every-packet", time_every_packet,
                "Publish <prefix>_TIME for every packet with a time field, not only for packets that make no "
-               "IMU/GNSS/INS message (their time block is in those messages already)");
+               "IMU/GNSS/INS message (their time block is in those messages already); --decode follows the same rule");
   app.add_flag("--realtime", realtime,
                "Try to run the streaming threads SCHED_FIFO (priority 10; needs CAP_SYS_NICE or an rtprio limit); "
                "says so and carries on normally when the system refuses");
@@ -135,7 +137,7 @@ int main(int argc, char** argv) {
     }
     options.config = *loaded;
   }
-  if (!capture.empty()) return decode(capture, out, text, stats, prefix.empty() ? options.config.prefix : prefix);
+  if (!capture.empty()) return decode(capture, out, text, stats, prefix.empty() ? options.config.prefix : prefix, time_every_packet);
 
   if (!port.empty()) options.config.port = port;
   if (baud != 0) options.config.baud = baud;

@@ -94,12 +94,41 @@ TEST(CaptureDecoder, CountsEveryMessageAndEveryFailure) {
   EXPECT_EQ(s.parser.messageCount(protocol::MessageKind::kAsciiVn), 1u);
   EXPECT_EQ(s.parser.bytes_discarded, 5u + c.corrupted_length);
   EXPECT_EQ(s.published[0], static_cast<std::uint64_t>(kPackets)) << "IMU";
-  EXPECT_EQ(s.published[5], static_cast<std::uint64_t>(kPackets)) << "TIME";
+  // VN200_TIME as the driver publishes it: only for packets that make no
+  // other message (these all make VN200_IMU, whose time block it would repeat).
+  EXPECT_EQ(s.published[5], 0u) << "TIME";
   EXPECT_EQ(s.published[1], 0u) << "no GNSS fields";
   EXPECT_EQ(s.binary_decode_failures, 0u);
   const std::string text = d.statsText();
   EXPECT_NE(text.find("binary CRC failures: 1\n"), std::string::npos) << text;
   EXPECT_NE(text.find("VN200_IMU messages: 100\n"), std::string::npos) << text;
+}
+
+// Until session 9 a decode wrote VN200_TIME for every packet (the driver's
+// rule before session 5), twice the messages the driver had published.
+TEST(CaptureDecoder, TimeChannelFollowsTheDriversRule) {
+  const Capture c = makeCapture();
+  CaptureDecoderOptions every;
+  every.time_for_every_packet = true;  // vn-driver --time-every-packet
+  CaptureDecoder d(every);
+  feedInChunks(d, c.bytes);
+  ASSERT_TRUE(d.finish().ok());
+  EXPECT_EQ(d.stats().published[5], static_cast<std::uint64_t>(kPackets));
+
+  // A packet of time fields only makes VN200_TIME alone, with either setting.
+  bin::BinaryOutput v;
+  v.time.startup_ns = 5'000'000'000;
+  v.time.gps_ns = 1'400'000'000'000'000'000;
+  const auto sel = bin::OutputSelection{}.set(bin::Group::kTime, bin::time::kTimeStartup).set(bin::Group::kTime, bin::time::kTimeGps);
+  Bytes packet(128);
+  auto n = bin::encodePacket(sel, v, packet);
+  ASSERT_TRUE(n.ok()) << n.message();
+  packet.resize(*n);
+  CaptureDecoder only_time;
+  only_time.feed(packet);
+  ASSERT_TRUE(only_time.finish().ok());
+  EXPECT_EQ(only_time.stats().published[5], 1u);
+  EXPECT_EQ(only_time.stats().published[0], 0u);
 }
 
 TEST(CaptureDecoder, WritesTheDriversMessagesToAnLcmLog) {
@@ -125,8 +154,8 @@ TEST(CaptureDecoder, WritesTheDriversMessagesToAnLcmLog) {
     }
   }
   EXPECT_EQ(per_channel["BOAT_IMU"], kPackets);
-  EXPECT_EQ(per_channel["BOAT_TIME"], kPackets);
-  EXPECT_EQ(per_channel.size(), 2u);
+  EXPECT_EQ(per_channel.count("BOAT_TIME"), 0u) << "the driver sends no TIME beside an IMU message";
+  EXPECT_EQ(per_channel.size(), 1u);
   ASSERT_EQ(imu.size(), static_cast<std::size_t>(kPackets));
   // Packet 40 failed its CRC: the IMU messages skip exactly its time stamp.
   int expected = 0;

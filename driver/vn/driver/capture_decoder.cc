@@ -72,7 +72,10 @@ struct CaptureDecoder::State {
     }
     const bool has_startup = decoded.present.has(bin::Group::kTime, bin::time::kTimeStartup);
     if (has_startup) last_utime = static_cast<std::int64_t>(decoded.time.startup_ns / 1000);
-    const MessageSet set = builder.build(decoded, last_utime);
+    MessageSet set = builder.build(decoded, last_utime);
+    // The driver's VN200_TIME rule: the time block is in every other message already.
+    if (set.has(Message::kTiming) && !options.time_for_every_packet && !(set == MessageSet{}.add(Message::kTiming)))
+      set.bits = static_cast<std::uint8_t>(set.bits & ~static_cast<std::uint8_t>(Message::kTiming));
     if (text != nullptr) {
       if (has_startup)
         std::fprintf(text, "binary %zu bytes, startup_ns %llu ->", m.bytes.size(),

@@ -53,6 +53,10 @@ struct CaptureDecoderOptions {
   std::string prefix = "VN200";
   // device_time_t.binary_output of the messages (1-3), 0 unknown.  Default 0.
   std::int8_t binary_output = 0;
+  // <prefix>_TIME for every packet with a time field, as vn-driver
+  // --time-every-packet publishes; by default only for a packet that makes
+  // no IMU/GNSS/INS message, as vn-driver publishes (driver_runtime.cc).
+  bool time_for_every_packet = false;
 };
 
 class CaptureDecoder {
