@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "vn/protocol/cli_checks.h"
+#include "vn/protocol/partial_on_signal.h"
 #include "vn/protocol/stderr_log.h"
 #include "vn/estimator/estimator_config.h"
 #include "vn/estimator/estimator_pipeline.h"
@@ -276,6 +277,7 @@ int main(int argc, char** argv) {
       spdlog::error("{}", folder.message());
       return kExitRuntime;
     }
+    vn::cli::removePartialOnSignal(nav_file);
     std::ofstream nav(nav_file.partialPath());
     if (!nav) {
       spdlog::error("{}: cannot open for writing", nav_file.partialPath());
@@ -307,6 +309,9 @@ int main(int argc, char** argv) {
   }
 
   if (!log_path.empty()) {
+    // processLog writes OUT.partial and renames it when complete (FileReplacement); a signal must not
+    // leave the partial file behind.
+    if (!out_path.empty()) vn::cli::removePartialOnSignal(vn::protocol::FileReplacement(out_path));
     const auto start = std::chrono::steady_clock::now();
     vn::estimator::SmoothingStats smoothing;
     auto stats = smooth ? vn::estimator::processLogSmoothed(log_path, out_path, channels, *config, &*wmm, &smoothing)

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
@@ -269,6 +270,50 @@ TEST(EstimatorProcess, ALogThatIsNotAnLcmLogOrIsTheOutputItselfIsRefused) {
   EXPECT_EQ(std::filesystem::file_size(log), before) << "the recording was replaced";
   r = runProgram(kEstimator, {"--log", log, "--out", dir + "/out.lcm"}, 20s);
   EXPECT_EQ(r.exit, 0) << "the same log to another file is fine: " << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+// A log of `events` events of 64 KiB on a channel nobody reads (copied to
+// --out as they are): big enough that writing --out takes a while.
+void writeBulkLog(const std::string& path, int events) {
+  std::ofstream f(path, std::ios::binary);
+  const std::string channel = "BULK";
+  const std::vector<char> payload(64 * 1024, 'x');
+  auto be = [&](std::uint64_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) f.put(static_cast<char>((v >> (8 * i)) & 0xFF));
+  };
+  for (int i = 0; i < events; ++i) {
+    be(0xEDA1DA01u, 4);
+    be(static_cast<std::uint64_t>(i), 8);
+    be(1'000'000u + static_cast<std::uint64_t>(i) * 1000u, 8);
+    be(channel.size(), 4);
+    be(payload.size(), 4);
+    f.write(channel.data(), static_cast<std::streamsize>(channel.size()));
+    f.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+  }
+}
+
+// SIGINT/SIGTERM while --log --out writes: OUT.partial was left behind (the
+// signal's default action runs no destructor); now removed, and the process
+// still ends by the signal.
+TEST(EstimatorProcess, ASignalWhileWritingTheOutputLeavesNoPartialFile) {
+  const std::string dir = uniquePath("est_partial");
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "/bulk.lcm", out = dir + "/out.lcm";
+  writeBulkLog(log, 1500);  // 98 MB
+  for (int sig : {SIGTERM, SIGINT}) {
+    Process p(kEstimator, {"--log", log, "--out", out});
+    // Signal it once it has started writing the output.
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (!std::filesystem::exists(out + ".partial") && std::chrono::steady_clock::now() < until &&
+           p.waitExit(0ms) < 0)
+      std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(std::filesystem::exists(out + ".partial")) << "never saw the partial output";
+    p.signal(sig);
+    EXPECT_EQ(p.waitExit(20s), 128 + sig) << "ends by the signal, as before";
+    EXPECT_FALSE(std::filesystem::exists(out + ".partial")) << "signal " << sig;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "signal " << sig;
+  }
   std::filesystem::remove_all(dir);
 }
 
