@@ -19,6 +19,8 @@
 
 #include "vn/driver/capture_decoder.h"
 #include "vn/protocol/cli_checks.h"
+#include "vn/protocol/file_replacement.h"
+#include "vn/protocol/partial_on_signal.h"
 #include "vn/protocol/stderr_log.h"
 #include "vn/driver/channel_filter.h"
 #include "vn/driver/driver_config.h"
@@ -65,8 +67,17 @@ int decode(const std::string& capture, const std::string& out, bool text, bool s
   if (!prefix.empty()) options.prefix = prefix;
   options.time_for_every_packet = time_every_packet;
   vn::driver::CaptureDecoder decoder(options);
+  // --out is replaced only by a complete log: OUT.partial until the capture
+  // is decoded (a capture that fails half way, or Ctrl-C, leaves no half log).
+  std::optional<vn::protocol::FileReplacement> out_file;
   if (!out.empty()) {
-    if (auto opened = decoder.openLcmLog(out); !opened) {
+    out_file.emplace(out);
+    if (auto folder = out_file->checkFolder(); !folder) {
+      spdlog::error("{}", folder.message());
+      return kExitDecode;
+    }
+    vn::cli::removePartialOnSignal(*out_file);
+    if (auto opened = decoder.openLcmLog(out_file->partialPath()); !opened) {
       spdlog::error("{}", opened.message());
       return kExitDecode;
     }
@@ -77,6 +88,13 @@ int decode(const std::string& capture, const std::string& out, bool text, bool s
   if (!done) {
     spdlog::error("{}", done.message());
     return kExitDecode;
+  }
+  if (out_file) {
+    decoder = vn::driver::CaptureDecoder();  // closes the LCM log before it takes its name
+    if (auto committed = out_file->commit(); !committed) {
+      spdlog::error("{}", committed.message());
+      return kExitDecode;
+    }
   }
   return kExitOk;
 }

@@ -90,5 +90,22 @@ TEST(Decode, ProgramPrintsALinePerMessageAndRefusesAMissingFile) {
   EXPECT_NE(missing.err.find(c.path), std::string::npos) << missing.err;
 }
 
+// --out takes its name only when the capture is decoded: a capture that
+// cannot be read left an empty LCM log at --out before.
+TEST(Decode, OutIsWrittenWholeOrNotAtAll) {
+  Capture c = writeCapture("out.bin");
+  const std::string out = c.path + ".lcm";
+  auto run = testing::runProgram(VN_BINARY_DIR "/tools/vnctl", {"decode", c.path, "--stats", "--out", out});
+  ASSERT_EQ(run.exit, 0) << run.err;
+  EXPECT_GT(std::filesystem::file_size(out), 0u);
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  std::filesystem::remove(out);
+  auto missing = testing::runProgram(VN_BINARY_DIR "/tools/vnctl", {"decode", c.path + ".none", "--out", out});
+  EXPECT_EQ(missing.exit, 1) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "an empty log was left";
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  std::filesystem::remove(c.path);
+}
+
 }  // namespace
 }  // namespace vn::ctl

@@ -19,6 +19,7 @@
 #include "vn/ctl/monitor.h"
 #include "vn/ctl/transport.h"
 #include "vn/driver/device_session.h"
+#include "vn/protocol/partial_on_signal.h"
 
 namespace {
 
@@ -119,6 +120,8 @@ int main(int argc, char** argv) {
   if (list->parsed()) return finish(vn::ctl::listRegisters());
   if (decode->parsed()) {
     decode_options.prefix = lcm_options.prefix;
+    if (!decode_options.lcm_log.empty())
+      vn::cli::removePartialOnSignal(vn::protocol::FileReplacement(decode_options.lcm_log));
     Outcome o = vn::ctl::decodeCapture(path, stdout, decode_options);
     std::fflush(stdout);
     return finish(o);
