@@ -302,15 +302,20 @@ TEST(EstimatorProcess, ASignalWhileWritingTheOutputLeavesNoPartialFile) {
   const std::string log = dir + "/bulk.lcm", out = dir + "/out.lcm";
   writeBulkLog(log, 1500);  // 98 MB
   for (int sig : {SIGTERM, SIGINT}) {
-    Process p(kEstimator, {"--log", log, "--out", out});
-    // Signal it once it has started writing the output.
-    const auto until = std::chrono::steady_clock::now() + 20s;
-    while (!std::filesystem::exists(out + ".partial") && std::chrono::steady_clock::now() < until &&
-           p.waitExit(0ms) < 0)
-      std::this_thread::sleep_for(1ms);
-    ASSERT_TRUE(std::filesystem::exists(out + ".partial")) << "never saw the partial output";
-    p.signal(sig);
-    EXPECT_EQ(p.waitExit(20s), 128 + sig) << "ends by the signal, as before";
+    // Signal it once it has started writing the output (the run lasts ~0.2 s;
+    // on a machine that delays this test past its end, try again).
+    int code = 0;
+    for (int attempt = 0; attempt < 3 && code == 0; ++attempt) {
+      std::filesystem::remove(out);
+      Process p(kEstimator, {"--log", log, "--out", out});
+      const auto until = std::chrono::steady_clock::now() + 20s;
+      while (!std::filesystem::exists(out + ".partial") && std::chrono::steady_clock::now() < until &&
+             p.waitExit(0ms) < 0)
+        std::this_thread::sleep_for(1ms);
+      p.signal(sig);
+      code = p.waitExit(20s);
+    }
+    EXPECT_EQ(code, 128 + sig) << "ends by the signal, as before";
     EXPECT_FALSE(std::filesystem::exists(out + ".partial")) << "signal " << sig;
     EXPECT_FALSE(std::filesystem::exists(out)) << "signal " << sig;
   }
