@@ -95,9 +95,14 @@ TEST(LcmSpyScript, FindsEveryType) {
 }
 
 TEST(LcmSpyScript, HelpRuns) {
-  // lcm-spy's --help exits 1, so only the text tells it started.
+  // lcm-spy's own --help exits 1, so only its text tells it started; the
+  // script prints its usage before it and exits 0 (session 9).
+  int status = -1;
   std::string out = run("VN_BUILD_DIR='" + std::string(VN_BINARY_DIR) + "' '" + VN_SOURCE_DIR +
-                        "/scripts/lcm-spy' --help");
+                            "/scripts/lcm-spy' --help",
+                        &status);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("Runs lcm-spy with vnstack's message types"), std::string::npos) << out;
   EXPECT_NE(out.find("usage: lcm-spy"), std::string::npos) << out;
   EXPECT_NE(out.find("--lcm-url"), std::string::npos) << out;
 }
