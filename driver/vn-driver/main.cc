@@ -18,6 +18,10 @@
 #include <string>
 
 #include "vn/driver/capture_decoder.h"
+#include "vn/protocol/cli_checks.h"
+#include "vn/protocol/file_replacement.h"
+#include "vn/protocol/partial_on_signal.h"
+#include "vn/protocol/stderr_log.h"
 #include "vn/driver/channel_filter.h"
 #include "vn/driver/driver_config.h"
 #include "vn/driver/driver_runtime.h"
@@ -57,12 +61,23 @@ class LcmTransport : public vn::driver::Transport {
   vn::driver::DriverRuntime* runtime_ = nullptr;
 };
 
-int decode(const std::string& capture, const std::string& out, bool text, bool stats, const std::string& prefix) {
+int decode(const std::string& capture, const std::string& out, bool text, bool stats, const std::string& prefix,
+           bool time_every_packet) {
   vn::driver::CaptureDecoderOptions options;
   if (!prefix.empty()) options.prefix = prefix;
+  options.time_for_every_packet = time_every_packet;
   vn::driver::CaptureDecoder decoder(options);
+  // --out is replaced only by a complete log: OUT.partial until the capture
+  // is decoded (a capture that fails half way, or Ctrl-C, leaves no half log).
+  std::optional<vn::protocol::FileReplacement> out_file;
   if (!out.empty()) {
-    if (auto opened = decoder.openLcmLog(out); !opened) {
+    out_file.emplace(out);
+    if (auto folder = out_file->checkFolder(); !folder) {
+      spdlog::error("{}", folder.message());
+      return kExitDecode;
+    }
+    vn::cli::removePartialOnSignal(*out_file);
+    if (auto opened = decoder.openLcmLog(out_file->partialPath()); !opened) {
       spdlog::error("{}", opened.message());
       return kExitDecode;
     }
@@ -74,12 +89,20 @@ int decode(const std::string& capture, const std::string& out, bool text, bool s
     spdlog::error("{}", done.message());
     return kExitDecode;
   }
+  if (out_file) {
+    decoder = vn::driver::CaptureDecoder();  // closes the LCM log before it takes its name
+    if (auto committed = out_file->commit(); !committed) {
+      spdlog::error("{}", committed.message());
+      return kExitDecode;
+    }
+  }
   return kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  vn::cli::logToStderr();  // errors and logs apart from the data on stdout
   CLI::App app{
       "vn-driver: talks to a VectorNav VN-200 on a serial port, configures its binary outputs, publishes\n"
       "what it sends on <prefix>_IMU, _GNSS, _GNSS_SATINFO, _GNSS_RAW, _INS and _TIME (packets with only\n"
@@ -88,8 +111,9 @@ int main(int argc, char** argv) {
       "when the port vanishes and reconfigures after a device reset.\n"
       "With --decode it reads a --raw-log capture instead: text lines (--text, the default) or an LCM log\n"
       "(--out), and --stats counts messages, CRC/checksum failures and discarded bytes.\n\n"
-      "Exit codes: 0 stopped by SIGINT/SIGTERM (or decode done); 1 bad flags; 2 cannot reach LCM; 3 bad\n"
-      "configuration (config file, rates, outputs the baud cannot carry, --raw-log not writable);\n"
+      "Exit codes: 0 stopped by SIGINT/SIGTERM (or decode done); 1 bad flags (also a --config or --decode\n"
+      "file that does not exist); 2 cannot reach LCM; 3 bad configuration (config file, rates, outputs the\n"
+      "baud cannot carry, --raw-log not writable, a --port that is not a serial port);\n"
       "4 decode failed (capture unreadable, output not writable)."};
   std::string config_path, port, prefix, lcm_url, raw_log, capture, out;
   std::uint32_t baud = 0;
@@ -103,7 +127,7 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-writes", allow_writes, "Accept register writes and state-changing commands");
   app.add_flag("--time-every-packet", time_every_packet,
                "Publish <prefix>_TIME for every packet with a time field, not only for packets that make no "
-               "IMU/GNSS/INS message (their time block is in those messages already)");
+               "IMU/GNSS/INS message (their time block is in those messages already); --decode follows the same rule");
   app.add_flag("--realtime", realtime,
                "Try to run the streaming threads SCHED_FIFO (priority 10; needs CAP_SYS_NICE or an rtprio limit); "
                "says so and carries on normally when the system refuses");
@@ -131,7 +155,7 @@ int main(int argc, char** argv) {
     }
     options.config = *loaded;
   }
-  if (!capture.empty()) return decode(capture, out, text, stats, prefix.empty() ? options.config.prefix : prefix);
+  if (!capture.empty()) return decode(capture, out, text, stats, prefix.empty() ? options.config.prefix : prefix, time_every_packet);
 
   if (!port.empty()) options.config.port = port;
   if (baud != 0) options.config.baud = baud;
@@ -139,6 +163,12 @@ int main(int argc, char** argv) {
   if (options.config.port.empty()) {
     spdlog::error("no serial port: give --port or 'port:' in the config");
     return kExitUsage;
+  }
+  // A folder or a regular file never becomes a serial port: retrying it
+  // with back-off (right for a port that is missing) would hide the typo.
+  if (auto bad = vn::cli::notASerialPort(options.config.port); !bad.empty()) {
+    spdlog::error("{}", bad);
+    return kExitConfig;
   }
   std::ofstream raw;
   if (!raw_log.empty()) {
@@ -158,7 +188,7 @@ int main(int argc, char** argv) {
   const auto inherited = udp_port ? vn::driver::udpSocketsBoundTo(*udp_port) : std::vector<std::uint64_t>{};
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
-    spdlog::error("cannot reach LCM at '{}'", lcm_url.empty() ? "default" : lcm_url);
+    spdlog::error("cannot reach LCM at '{}': {}", lcm_url.empty() ? "default" : lcm_url, vn::cli::kLcmUrlHint);
     return kExitLcm;
   }
   LcmTransport transport(lcm);

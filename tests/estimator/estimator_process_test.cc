@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include <numbers>
 #include <thread>
 
+#include "../ctl/run_program.h"
 #include "../driver/sim_process.h"
 #include "../support/bus_recorder.h"
 #include "../support/estimator_inputs.h"
@@ -230,6 +232,93 @@ TEST(EstimatorProcess, BadFlagsAndConfigurationExitOne) {
   EXPECT_EQ(run({"--imu", dir + "/imu.txt", "--gnss", dir + "/bad.pos", "--out", dir + "/x.nav"}), 1);  // bad line
   EXPECT_EQ(run({"--out", dir + "/x.lcm"}), 1);  // --out without an input
   EXPECT_EQ(run({"--data-dir", dir, "--lcm-url", uniqueLcm(102)}), 1);  // no wmm/ there
+  std::filesystem::remove_all(dir);
+}
+
+// --log read a file of anything else as a log that ends at once (the
+// reader stops quietly at bytes without the sync word, as at a log cut
+// short): exit 0 and an output with nothing in it.  --out naming the --log
+// file replaced the recording with its own output.
+TEST(EstimatorProcess, ALogThatIsNotAnLcmLogOrIsTheOutputItselfIsRefused) {
+  using vn::ctl::testing::runProgram;
+  const std::string dir = uniquePath("est_notlog");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/notes.txt") << "these are my notes, not an LCM log\n";
+  auto r = runProgram(kEstimator, {"--log", dir + "/notes.txt", "--out", dir + "/out.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("is not an LCM log"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.lcm"));
+  std::ofstream(dir + "/empty.lcm");
+  r = runProgram(kEstimator, {"--log", dir + "/empty.lcm", "--out", dir + "/out.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("is empty or shorter than one LCM event"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.lcm"));
+
+  // A real log (one LCM event) given as its own output, under another spelling.
+  const std::string log = dir + "/run.lcm";
+  {
+    std::ofstream f(log, std::ios::binary);
+    const unsigned char event[] = {0xED, 0xA1, 0xDA, 0x01, 0, 0, 0, 0, 0, 0, 0, 0,  // sync, event number
+                                   0,    0,    0,    0,    0, 0, 0, 1,              // utime
+                                   0,    0,    0,    1,    0, 0, 0, 1, 'X', 'y'};   // channel "X", 1 byte
+    f.write(reinterpret_cast<const char*>(event), sizeof event);
+  }
+  const auto before = std::filesystem::file_size(log);
+  r = runProgram(kEstimator, {"--log", log, "--out", dir + "/./run.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 1) << r.err;
+  EXPECT_NE(r.err.find("is the --log file itself"), std::string::npos) << r.err;
+  EXPECT_EQ(std::filesystem::file_size(log), before) << "the recording was replaced";
+  r = runProgram(kEstimator, {"--log", log, "--out", dir + "/out.lcm"}, 20s);
+  EXPECT_EQ(r.exit, 0) << "the same log to another file is fine: " << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+// A log of `events` events of 64 KiB on a channel nobody reads (copied to
+// --out as they are): big enough that writing --out takes a while.
+void writeBulkLog(const std::string& path, int events) {
+  std::ofstream f(path, std::ios::binary);
+  const std::string channel = "BULK";
+  const std::vector<char> payload(64 * 1024, 'x');
+  auto be = [&](std::uint64_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) f.put(static_cast<char>((v >> (8 * i)) & 0xFF));
+  };
+  for (int i = 0; i < events; ++i) {
+    be(0xEDA1DA01u, 4);
+    be(static_cast<std::uint64_t>(i), 8);
+    be(1'000'000u + static_cast<std::uint64_t>(i) * 1000u, 8);
+    be(channel.size(), 4);
+    be(payload.size(), 4);
+    f.write(channel.data(), static_cast<std::streamsize>(channel.size()));
+    f.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+  }
+}
+
+// SIGINT/SIGTERM while --log --out writes: OUT.partial was left behind (the
+// signal's default action runs no destructor); now removed, and the process
+// still ends by the signal.
+TEST(EstimatorProcess, ASignalWhileWritingTheOutputLeavesNoPartialFile) {
+  const std::string dir = uniquePath("est_partial");
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "/bulk.lcm", out = dir + "/out.lcm";
+  writeBulkLog(log, 1500);  // 98 MB
+  for (int sig : {SIGTERM, SIGINT}) {
+    // Signal it once it has started writing the output (the run lasts ~0.2 s;
+    // on a machine that delays this test past its end, try again).
+    int code = 0;
+    for (int attempt = 0; attempt < 3 && code == 0; ++attempt) {
+      std::filesystem::remove(out);
+      Process p(kEstimator, {"--log", log, "--out", out});
+      const auto until = std::chrono::steady_clock::now() + 20s;
+      while (!std::filesystem::exists(out + ".partial") && std::chrono::steady_clock::now() < until &&
+             p.waitExit(0ms) < 0)
+        std::this_thread::sleep_for(1ms);
+      p.signal(sig);
+      code = p.waitExit(20s);
+    }
+    EXPECT_EQ(code, 128 + sig) << "ends by the signal, as before";
+    EXPECT_FALSE(std::filesystem::exists(out + ".partial")) << "signal " << sig;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "signal " << sig;
+  }
   std::filesystem::remove_all(dir);
 }
 
