@@ -87,7 +87,7 @@ TEST(I2navAccuracy, DISABLED_DriveFromIncrementsAndPositionsOnlyMeetsTheIssueTar
   ASSERT_TRUE(data) << data.message();
   ASSERT_NEAR(static_cast<double>(data->imu.size()), duration * 200.0, 2.0) << "200 Hz increments";
   ASSERT_NEAR(static_cast<double>(data->gnss.size()), duration * 5.0, 2.0) << "5 Hz positions";
-  ASSERT_TRUE(writeI2navData(*data, dir));
+  ASSERT_TRUE(testing::writeI2navData(*data, dir));
   auto result = runEstimator(dir);
   ASSERT_TRUE(result) << result.message();
   const Score s = score(*result, data->truth, testing::kTowAtStart + 60.0);
@@ -123,7 +123,7 @@ SmoothedRun smoothedDrive() {
   const double duration = 360.0;
   auto data = testing::exportI2nav(testing::issueConfig("drive", duration, 11), VN_DATA_DIR, 4);
   EXPECT_TRUE(data) << data.message();
-  if (!data || !writeI2navData(*data, dir)) return run;
+  if (!data || !testing::writeI2navData(*data, dir)) return run;
   auto result = runEstimator(dir, {"--smooth"});
   EXPECT_TRUE(result) << result.message();
   if (!result) return run;
@@ -161,6 +161,33 @@ TEST(I2navAccuracy, DISABLED_SmoothedDriveFromIncrementsAndPositionsOnlyMeetsThe
 }
 
 // The export's data rates: 200 Hz increments of 5 ms each, 5 Hz positions.
+// The README's offline comparison as a user runs it: vn-sim --export-i2nav
+// writes the files, vn-estimator --imu --gnss --out reads them and aligns by
+// itself; scored against the exported truth.nav (vn-sim's default GNSS:
+// 1.5 m / 2.5 m sigma with a correlated error, not the issue's white noise).
+TEST(I2navExport, VnSimsExportRunsThroughTheOfflineMode) {
+  const std::string dir = vn::driver::testing::uniquePath("est_i2nav_export");
+  std::filesystem::create_directories(dir);
+  vn::driver::testing::Process sim(VN_BINARY_DIR "/tools/vn-sim",
+                                   {"--export-i2nav", dir, "--scenario", "drive", "--duration", "120", "--seed", "4"});
+  ASSERT_EQ(sim.waitExit(120s), 0);
+  auto result = runEstimator(dir);
+  ASSERT_TRUE(result) << result.message();
+  auto truth = readI2navNavFile(dir + "/truth.nav");
+  ASSERT_TRUE(truth) << truth.message();
+  ASSERT_EQ(truth->size(), 24000u);  // 120 s at 200 Hz
+  const Score s = score(*result, *truth, truth->front().time + 60.0);
+  std::printf("vn-sim --export-i2nav drive 120 s, forward, after 60 s: %zu of %zu epochs; RMS horizontal %.3f m, "
+              "vertical %.3f m, heading %.3f deg\n",
+              s.scored, s.expected, s.horizontal, s.vertical, s.heading);
+  EXPECT_GE(s.scored, s.expected * 95 / 100) << "a solution at >= 95% of the epochs after 60 s";
+  // Not an accuracy target (I2navAccuracy has those): the chain's sanity,
+  // a few GNSS sigmas.
+  EXPECT_LT(s.horizontal, 5.0) << "m";
+  EXPECT_LT(s.heading, 2.0) << "deg";
+  std::filesystem::remove_all(dir);
+}
+
 TEST(I2navExport, CombinedIncrementsKeepTheDataRates) {
   auto config = testing::issueConfig("drive", 10.0, 2);
   auto data = testing::exportI2nav(config, VN_DATA_DIR, 4);

@@ -20,6 +20,7 @@
 #include "vn/nav/rotations.h"
 #include "vn/sim/physics.h"
 #include "vn/sim/gnss_sample.h"
+#include "vn/sim/i2nav_export.h"
 #include "vn/sim/sim_config.h"
 
 namespace vn::estimator::testing {
@@ -106,75 +107,22 @@ inline void toGnssMessage(const vn::sim::PhysicsSample& s, const vn::sim::GnssFi
   m.vel_u_mps = static_cast<float>(fix.speed_sigma);
 }
 
-// The i2Nav export of a simulation.
-struct I2navData {
-  std::vector<nav::ImuSample> imu;     // increments at 800 / imu_divisor Hz
-  std::vector<nav::GnssSample> gnss;   // positions only, at the receiver's rate
-  std::vector<I2navNavRecord> truth;   // the true state at every IMU record's time
-};
+// The i2Nav export of a simulation (vn-sim --export-i2nav's library), on the
+// tests' GPS week and time of week.
+using I2navData = vn::sim::I2navExport;
 
-// Runs `config` to its end.  Consecutive 800 Hz increments are combined
-// exactly: attitude changes compose as quaternions, and each velocity
-// increment is rotated into the body frame at the start of the combined
-// interval.  Times are seconds of GPS week (kTowAtStart at scenario start).
 inline Result<I2navData> exportI2nav(const vn::sim::SimConfig& config, const std::string& data_dir,
                                      int imu_divisor = 4) {
-  auto sim = vn::sim::PhysicsSimulation::create(config, data_dir);
-  if (!sim) return sim.status();
-  I2navData out;
-  Eigen::Quaterniond q_acc = Eigen::Quaterniond::Identity();  // b0 -> current body
-  Eigen::Vector3d dv_acc = Eigen::Vector3d::Zero();
-  double dt_acc = 0.0;
-  int count = 0;
-  while (!sim->done()) {
-    const vn::sim::PhysicsSample& s = sim->step();
-    if (s.gnss && s.gnss->fix != vn::sim::GnssFixType::kNoFix) {
-      out.gnss.push_back(vn::sim::gnssSampleFromFix(*s.gnss, std::nullopt, kTowAtStart));  // positions only
-    }
-    if (s.imu.dt <= 0.0) continue;  // the t = 0 sample has no increment
-    dv_acc += q_acc * s.imu.delta_v;
-    q_acc = (q_acc * nav::quaternionFromRotationVector(s.imu.delta_theta)).normalized();
-    dt_acc += s.imu.dt;
-    if (++count < imu_divisor) continue;
-    nav::ImuSample imu;
-    imu.time = kTowAtStart + s.truth.truth.time;
-    imu.dt = dt_acc;
-    imu.delta_theta = nav::rotationVectorFromQuaternion(q_acc);
-    imu.delta_v = dv_acc;
-    out.imu.push_back(imu);
-    const vn::sim::TruthState& t = s.truth.truth;
-    I2navNavRecord r;
-    r.week = static_cast<int>(kGpsWeek);
-    r.time = imu.time;
-    r.latitude_deg = t.latitude * kRadToDeg;
-    r.longitude_deg = t.longitude * kRadToDeg;
-    r.height = t.height;
-    r.velocity_ned = t.velocity_ned;
-    const Eigen::Vector3d ypr = nav::yprFromQuaternion(t.q_nb);
-    r.yaw_deg = ypr.x() * kRadToDeg;
-    r.pitch_deg = ypr.y() * kRadToDeg;
-    r.roll_deg = ypr.z() * kRadToDeg;
-    out.truth.push_back(r);
-    q_acc = Eigen::Quaterniond::Identity();
-    dv_acc.setZero();
-    dt_acc = 0.0;
-    count = 0;
-  }
-  return out;
+  vn::sim::I2navExportOptions options;
+  options.imu_divisor = imu_divisor;
+  options.gps_week = static_cast<int>(kGpsWeek);
+  options.tow_at_start = kTowAtStart;
+  return vn::sim::exportI2nav(config, data_dir, options);
 }
 
 // Writes dir/imu.txt, dir/gnss.pos, dir/truth.nav.
 inline Status writeI2navData(const I2navData& data, const std::string& dir) {
-  std::ofstream imu(dir + "/imu.txt"), gnss(dir + "/gnss.pos"), truth(dir + "/truth.nav");
-  if (!imu || !gnss || !truth) return Status::Error(dir + ": cannot create the i2Nav files");
-  for (const auto& s : data.imu) writeI2navImu(imu, s);
-  for (const auto& g : data.gnss) writeI2navGnss(gnss, g);
-  for (const auto& r : data.truth) writeI2navNav(truth, r);
-  imu.close();
-  gnss.close();
-  truth.close();
-  if (!imu || !gnss || !truth) return Status::Error(dir + ": writing the i2Nav files failed");
-  return Status::Ok();
+  return vn::sim::writeI2navExport(data, dir);
 }
 
 // vn-sim's `scenario` (issueConfig) through `nav` as vn-estimator feeds it

@@ -15,6 +15,7 @@
 
 #include "vn/protocol/cli_checks.h"
 #include "vn/protocol/stderr_log.h"
+#include "vn/sim/i2nav_export.h"
 #include "vn/sim/sim_device.h"
 #include "vn/sim/truth_file.h"
 #include "vn/sim/truth_message.h"
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
   double wave_height = 0, wave_period = 0;
   long long seed = -1;
   int truth_divisor = 8;
+  std::string export_folder;
+  int export_rate = 200;
   std::vector<std::string> outages, unplugs, faults;
   options.data_dir = VN_DATA_DIR;
 
@@ -107,6 +110,20 @@ int main(int argc, char** argv) {
       ->check(vn::cli::OutputFile());
   app.add_option("--truth-divisor", truth_divisor, "Publish SIM_TRUTH every N IMU ticks (800/N Hz)")
       ->capture_default_str()->check(CLI::Range(1, 800));
+  app.add_option("--export-i2nav", export_folder,
+                 "No device: run the scenario as fast as possible and write FOLDER/imu.txt (increments), "
+                 "FOLDER/gnss.pos (positions only) and FOLDER/truth.nav (the true state) in the i2Nav/KF-GINS "
+                 "text formats, for vn-estimator --imu/--gnss or another filter; then exit")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--export-rate", export_rate, "--export-i2nav: IMU records per second, 800 / N (800, 400, 200, ...)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const int hz = std::atoi(v.c_str());
+            return hz > 0 && 800 % hz == 0 ? std::string{}
+                                           : v + " does not divide 800 Hz; give 800, 400, 200, 160, 100, ...";
+          },
+          "800/N"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -139,6 +156,24 @@ int main(int argc, char** argv) {
       !appendParsed("--fault", faults, vn::sim::parseDeviceFault, config->faults))
     return 1;
 
+  if (!export_folder.empty()) {
+    vn::sim::I2navExportOptions export_options;
+    export_options.imu_divisor = 800 / export_rate;
+    vn::sim::scenarioGpsStart(*config, export_options.gps_week, export_options.tow_at_start);
+    auto data = vn::sim::exportI2nav(*config, options.data_dir, export_options);
+    if (!data) {
+      spdlog::error("{}", data.message());
+      return 1;
+    }
+    if (auto written = vn::sim::writeI2navExport(*data, export_folder); !written) {
+      spdlog::error("--export-i2nav {}: {}", export_folder, written.message());
+      return 1;
+    }
+    spdlog::info("vn-sim: {} scenario, {:.0f} s: {} IMU records at {} Hz, {} GNSS positions, {} truth records in {}",
+                 config->scenario, config->scenario_options.duration, data->imu.size(), export_rate, data->gnss.size(),
+                 data->truth.size(), export_folder);
+    return 0;
+  }
   if (seed >= 0) options.corrupt_seed = static_cast<std::uint64_t>(seed) + 1;
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) {
