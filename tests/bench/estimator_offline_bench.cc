@@ -13,6 +13,7 @@
 #include <fcntl.h>
 #include <limits>
 #include <string>
+#include <sys/resource.h>
 #include <unistd.h>
 #include <utility>
 #include <vector>
@@ -30,7 +31,16 @@ constexpr double kSeconds = 60.0;
 // the 60 s log, an eighth of this one.
 constexpr double kLongSeconds = 240.0;
 
-std::vector<std::pair<double, std::string>> g_logs_made;  // (seconds, path), removed at exit
+std::vector<std::pair<double, std::string>> g_logs_made;
+
+// The process's kernel (system) CPU time so far [s]: the counter sys_ms of
+// the log benchmarks is the part of their CPU time spent in the kernel
+// (reading and writing the logs, the page cache), which callgrind does not see.
+double systemSeconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec);
+}  // (seconds, path), removed at exit
 
 // VN_OFFLINE_BENCH_KEEP=DIR keeps the input logs (DIR/drive60.lcm, ...) and
 // logFileWithOutput's output (DIR/drive60.out.lcm), to compare the output of
@@ -172,12 +182,15 @@ void processLogRuns(benchmark::State& state, const Inputs& in, bool with_output,
   auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   const auto channels = vn::estimator::channelNames("VN200", "");
   const std::string out = with_output ? in.log_path + ".out" : std::string();
+  const double sys_before = systemSeconds();
   for (auto _ : state) {
     auto pipeline = vn::estimator::EstimatorPipeline::create(config, &*wmm);
     auto stats = vn::estimator::processLog(in.log_path, out, channels, **pipeline);
     if (!stats || stats->imu != in.imu.size() || stats->ins_state_written > max_ins_state)
       state.SkipWithError("processLog failed");
   }
+  state.counters["sys_ms"] = benchmark::Counter(1e3 * (systemSeconds() - sys_before) /
+                                                std::max<double>(1.0, static_cast<double>(state.iterations())));
   if (with_output && keep_output && keepDir() != nullptr) {
     std::rename(out.c_str(), keptPath(in.seconds, ".out.lcm").c_str());
   } else if (with_output) {
