@@ -128,7 +128,26 @@ LcmLogWriter::LcmLogWriter(int fd, std::size_t buffer_bytes)
 
 LcmLogWriter::~LcmLogWriter() { (void)close(); }
 
+// Appending to a file whose blocks are not yet allocated costs ext4 (delayed
+// allocation) a block reservation per page written, and a rename over an
+// existing file (FileReplacement::commit) then makes it allocate and start
+// writing back the whole file in the renaming process (auto_da_alloc).
+// Blocks reserved ahead in steps (FALLOC_FL_KEEP_SIZE: the size stays the
+// bytes written, so a reader never sees a zero tail) take both away; close()
+// gives back what was reserved past the end.  Only an optimisation: where
+// fallocate fails, the writes go on as before and report their own errors.
+void LcmLogWriter::preallocate(std::int64_t end) {
+  if (!preallocating_ || end <= preallocated_) return;
+  const std::int64_t len = std::max(kPreallocateBytes, end - preallocated_);
+  if (::fallocate(fd_, FALLOC_FL_KEEP_SIZE, preallocated_, len) != 0) {
+    preallocating_ = false;
+    return;
+  }
+  preallocated_ += len;
+}
+
 bool LcmLogWriter::flush() {
+  if (used_ > 0 && !failed_) preallocate(written_ + static_cast<std::int64_t>(used_));
   std::size_t done = 0;
   while (done < used_ && !failed_) {
     const ssize_t n = ::write(fd_, buffer_.data() + done, used_ - done);
@@ -137,6 +156,7 @@ bool LcmLogWriter::flush() {
       failed_ = true;
     } else {
       done += static_cast<std::size_t>(n);
+      written_ += n;
     }
   }
   used_ = 0;
@@ -187,6 +207,8 @@ bool LcmLogWriter::flushNow() {
 bool LcmLogWriter::close() {
   if (fd_ < 0) return !failed_;
   flush();
+  // ftruncate to the size it has frees the blocks fallocate reserved past it.
+  if (preallocated_ > written_ && ::ftruncate(fd_, written_) != 0) failed_ = true;
   if (::close(fd_) != 0) failed_ = true;
   fd_ = -1;
   return !failed_;

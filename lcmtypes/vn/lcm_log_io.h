@@ -34,6 +34,8 @@ using vn::protocol::Result;
 using vn::protocol::Status;
 
 inline constexpr std::size_t kDefaultBufferBytes = 128 * 1024;
+// The writer reserves the file's blocks this far ahead (fallocate, size kept).
+inline constexpr std::int64_t kPreallocateBytes = 8 * 1024 * 1024;
 
 struct LcmLogEvent {
   std::int64_t eventnum = 0;
@@ -97,12 +99,16 @@ class LcmLogWriter {
  private:
   LcmLogWriter(int fd, std::size_t buffer_bytes);
   bool flush();
+  void preallocate(std::int64_t end);
 
   int fd_ = -1;
   std::vector<std::uint8_t> buffer_;
   std::size_t used_ = 0;
   std::size_t reserved_ = 0;  // bytes of the reserved, uncommitted event (0: none)
   std::int64_t count_ = 0;
+  std::int64_t written_ = 0;       // bytes handed to the kernel: the file's size
+  std::int64_t preallocated_ = 0;  // the file's blocks reach this far (>= written_ when preallocating)
+  bool preallocating_ = true;      // until fallocate fails (a pipe, a file system without it)
   bool failed_ = false;
 };
 

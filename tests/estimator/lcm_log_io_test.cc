@@ -280,6 +280,43 @@ TEST(LcmLogIo, ReserveAndCommitWriteWhatWriteWrites) {
   std::remove(by_reserve.c_str());
 }
 
+// The writer reserves blocks ahead (fallocate, FALLOC_FL_KEEP_SIZE): the
+// file's size is always the bytes written (after flushNow too, so a reader
+// never sees a zero tail), and close() gives back what was reserved past it.
+TEST(LcmLogIo, PreallocationKeepsTheSizeAndIsGivenBackAtClose) {
+  const std::string path = tempPath("prealloc");
+  auto w = vn::lcmlog::LcmLogWriter::create(path);
+  ASSERT_TRUE(w.ok());
+  const std::vector<std::uint8_t> data(1000, 0x5A);
+  const std::int64_t event_bytes = 28 + 9 + 1000;
+  for (int i = 0; i < 3000; ++i) ASSERT_TRUE((*w)->write("VN200_IMU", i, data.data(), 1000));
+  ASSERT_TRUE((*w)->flushNow());
+  struct stat st{};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_size, 3000 * event_bytes);
+  for (int i = 0; i < 3000; ++i) ASSERT_TRUE((*w)->write("VN200_IMU", i, data.data(), 1000));
+  ASSERT_TRUE((*w)->close());
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_size, 6000 * event_bytes);
+  // At most the last block partly used (4 KiB blocks; 64 KiB of slack for
+  // a file system's own metadata blocks), not the 8 MiB step reserved ahead.
+  EXPECT_LT(static_cast<std::int64_t>(st.st_blocks) * 512, st.st_size + 64 * 1024)
+      << "blocks reserved past the end were not given back";
+  std::remove(path.c_str());
+}
+
+// A failed write is reported, where fallocate is not there (a character
+// device) as where it is.
+TEST(LcmLogIo, AFailedWriteIsReported) {
+  auto w = vn::lcmlog::LcmLogWriter::create("/dev/full", 4096);
+  ASSERT_TRUE(w.ok()) << w.message();
+  const std::vector<std::uint8_t> data(1000, 0x5A);
+  bool all_written = true;
+  for (int i = 0; i < 100 && all_written; ++i) all_written = (*w)->write("VN200_IMU", i, data.data(), 1000);
+  EXPECT_FALSE(all_written) << "the buffer was flushed into /dev/full without an error";
+  EXPECT_FALSE((*w)->close());
+}
+
 TEST(LcmLogIo, MissingFileAndBadChannelAreErrors) {
   auto r = vn::lcmlog::LcmLogReader::open("/nonexistent/dir/x.lcm");
   ASSERT_FALSE(r.ok());
