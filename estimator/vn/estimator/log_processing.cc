@@ -35,6 +35,14 @@ template <typename Msg>
   return true;
 }
 
+// The output log's writes: 1 MiB each rather than the writer's default
+// 128 KiB.  The kernel's part of --log --out (46 MB a minute at 800 Hz) is
+// then lower (logFileWithOutput, alternated, 15 runs each: CPU median
+// 72.6 -> 68.0 ms, sys_ms 15.9 -> 13.0 ms).  O_DIRECT in 1 MiB blocks took
+// the kernel's part lower still but the whole run's CPU higher (76.8 against
+// 61.8 ms): the process sleeps in every write, and its caches are cold after.
+constexpr std::size_t kOutputBufferBytes = 1024 * 1024;
+
 }  // namespace
 
 ChannelNames channelNames(const std::string& input_prefix, const std::string& output_prefix) {
@@ -98,7 +106,7 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
   if (!out_path.empty()) {
     out_file.emplace(out_path);
     if (Status s = out_file->checkFolder(); !s.ok()) return s;
-    auto created = LcmLogWriter::create(out_file->partialPath());
+    auto created = LcmLogWriter::create(out_file->partialPath(), kOutputBufferBytes);
     if (!created) return created.status();
     out = std::move(*created);
   }
