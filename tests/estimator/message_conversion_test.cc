@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "vn/estimator/message_conversion.h"
 
@@ -398,6 +400,51 @@ TEST(HeaveConversion, DelayedHeaveCarriesItsOwnStamps) {
   EXPECT_EQ(m.delayed_time_startup_ns, 0);
   EXPECT_EQ(m.delayed_time_gps_ns, 0);  // "0 if not known"
   EXPECT_EQ(m.has_time_gps, 0);
+}
+
+// decodeImu against lcm-gen's imu_t::decode (the reference here, not the
+// code under test): random bytes after imu_t's hash (every bit pattern of
+// every field, NaN payloads among them) give the same result and the same
+// message, compared as lcm-gen re-encodes it (byte for byte, so NaN compares).
+std::vector<std::uint8_t> lcmEncoded(const vn::imu_t& m) {
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
+  EXPECT_EQ(m.encode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size()));
+  return b;
+}
+
+TEST(MessageDecoding, ImuIsLcmGensDecodeOnRandomBytes) {
+  const int size = vn::imu_t().getEncodedSize();
+  std::mt19937_64 rng(5);
+  const std::vector<std::uint8_t> hash = lcmEncoded(vn::imu_t{});  // its first 8 bytes: the hash
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size) + 16);
+    for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
+    std::copy(hash.begin(), hash.begin() + 8, bytes.begin());
+    vn::imu_t by_lcm{}, by_us{};
+    ASSERT_EQ(by_lcm.decode(bytes.data(), 0, size), size);
+    ASSERT_EQ(decodeImu(bytes.data(), size, by_us), size) << "trial " << trial;
+    ASSERT_EQ(lcmEncoded(by_us), lcmEncoded(by_lcm)) << "trial " << trial;
+    // The encoded message is the bytes decoded (every field read once, in order).
+    ASSERT_TRUE(std::equal(bytes.begin(), bytes.begin() + size, lcmEncoded(by_us).begin())) << "trial " << trial;
+    // Trailing bytes are not read, as by lcm-gen.
+    vn::imu_t longer{};
+    ASSERT_EQ(decodeImu(bytes.data(), size + 16, longer), by_lcm.decode(bytes.data(), 0, size + 16));
+    ASSERT_EQ(lcmEncoded(longer), lcmEncoded(by_lcm));
+  }
+}
+
+TEST(MessageDecoding, ImuShortBufferAndOtherHashAreErrorsAsForLcmGen) {
+  vn::imu_t m = baseImu();
+  std::vector<std::uint8_t> bytes = lcmEncoded(m);
+  const int size = static_cast<int>(bytes.size());
+  vn::imu_t out{};
+  for (int n : {0, 7, 8, size / 2, size - 1}) {
+    EXPECT_EQ(decodeImu(bytes.data(), n, out), -1) << n << " bytes";
+    EXPECT_EQ(out.decode(bytes.data(), 0, n), -1) << n << " bytes";
+  }
+  bytes[3] ^= 0x10;  // another hash
+  EXPECT_EQ(decodeImu(bytes.data(), size, out), -1);
+  EXPECT_EQ(out.decode(bytes.data(), 0, size), -1);
 }
 
 }  // namespace

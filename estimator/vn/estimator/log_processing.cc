@@ -125,7 +125,7 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
     if (ch == channels.ins_state || ch == channels.heave) continue;  // replaced by this run's outputs
     if (out && !out->write(ch, event->timestamp, event->data, event->datalen)) return write_failed();
     if (ch == channels.imu) {
-      if (decodeEvent(imu, *event) < 0) {
+      if (decodeImu(event->data, event->datalen, imu) < 0) {
         ++stats.decode_errors;
         continue;
       }

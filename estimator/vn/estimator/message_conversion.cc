@@ -1,6 +1,8 @@
 #include "vn/estimator/message_conversion.h"
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "vn/nav/rotations.h"
@@ -207,6 +209,114 @@ void toMessage(const nav::HeaveOutput& h, std::int64_t utime, const DeviceStamp&
     out.delayed_time_startup_ns = 0;
     out.delayed_time_gps_ns = 0;
   }
+}
+
+namespace {
+
+// Big-endian fields read in order from a buffer known to hold them all.
+class BigEndianFields {
+ public:
+  explicit BigEndianFields(const std::uint8_t* p) : p_(p) {}
+  const std::uint8_t* position() const { return p_; }
+  void get(std::int8_t& v) { v = static_cast<std::int8_t>(*p_++); }
+  void get(std::int16_t& v) { v = static_cast<std::int16_t>(load<std::uint16_t>()); }
+  void get(std::int32_t& v) { v = static_cast<std::int32_t>(load<std::uint32_t>()); }
+  void get(std::int64_t& v) { v = static_cast<std::int64_t>(load<std::uint64_t>()); }
+  void get(float& v) { v = std::bit_cast<float>(load<std::uint32_t>()); }
+  template <typename T, std::size_t N>
+  void get(T (&a)[N]) {
+    for (T& v : a) get(v);
+  }
+
+ private:
+  template <typename U>
+  U load() {
+    U v;
+    std::memcpy(&v, p_, sizeof v);
+    p_ += sizeof v;
+    if constexpr (std::endian::native == std::endian::little) {
+      if constexpr (sizeof(U) == 2) v = __builtin_bswap16(v);
+      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
+      if constexpr (sizeof(U) == 8) v = __builtin_bswap64(v);
+    }
+    return v;
+  }
+  const std::uint8_t* p_;
+};
+
+// The encoded size of imu_t (fixed: no strings, no variable arrays).
+int imuEncodedSize() {
+  static const int size = vn::imu_t().getEncodedSize();
+  return size;
+}
+
+}  // namespace
+
+int decodeImu(const std::uint8_t* data, int size, vn::imu_t& msg) {
+  const int total = imuEncodedSize();
+  if (size < total) return -1;
+  BigEndianFields f(data);
+  std::int64_t hash = 0;
+  f.get(hash);
+  if (hash != vn::imu_t::getHash()) return -1;
+  f.get(msg.utime);
+  vn::device_time_t& t = msg.time;
+  f.get(t.binary_output);
+  f.get(t.has_time_startup);
+  f.get(t.time_startup_ns);
+  f.get(t.has_time_gps);
+  f.get(t.time_gps_ns);
+  f.get(t.has_gps_tow);
+  f.get(t.gps_tow_ns);
+  f.get(t.has_gps_week);
+  f.get(t.gps_week);
+  f.get(t.has_time_sync_in);
+  f.get(t.time_sync_in_ns);
+  f.get(t.has_time_pps);
+  f.get(t.time_pps_ns);
+  f.get(t.has_time_utc);
+  f.get(t.time_utc.year);
+  f.get(t.time_utc.month);
+  f.get(t.time_utc.day);
+  f.get(t.time_utc.hour);
+  f.get(t.time_utc.minute);
+  f.get(t.time_utc.second);
+  f.get(t.time_utc.millisecond);
+  f.get(t.has_sync_in_count);
+  f.get(t.sync_in_count);
+  f.get(t.has_sync_out_count);
+  f.get(t.sync_out_count);
+  f.get(t.has_time_status);
+  f.get(t.time_status);
+  f.get(t.has_host_time);
+  f.get(t.host_time_us);
+  f.get(msg.has_imu_status);
+  f.get(msg.imu_status);
+  f.get(msg.has_uncomp_mag);
+  f.get(msg.uncomp_mag_gauss);
+  f.get(msg.has_uncomp_accel);
+  f.get(msg.uncomp_accel_mps2);
+  f.get(msg.has_uncomp_gyro);
+  f.get(msg.uncomp_gyro_radps);
+  f.get(msg.has_temp);
+  f.get(msg.temp_c);
+  f.get(msg.has_pres);
+  f.get(msg.pres_kpa);
+  f.get(msg.has_delta_time);
+  f.get(msg.delta_time_s);
+  f.get(msg.has_delta_theta);
+  f.get(msg.delta_theta_deg);
+  f.get(msg.has_delta_vel);
+  f.get(msg.delta_vel_mps);
+  f.get(msg.delta_frame);
+  f.get(msg.has_mag);
+  f.get(msg.mag_gauss);
+  f.get(msg.has_accel);
+  f.get(msg.accel_mps2);
+  f.get(msg.has_angular_rate);
+  f.get(msg.angular_rate_radps);
+  // Reading past the fixed size would be a layout out of step with imu_t.lcm.
+  return f.position() - data == total ? total : -1;
 }
 
 }  // namespace vn::estimator

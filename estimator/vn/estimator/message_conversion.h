@@ -43,6 +43,15 @@ struct DeviceStamp {
 // is not positive, a non-finite value (the message names the field).
 Result<nav::ImuSample> imuSampleFromMessage(const vn::imu_t& msg, double fallback_dt);
 
+// imu_t::decode(data, 0, size) with the same result (the bytes read, or -1:
+// fewer than an imu_t's bytes, another type's hash) and the same message,
+// from one load and byte swap per field: lcm-gen's decode assembles every
+// 4- and 8-byte field from single bytes, which GCC does not merge (11
+// instructions a float; at 800 Hz the IMU message is most of an input log).
+// The layout is imu_t.lcm's (with device_time_t and utc_time_t in it); a
+// change there shows in MessageDecoding.* (the lcm-gen decode of random bytes).
+int decodeImu(const std::uint8_t* data, int size, vn::imu_t& msg);
+
 // The measurement epoch is the packet's TimeStartup minus the receiver
 // latency: (the packet's GPS time - the fix's GPS time), known when the
 // packet carries TimeGps or GpsTow -- or when `gps_minus_startup_ns` (the
