@@ -269,8 +269,9 @@ BENCHMARK(logFileWithOutput240s)->Unit(benchmark::kMillisecond);
 
 // What writing logFileWithOutput's output costs on its own: the same bytes
 // (one run's output log, read into memory first), handed to the kernel in
-// blocks (the writer's 128 KiB, and others) into a truncated file, as
-// LcmLogWriter does.
+// blocks (128 KiB, the writer's default, and others; processLog's is 1 MiB)
+// into a truncated file, without the writer's fallocate ahead and without
+// the rename over the previous output (both in processLog's output).
 // CPU time here is almost all the kernel's (page cache).
 void writeOutputBytesOnly(benchmark::State& state) {
   const Inputs& in = inputs();
