@@ -4,8 +4,6 @@ navigator:                     # the INS filter's options, every one in estimato
   antenna_offset: [0, 0, 0]    #   m, body (register 57)
   gnss_loss_timeout: 45        #   s without fixes -> Loss of GNSS
   accel_misalignment_sigma: 0.03  # deg, 1 sigma: reported pitch/roll sigma only (the misalignment tilt no state can tell; 0: the filter's P alone)
-  initial_accel_misalignment_sigma: 0  # deg, 1 sigma: the accelerometer z row S_a(2,0), S_a(2,1) as 2 states (0: held at zero; 0.05 tried, not kept: docs/ins-accuracy.md; then set accel_misalignment_sigma 0)
-  estimate_accel_misalignment: true    # with the z-row states: estimated (true) or Schmidt consider states (false)
   handover_blend_time: 2.0     #   s the attitude output blends in the new filter after an AHRS <-> INS hand-over (0: off)
   land_vehicle: false          #   a car: zero lateral/vertical body velocity as a pseudo-measurement (body axes = vehicle's)
   land_vehicle_lateral_sigma: 0.1   # m/s, side slip and the axle lever arm in turns

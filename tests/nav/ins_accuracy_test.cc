@@ -205,18 +205,13 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetPositionsOnlyWithAPerfectImu) {
   expectTargets(s);
 }
 
-// Error budget by source, run by hand (DISABLED_: 3 seeds x 13 cases x 2
-// filters, the z row held at zero with the consider term, and the z-row
-// states of session 9): each
+// Error budget by source, run by hand (DISABLED_: 3 seeds x 11 runs): each
 // simulated IMU error set to zero on its own, with the mean (body-fixed part)
 // of the pitch/roll error next to the RMS, and the accelerometer
 // misalignment's z row, which a level drive cannot tell from a tilt: the
 // z reading picks up S_a(2,0) f_x + S_a(2,1) f_y, exactly what a pitch error of
 // +S_a(2,0) or a roll error of -S_a(2,1) gives (the y/x rows' g terms go into
-// the bias states).  Figures in README (Host INS).  Session 9: with the
-// z-row states the accelerometer turn-on bias is what moves the tilt (seed 1
-// roll 0.089 deg with it, 0.029 without; z held at zero: 0.053 / 0.069),
-// docs/ins-accuracy.md.
+// the bias states).  Figures in README (Host INS).
 struct BudgetCase {
   const char* name;
   const char* yaml;
@@ -229,8 +224,6 @@ constexpr BudgetCase kBudgetCases[] = {
     {"biases 0", "imu: {gyro: {bias_instability: 0, turn_on_bias_sigma: 0, temperature_sigma: 0, "
                  "g_sensitivity_sigma: 0}, accel: {bias_instability: 0, turn_on_bias_sigma: 0, temperature_sigma: 0}}\n"},
     {"turn-on biases 0", "imu: {gyro: {turn_on_bias_sigma: 0}, accel: {turn_on_bias_sigma: 0}}\n"},
-    {"gyro turn-on bias 0", "imu: {gyro: {turn_on_bias_sigma: 0}}\n"},
-    {"accel turn-on bias 0", "imu: {accel: {turn_on_bias_sigma: 0}}\n"},
     {"in-run biases 0", "imu: {gyro: {bias_instability: 0}, accel: {bias_instability: 0}}\n"},
     {"temperature 0", "imu: {gyro: {temperature_sigma: 0}, accel: {temperature_sigma: 0}}\n"},
     {"gyro g-sensitivity 0", "imu: {gyro: {g_sensitivity_sigma: 0}}\n"},
@@ -268,20 +261,12 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetDriveBySource) {
                 static_cast<int>(seed), Sa(2, 0) / kDeg, -Sa(2, 1) / kDeg);
     for (const BudgetCase& b : kBudgetCases) {
       const auto c = config(driveYaml(240.0, seed) + b.yaml);
-      // The accelerometer z row held at zero with session 8's consider term
-      // (as main before session 9), then as the two z-row states (session 9).
-      for (const bool z_row_states : {false, true}) {
-        NavigatorOptions o = navOptions(c);
-        o.initial_accel_misalignment_sigma = z_row_states ? 0.05 : 0.0;
-        o.accel_misalignment_sigma = z_row_states ? 0.0 : 0.03;
-        const RunResult r = runNavigator(c, o, HarnessOptions{});
-        const Scores s = score(r, 60.0);
-        const TiltMeans m = tiltMeans(r, 60.0);
-        std::printf("  %-22s %-10s pitch %.4f (mean %+.4f)  roll %.4f (mean %+.4f)  heading %.4f deg  h %.3f m  NEES att %.2f\n",
-                    b.name, z_row_states ? "z states" : "z held 0", s.pitch, m.pitch, s.roll, m.roll, s.heading, s.h_pos,
-                    s.nees_att);
-        std::fflush(stdout);
-      }
+      const RunResult r = runNavigator(c, navOptions(c), HarnessOptions{});
+      const Scores s = score(r, 60.0);
+      const TiltMeans m = tiltMeans(r, 60.0);
+      std::printf("  %-22s pitch %.4f (mean %+.4f)  roll %.4f (mean %+.4f)  heading %.4f deg  h %.3f m  NEES att %.2f\n",
+                  b.name, s.pitch, m.pitch, s.roll, m.roll, s.heading, s.h_pos, s.nees_att);
+      std::fflush(stdout);
     }
   }
 }
@@ -376,65 +361,36 @@ TEST(InsAccuracy, DriveFilterIsConsistent) {
   }
 }
 
-// Consistency and accuracy on seeds 1-6 (run by hand, 18 drives) with the
-// accelerometer misalignment's z row (S_a(2,0), S_a(2,1)) handled three ways:
-//   "held at 0"  initial_accel_misalignment_sigma 0, no consider term: the
-//                filter's P alone, as before session 8;
-//   "consider"   held at 0 with session 8's consider term on the reported
-//                attitude (accel_misalignment_sigma 0.03 deg): main before
-//                session 9;
-//   "states"     the two z-row states, prior 0.05 deg, estimated;
-//   "schmidt"    the same as Schmidt-Kalman consider states (never updated).
-// The consider term changes only what is reported, so "held at 0" and
-// "consider" give every accuracy figure to the last digit (asserted).
-// Printed: RMS errors, the body-fixed tilt (mean) against the simulated
-// z-row terms, and the fractions of the run with NEES inside, below and
-// above the two-sided 95 % interval.  Seeds 4-6 are held out: nothing was
-// tuned on them.
-TEST(InsAccuracy, DISABLED_DriveConsistencyBySeedZRowStatesOrConsiderTerm) {
-  struct Variant {
-    const char* name;
-    double states_sigma, consider_sigma;
-    bool estimated;
-  };
-  const Variant variants[] = {{"held at 0", 0.0, 0.0, true},
-                              {"consider", 0.0, 0.03, true},
-                              {"states", 0.05, 0.0, true},
-                              {"schmidt", 0.05, 0.0, false}};
+// Consistency on seeds 1-6, the accelerometer-misalignment consider term off
+// (accel_misalignment_sigma 0: the filter's P alone) and at its default, run
+// by hand (12 drives).  The term changes only what is reported, so every
+// accuracy figure is the same to the last digit (asserted); printed are the
+// fractions of the run with NEES inside, below and above the two-sided 95 %
+// interval.  Seeds 4-6 are held out: nothing was tuned on them.
+TEST(InsAccuracy, DISABLED_DriveConsistencyBySeedWithAndWithoutTheConsiderTerm) {
   for (std::uint64_t seed : {1, 2, 3, 4, 5, 6}) {
     const auto c = config(driveYaml(240.0, seed));
-    auto imu = vn::sim::ImuErrorModel::create(c.imu, seed);
-    ASSERT_TRUE(imu.ok());
-    const Eigen::Matrix3d Sa = imu->state().accel_scale_misalignment;
-    std::printf("seed %d: S_a(2,0) %+.4f deg (pitch-like), -S_a(2,1) %+.4f deg (roll-like)\n", static_cast<int>(seed),
-                Sa(2, 0) / kDeg, -Sa(2, 1) / kDeg);
-    Scores by_variant[4];
-    for (int k = 0; k < 4; ++k) {
+    Scores by_sigma[2];
+    for (int k = 0; k < 2; ++k) {
       NavigatorOptions o = navOptions(c);
-      o.initial_accel_misalignment_sigma = variants[k].states_sigma;
-      o.accel_misalignment_sigma = variants[k].consider_sigma;
-      o.estimate_accel_misalignment = variants[k].estimated;
-      const RunResult r = runNavigator(c, o, HarnessOptions{});
-      const Scores s = score(r, 60.0);
-      const TiltMeans m = tiltMeans(r, 60.0);
-      by_variant[k] = s;
-      std::printf("  %-9s pitch %.4f (mean %+.4f) roll %.4f (mean %+.4f) heading %.4f deg, h %.3f v %.3f m, vel %.4f m/s\n"
-                  "    NEES inside pos %.3f vel %.3f att %.3f | below pos %.3f vel %.3f att %.3f | above pos %.3f vel %.3f att %.3f\n",
-                  variants[k].name, s.pitch, m.pitch, s.roll, m.roll, s.heading, s.h_pos, s.v_pos, s.h_vel, s.nees_pos,
-                  s.nees_vel, s.nees_att, s.nees_below.x(), s.nees_below.y(), s.nees_below.z(), s.nees_above.x(),
-                  s.nees_above.y(), s.nees_above.z());
+      if (k == 0) o.accel_misalignment_sigma = 0.0;
+      const Scores s = score(runNavigator(c, o, HarnessOptions{}), 60.0);
+      by_sigma[k] = s;
+      std::printf("seed %d sigma %.2f deg: pitch %.6f roll %.6f heading %.6f deg, h %.6f v %.6f m, vel %.6f m/s\n"
+                  "  NEES inside pos %.3f vel %.3f att %.3f | below pos %.3f vel %.3f att %.3f | above pos %.3f vel %.3f att %.3f\n",
+                  static_cast<int>(seed), o.accel_misalignment_sigma, s.pitch, s.roll, s.heading, s.h_pos, s.v_pos,
+                  s.h_vel, s.nees_pos, s.nees_vel, s.nees_att, s.nees_below.x(), s.nees_below.y(), s.nees_below.z(),
+                  s.nees_above.x(), s.nees_above.y(), s.nees_above.z());
       std::fflush(stdout);
     }
-    const Scores& a = by_variant[0];
-    const Scores& b = by_variant[1];
-    EXPECT_EQ(a.pitch, b.pitch) << "seed " << seed;
-    EXPECT_EQ(a.roll, b.roll) << "seed " << seed;
-    EXPECT_EQ(a.heading, b.heading) << "seed " << seed;
-    EXPECT_EQ(a.h_pos, b.h_pos) << "seed " << seed;
-    EXPECT_EQ(a.v_pos, b.v_pos) << "seed " << seed;
-    EXPECT_EQ(a.h_vel, b.h_vel) << "seed " << seed;
-    EXPECT_EQ(a.nees_pos, b.nees_pos) << "seed " << seed << ": position P is the filter's";
-    EXPECT_EQ(a.nees_vel, b.nees_vel) << "seed " << seed << ": velocity P is the filter's";
+    EXPECT_EQ(by_sigma[0].pitch, by_sigma[1].pitch) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].roll, by_sigma[1].roll) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].heading, by_sigma[1].heading) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].h_pos, by_sigma[1].h_pos) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].v_pos, by_sigma[1].v_pos) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].h_vel, by_sigma[1].h_vel) << "seed " << seed;
+    EXPECT_EQ(by_sigma[0].nees_pos, by_sigma[1].nees_pos) << "seed " << seed << ": position P is the filter's";
+    EXPECT_EQ(by_sigma[0].nees_vel, by_sigma[1].nees_vel) << "seed " << seed << ": velocity P is the filter's";
   }
 }
 
@@ -449,7 +405,6 @@ TEST(InsAccuracy, DISABLED_DriveConsiderSigmaSweep) {
     const Eigen::Matrix3d Sa = imu->state().accel_scale_misalignment;
     for (double sigma : {0.0, 0.02, 0.03, 0.035, 0.04, 0.05}) {
       NavigatorOptions o = navOptions(c);
-      o.initial_accel_misalignment_sigma = 0.0;  // the z row held at zero, as when the term was picked
       o.accel_misalignment_sigma = sigma;
       const RunResult r = runNavigator(c, o, HarnessOptions{});
       const Scores s = score(r, 60.0);

@@ -137,7 +137,7 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
       const InsState before = s;
       mechanize(inc, gravityNed(s.latitude, s.height), s, out);
       const ErrorMatrix F = errorDynamics(before.latitude, before.height, before.v_n, C0, out.f_n,
-                                          normalGravity(before.latitude, before.height), w_b, f_b);
+                                          normalGravity(before.latitude, before.height), w_b);
       Phi = ((ErrorMatrix::Identity() + F * dt) * Phi).eval();
     }
   }
@@ -164,17 +164,14 @@ TEST(InsErrorModel, FMatchesNumericalDifferentiationOfTheMechanization) {
     const Eigen::Vector3d dbg = dx0.segment<3>(ekf::kGyroBias), dba = dx0.segment<3>(ekf::kAccelBias);
     Eigen::Matrix3d dS;
     for (int i = 0; i < 3; ++i) dS.row(i) = dx0.segment<3>(ekf::kGyroScale + 3 * i).transpose();
-    // The accelerometer z row: the compensated z reading is off by d_S(2,0) f_x + d_S(2,1) f_y.
-    const Eigen::Vector3d dfa(0.0, 0.0, dx0.segment<2>(ekf::kAccelZMisalignment).dot(f_b.head<2>()));
     MechanizationOutput out;
     for (int k = 0; k < steps; ++k) {
       // The compensated reading is off by +d_b: the truth felt reading - d_b.
-      mechanize(InertialIncrement{(w_b - dbg - dS * w_b) * dt, (f_b - dba - dfa) * dt, dt},
+      mechanize(InertialIncrement{(w_b - dbg - dS * w_b) * dt, (f_b - dba) * dt, dt},
                 gravityNed(truth.latitude, truth.height), truth, out);
     }
     ErrorVector numeric = errorBetween(computed, truth, dbg, dba);
     numeric.segment<9>(ekf::kGyroScale) = dx0.segment<9>(ekf::kGyroScale);
-    numeric.segment<2>(ekf::kAccelZMisalignment) = dx0.segment<2>(ekf::kAccelZMisalignment);
     const ErrorVector linear = Phi.col(j) * eps(j);
     // Second-order terms are of order eps^2; the tolerance is 1 % of the response.
     const double tol = 0.01 * linear.norm() + 1e-9;
@@ -192,8 +189,7 @@ TEST(InsErrorModel, OnlyThePositionVelocityAndAttitudeRowsOfFAreNonZero) {
                              Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
                                 .toRotationMatrix();
   const ErrorMatrix F = errorDynamics(0.6, 320.0, Eigen::Vector3d(14.0, -9.0, 0.4), C,
-                                      Eigen::Vector3d(1.2, -0.8, -9.9), 9.80, Eigen::Vector3d(0.3, -0.1, 0.5),
-                                      Eigen::Vector3d(0.9, -1.1, -9.8));
+                                      Eigen::Vector3d(1.2, -0.8, -9.9), 9.80, Eigen::Vector3d(0.3, -0.1, 0.5));
   EXPECT_GT(F.topRows<ekf::kDynamic>().cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(F.bottomRows<ekf::kStates - ekf::kDynamic>().cwiseAbs().maxCoeff(), 0.0);
 

@@ -55,33 +55,6 @@ TEST(KalmanFilter, JosephUpdateMatchesTheStandardFormAndStaysSymmetricPositiveDe
   }
 }
 
-// Schmidt-Kalman consider states: no correction, and P is the Joseph form
-// of the gain with those rows zeroed (computed here from its definition).
-TEST(KalmanFilter, ConsideredStatesGetNoCorrectionAndTheJosephCovarianceOfTheirZeroGain) {
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Filter kf;
-  kf.covariance() = randomCovariance(rng);
-  kf.setConsidered(12, 3);
-  Eigen::Matrix<double, 2, 16> H;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 16; ++j) H(i, j) = n(rng);
-  const Eigen::Vector2d dz(n(rng), n(rng));
-  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * 0.3;
-  const Filter::Matrix P0 = kf.covariance();
-  Filter::Vector dx;
-  ASSERT_TRUE(kf.update(H, dz, R, dx));
-  Eigen::Matrix<double, 16, 2> K = P0 * H.transpose() * (H * P0 * H.transpose() + R).inverse();
-  const Eigen::Matrix<double, 16, 2> K_optimal = K;
-  K.middleRows<3>(12).setZero();
-  const Filter::Matrix IKH = Filter::Matrix::Identity() - K * H;
-  const Filter::Matrix expected = IKH * P0 * IKH.transpose() + K * R * K.transpose();
-  EXPECT_EQ(dx.segment<3>(12).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_LT((dx - K * dz).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_GT((K_optimal * dz).segment<3>(12).cwiseAbs().maxCoeff(), 1e-3) << "the optimal gain would correct them";
-  EXPECT_LT((kf.covariance() - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
-}
-
 TEST(KalmanFilter, MahalanobisDistanceIsTheChiSquareStatistic) {
   Filter kf;
   kf.covariance() = Filter::Matrix::Identity() * 4.0;

@@ -104,38 +104,23 @@ TEST(NavigatorOptions, YamlReadsEveryKeyAndNamesAnUnknownOne) {
   EXPECT_NE(vec.message().find("3 numbers"), std::string::npos);
 }
 
-// The accelerometer misalignment's z row: session 8's consider term on the
-// reported tilt (default 0.03 deg, 0.6 x vn-sim's typ. 0.05) and the two
-// z-row states (default 0: held at zero; session 9 tried 0.05 and did not
-// keep it, navigator.h).  Both refuse negative and non-finite values (0 is
-// allowed: no term / held at zero).
-TEST(NavigatorOptions, AccelMisalignmentSigmasDefaultAndRefusalOfNegativeOrNonFinite) {
+TEST(NavigatorOptions, AccelMisalignmentSigmaDefaultAndRefusalOfNegativeOrNonFinite) {
   EXPECT_EQ(NavigatorOptions{}.accel_misalignment_sigma, 0.03) << "0.6 x vn-sim's typ. 0.05 (navigator.h)";
-  EXPECT_EQ(NavigatorOptions{}.initial_accel_misalignment_sigma, 0.0) << "the z row held at zero (navigator.h)";
-  EXPECT_TRUE(NavigatorOptions{}.estimate_accel_misalignment);
-  for (const char* key : {"initial_accel_misalignment_sigma", "accel_misalignment_sigma"}) {
-    auto o = navigatorOptionsFromYaml(YAML::Load(std::string("{") + key + ": 0}"));
-    ASSERT_TRUE(o.ok()) << o.message();
-    EXPECT_EQ(std::string(key) == "accel_misalignment_sigma" ? o->accel_misalignment_sigma
-                                                             : o->initial_accel_misalignment_sigma,
-              0.0);
-    for (const char* bad : {"-0.01", ".nan", ".inf"}) {
-      auto r = navigatorOptionsFromYaml(YAML::Load(std::string("{") + key + ": " + bad + "}"));
-      ASSERT_FALSE(r.ok()) << key << " " << bad;
-      EXPECT_NE(r.message().find(key), std::string::npos) << r.message();
-    }
+  auto o = navigatorOptionsFromYaml(YAML::Load("{accel_misalignment_sigma: 0}"));
+  ASSERT_TRUE(o.ok()) << o.message();
+  EXPECT_EQ(o->accel_misalignment_sigma, 0.0);
+  for (const char* bad : {"{accel_misalignment_sigma: -0.01}", "{accel_misalignment_sigma: .nan}",
+                          "{accel_misalignment_sigma: .inf}"}) {
+    auto r = navigatorOptionsFromYaml(YAML::Load(bad));
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.message().find("accel_misalignment_sigma"), std::string::npos) << r.message();
   }
   for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     NavigatorOptions n;
     n.accel_misalignment_sigma = bad;
     auto r = Navigator::create(n, nullptr);
     ASSERT_FALSE(r.ok()) << bad;
-    EXPECT_NE(r.message().find("navigator.accel_misalignment_sigma"), std::string::npos) << r.message();
-    NavigatorOptions m;
-    m.initial_accel_misalignment_sigma = bad;
-    auto q = Navigator::create(m, nullptr);
-    ASSERT_FALSE(q.ok()) << bad;
-    EXPECT_NE(q.message().find("initial_accel_misalignment_sigma"), std::string::npos) << q.message();
+    EXPECT_NE(r.message().find("accel_misalignment_sigma"), std::string::npos) << r.message();
   }
 }
 
@@ -176,8 +161,8 @@ TEST(Navigator, AccelMisalignmentConsiderTermOnlyWidensTheReportedTilt) {
 
   const double var = std::pow(0.2 * kDeg, 2);
   const Eigen::MatrixXd Pa = a->covariance(), Pb = b->covariance();
-  ASSERT_EQ(Pa.rows(), ekf::kStates);
-  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(ekf::kStates, ekf::kStates);
+  ASSERT_EQ(Pa.rows(), 25);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(25, 25);
   const Eigen::Vector3d z = sb.q_nb * Eigen::Vector3d::UnitZ();
   ASSERT_LT(z.z(), 0.99) << "tilted: z is not down";
   expected.block<3, 3>(6, 6) = var * (Eigen::Matrix3d::Identity() - z * z.transpose());

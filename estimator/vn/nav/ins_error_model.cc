@@ -8,8 +8,7 @@
 namespace vn::nav {
 
 ErrorMatrix errorDynamics(double lat, double h, const Eigen::Vector3d& v, const Eigen::Matrix3d& C_nb,
-                          const Eigen::Vector3d& f_n, double g, const Eigen::Vector3d& w_ib_b,
-                          const Eigen::Vector3d& f_b) {
+                          const Eigen::Vector3d& f_n, double g, const Eigen::Vector3d& w_ib_b) {
   using namespace ekf;
   const double rm = meridianRadius(lat), rn = primeVerticalRadius(lat);
   const double rmh = rm + h, rnh = rn + h;
@@ -47,9 +46,6 @@ ErrorMatrix errorDynamics(double lat, double h, const Eigen::Vector3d& v, const 
   F.block<3, 3>(kVel, kVel) = m;
   F.block<3, 3>(kVel, kAtt) = skew(f_n);
   F.block<3, 3>(kVel, kAccelBias) = C_nb;
-  // The compensated body-z specific force errs by d_S(2,0) f_x + d_S(2,1) f_y.
-  F.block<3, 1>(kVel, kAccelZMisalignment) = C_nb.col(2) * f_b.x();
-  F.block<3, 1>(kVel, kAccelZMisalignment + 1) = C_nb.col(2) * f_b.y();
 
   m.setZero();
   m(0, 0) = -w * sl / rmh;
@@ -90,7 +86,7 @@ void discretize(const ErrorMatrix& F, const ErrorVector& qc, double T, ErrorMatr
   using ekf::kStates;
   // Only the first kDynamic rows of F T are non-zero, so (F T)^2 has only
   // those rows, and in them only F T's first kDynamic columns meet a non-zero
-  // row: 9 x 9 x kStates products instead of kStates^3 (coefficient-wise: at this size
+  // row: 9 x 9 x 25 products instead of 25^3 (coefficient-wise: at this size
   // the blocked GEMM costs more than the arithmetic).
   Phi = F * T;
   const Eigen::Matrix<double, kDynamic, kDynamic> FT_dd = Phi.topLeftCorner<kDynamic, kDynamic>();

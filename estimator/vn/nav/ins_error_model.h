@@ -1,8 +1,8 @@
-// The linearised INS error dynamics dx/dt = F dx + G w of the 27-state
+// The linearised INS error dynamics dx/dt = F dx + G w of the 25-state
 // phi-angle model (Shin 2001; KF-GINS): position dr (NED, m), velocity dv,
 // attitude phi, gyro bias, accelerometer bias (random walks driven by the
 // sensors' bias instability), the barometer bias (a slow random walk) and the
-// gyro scale/misalignment and the accelerometer misalignment's z row (constants).
+// gyro scale/misalignment (constants).
 // Conventions in ins_state.h.
 #pragma once
 #include <Eigen/Core>
@@ -21,12 +21,10 @@ struct ProcessNoise {
 };
 
 // F at the linearisation point: position/velocity, the attitude C_nb, the
-// NED specific force f_n, the compensated body rate w_ib_b and the
-// compensated body specific force f_b (averaged over the covariance step by
-// the caller).
+// NED specific force f_n and the compensated body rate w_ib_b (averaged over
+// the covariance step by the caller).
 ErrorMatrix errorDynamics(double latitude, double height, const Eigen::Vector3d& v_n, const Eigen::Matrix3d& C_nb,
-                          const Eigen::Vector3d& f_n, double gravity, const Eigen::Vector3d& w_ib_b,
-                          const Eigen::Vector3d& f_b);
+                          const Eigen::Vector3d& f_n, double gravity, const Eigen::Vector3d& w_ib_b);
 
 // The diagonal of G Qc G^T.  Isotropic white sensor noise is unchanged by the
 // rotation C_nb that G carries, so the matrix is diagonal.

@@ -26,18 +26,10 @@ struct InsState {
   // a 0.05 deg cross-axis term turns every 90 deg of heading change into
   // 0.08 deg of tilt, more than the tilt target, so it is estimated.
   Eigen::Matrix3d gyro_scale = Eigen::Matrix3d::Zero();
-  // The accelerometer misalignment's z row S_a(2,0), S_a(2,1) (rad; the
-  // reading's z is f_z + S_a(2,0) f_x + S_a(2,1) f_y + b_z): in turns and
-  // braking the vertical channel sees it exactly as a tilt, so holding it at
-  // zero (a prior of zero variance) makes the tilt overconfident.  Only the
-  // z row: a common rotation of both triads is unobservable (session 4 tried
-  // all 9 accelerometer terms and dropped them).
-  Eigen::Vector2d accel_z_misalignment = Eigen::Vector2d::Zero();
 };
 
 // Error-state indices: dr, dv, phi, d_bg, d_ba (3 each), the barometer bias
-// the gyro scale/misalignment S_g (9, row-major: output axis i, input axis j)
-// and the accelerometer misalignment's z row S_a(2,0), S_a(2,1) (2).
+// and the gyro scale/misalignment S_g (9, row-major: output axis i, input axis j).
 namespace ekf {
 inline constexpr int kPos = 0;
 inline constexpr int kVel = 3;
@@ -46,8 +38,7 @@ inline constexpr int kGyroBias = 9;
 inline constexpr int kAccelBias = 12;
 inline constexpr int kBaroBias = 15;
 inline constexpr int kGyroScale = 16;
-inline constexpr int kAccelZMisalignment = 25;
-inline constexpr int kStates = 27;
+inline constexpr int kStates = 25;
 // The states with deterministic dynamics (position, velocity, attitude) come
 // first: every later one is a random walk or a constant, so its row of F is
 // zero and its row of Phi the identity, which the covariance step exploits

@@ -77,10 +77,7 @@ class KalmanFilter {
     const Eigen::Matrix<double, M, M> S = H * PHt + R;
     const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
     if (llt.info() != Eigen::Success) return false;
-    Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
-    // Schmidt-Kalman: the considered states get no gain (never updated);
-    // the Joseph form below stays exact for that suboptimal gain.
-    if (considered_count_ > 0) K.middleRows(considered_first_, considered_count_).setZero();
+    const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
     dx.noalias() = K * dz;
     // The Joseph form (I - K H) P (I - K H)^T + K R K^T with its products
     // taken through the M columns of K and H^T instead of as N x N x N:
@@ -122,14 +119,6 @@ class KalmanFilter {
     }
   }
 
-  // States [first, first + count) as Schmidt consider states: their
-  // covariance and cross-covariances are propagated and updated, their
-  // estimate never (count 0: none, the default).
-  void setConsidered(int first, int count) {
-    considered_first_ = first;
-    considered_count_ = count;
-  }
-
   void setBounds(const Vector& variance_floor, const Vector& variance_ceiling) {
     floor_ = variance_floor;
     ceiling_ = variance_ceiling;
@@ -140,7 +129,6 @@ class KalmanFilter {
   Matrix tmp_;
   Vector floor_ = Vector::Constant(0.0);
   Vector ceiling_ = Vector::Constant(1e300);
-  int considered_first_ = 0, considered_count_ = 0;
 };
 
 }  // namespace vn::nav

@@ -112,15 +112,11 @@ class InsNavigator final : public Navigator {
     qc_ = processNoiseDiagonal(noise_);
     ErrorVector floor, ceiling;
     floor << Eigen::Vector3d::Constant(1e-6), Eigen::Vector3d::Constant(1e-8), Eigen::Vector3d::Constant(1e-12),
-        Eigen::Vector3d::Constant(1e-16), Eigen::Vector3d::Constant(1e-12), 1e-6, Eigen::Matrix<double, 9, 1>::Constant(1e-14),
-        // With initial_accel_misalignment_sigma 0 the z-row states stay at
-        // exactly zero variance (today's filter), so no floor lifts them.
-        Eigen::Vector2d::Constant(o.initial_accel_misalignment_sigma > 0.0 ? 1e-14 : 0.0);
+        Eigen::Vector3d::Constant(1e-16), Eigen::Vector3d::Constant(1e-12), 1e-6, Eigen::Matrix<double, 9, 1>::Constant(1e-14);
     ceiling << Eigen::Vector3d::Constant(1e12), Eigen::Vector3d::Constant(1e6), Eigen::Vector3d::Constant(1.0),
         Eigen::Vector3d::Constant(std::pow(5.0 * kDeg, 2)), Eigen::Vector3d::Constant(std::pow(0.5, 2)), 1e6,
-        Eigen::Matrix<double, 9, 1>::Constant(1e-4), Eigen::Vector2d::Constant(1e-4);
+        Eigen::Matrix<double, 9, 1>::Constant(1e-4);
     kf_.setBounds(floor, ceiling);
-    if (!o.estimate_accel_misalignment) kf_.setConsidered(ekf::kAccelZMisalignment, 2);
     reset();
   }
 
@@ -279,8 +275,6 @@ class InsNavigator final : public Navigator {
     prev_raw_ = raw;
     inc.delta_theta = gyro_compensation_ * (inc.delta_theta - x_.gyro_bias * inc.dt);
     inc.delta_v -= x_.accel_bias * inc.dt;
-    // (I + S_a)^-1 with S_a only the z row's two terms is exactly I - S_a (S_a^2 = 0).
-    inc.delta_v.z() -= x_.accel_z_misalignment.dot(inc.delta_v.head<2>());
     w_ib_ = inc.delta_theta / inc.dt;
     f_b_ = inc.delta_v / inc.dt;
 
@@ -337,7 +331,6 @@ class InsNavigator final : public Navigator {
     acc_C_ += x_.q_nb.toRotationMatrix() * elapsed;
     acc_fn_ += mech.f_n * elapsed;
     acc_w_ += w_ib_ * elapsed;
-    acc_fb_ += f_b_ * elapsed;
     pushHistory();
     if (acc_T_ >= o_.covariance_interval) propagateCovariance();
 
@@ -442,10 +435,8 @@ class InsNavigator final : public Navigator {
     using namespace ekf;
     ErrorVector d;
     const double sf = o_.initial_gyro_scale_sigma * 1e-6, mis = o_.initial_gyro_misalignment_sigma * kDeg;
-    const double amis = o_.initial_accel_misalignment_sigma * kDeg;
     d << pos_sigma, vel_sigma, att_sigma, Eigen::Vector3d::Constant(o_.initial_gyro_bias_sigma * kDeg),
-        Eigen::Vector3d::Constant(o_.initial_accel_bias_sigma * kMg), 10.0, sf, mis, mis, mis, sf, mis, mis, mis, sf, amis,
-        amis;
+        Eigen::Vector3d::Constant(o_.initial_accel_bias_sigma * kMg), 10.0, sf, mis, mis, mis, sf, mis, mis, mis, sf;
     kf_.covariance() = d.cwiseProduct(d).asDiagonal();
     resetAccumulators();
     clearHistory();
@@ -702,7 +693,6 @@ class InsNavigator final : public Navigator {
     acc_C_.setZero();
     acc_fn_.setZero();
     acc_w_.setZero();
-    acc_fb_.setZero();
   }
 
   void propagateCovariance() {
@@ -710,9 +700,8 @@ class InsNavigator final : public Navigator {
     const Eigen::Matrix3d C = acc_C_ / acc_T_;
     const Eigen::Vector3d f_n = acc_fn_ / acc_T_;
     const Eigen::Vector3d w_b = acc_w_ / acc_T_;
-    const Eigen::Vector3d f_b = acc_fb_ / acc_T_;
     gravity_ = gravityNed(x_.latitude, x_.height);
-    const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm(), w_b, f_b);
+    const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm(), w_b);
     ErrorMatrix Phi, Qd;
     discretize(F, qc_, acc_T_, Phi, Qd);
     // The states after the attitude are random walks and constants: their
@@ -757,7 +746,6 @@ class InsNavigator final : public Navigator {
     x_.baro_bias += dx(kBaroBias);
     for (int i = 0; i < 3; ++i) x_.gyro_scale.row(i) += dx.segment<3>(kGyroScale + 3 * i).transpose();
     gyro_compensation_ = (Eigen::Matrix3d::Identity() + x_.gyro_scale).inverse();
-    x_.accel_z_misalignment += dx.segment<2>(kAccelZMisalignment);
     // The history stays consistent with the corrected state: its entries are
     // kept relative to the sum of the corrections (one addition here instead
     // of one per entry, 1024 of them).
@@ -1082,7 +1070,6 @@ class InsNavigator final : public Navigator {
   Eigen::Matrix3d acc_C_ = Eigen::Matrix3d::Zero();
   Eigen::Vector3d acc_fn_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d acc_w_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acc_fb_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d gyro_compensation_ = Eigen::Matrix3d::Identity();  // (I + S_g)^-1
   std::array<History, 1024> hist_{};
   std::size_t hist_head_ = 0, hist_count_ = 0;
@@ -1151,8 +1138,6 @@ Result<NavigatorOptions> navigatorOptionsFromYaml(const YAML::Node& node) {
       {"initial_accel_bias_sigma", positive(o.initial_accel_bias_sigma)},
       {"initial_gyro_scale_sigma", positive(o.initial_gyro_scale_sigma)},
       {"initial_gyro_misalignment_sigma", positive(o.initial_gyro_misalignment_sigma)},
-      {"initial_accel_misalignment_sigma", nonneg(o.initial_accel_misalignment_sigma)},
-      {"estimate_accel_misalignment", boolean(o.estimate_accel_misalignment)},
       {"accel_misalignment_sigma", nonneg(o.accel_misalignment_sigma)},
       {"increments_coning_corrected", boolean(o.increments_coning_corrected)},
       {"covariance_interval", positive(o.covariance_interval)},
@@ -1229,9 +1214,6 @@ Result<std::unique_ptr<Navigator>> Navigator::create(const NavigatorOptions& o, 
   if (!positive(o.gyro_noise_density) || !positive(o.accel_noise_density) || !positive(o.gyro_bias_instability) ||
       !positive(o.accel_bias_instability) || !positive(o.bias_correlation_time)) {
     return Status::Error("navigator: sensor noise figures must all be > 0");
-  }
-  if (!std::isfinite(o.initial_accel_misalignment_sigma) || o.initial_accel_misalignment_sigma < 0.0) {
-    return Status::Error("navigator.initial_accel_misalignment_sigma: must be finite and >= 0 deg (0: held at zero)");
   }
   if (!std::isfinite(o.accel_misalignment_sigma) || o.accel_misalignment_sigma < 0.0) {
     return Status::Error("navigator.accel_misalignment_sigma: must be finite and >= 0 deg (0: off)");

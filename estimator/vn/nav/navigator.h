@@ -38,24 +38,6 @@ struct NavigatorOptions {
   double initial_accel_bias_sigma = 1.5;    // mg
   double initial_gyro_scale_sigma = 1000.0; // ppm, gyro scale-factor uncertainty (1 sigma)
   double initial_gyro_misalignment_sigma = 0.1;  // deg, per cross-axis term (1 sigma)
-  // The accelerometer misalignment's z row S_a(2,0), S_a(2,1) as two
-  // constant error states (ins_state.h), 1 sigma per term; 0 (the default):
-  // held at zero (zero variance: the filter of session 8).  vn-sim draws
-  // 0.05 deg.  Tried with 0.05 in session 9 and not kept: on the drive the
-  // tilt / accelerometer bias / z row direction is unobservable, the freed
-  // z row lets the accelerometer's turn-on bias go into the tilt, and seeds
-  // 1, 4, 6 get worse (roll 0.053 -> 0.089, 0.041 -> 0.074, 0.080 -> 0.129
-  // deg; attitude NEES inside 0.93 -> 0.34, 0.92 -> 0.79, 0.90 -> 0.04),
-  // seed 5 better (0.075 -> 0.024, NEES 0.87 -> 0.96); the smoothed i2Nav
-  // pitch 0.0095 -> 0.035 deg (docs/ins-accuracy.md, session 9;
-  // InsAccuracy.DISABLED_DriveConsistencyBySeedZRowStatesOrConsiderTerm).
-  double initial_accel_misalignment_sigma = 0.0;  // deg
-  // With initial_accel_misalignment_sigma > 0.  true: the two are estimated
-  // and applied to the specific force; false: Schmidt-Kalman consider states
-  // (covariance and cross-covariances propagated and updated, estimate held
-  // at zero).  Schmidt gave the same picture (drive seeds 1-6 pitch / roll
-  // within 0.009 deg of the estimated states', seed 1 roll 0.090 deg).
-  bool estimate_accel_misalignment = true;
   // The tilt an accelerometer misalignment leaves (1 sigma about body x and
   // y): reported only, not estimated.  The z row's S_a(2,0), S_a(2,1) read
   // on a level drive as a body-fixed pitch / roll error (docs/ins-accuracy.md),
@@ -68,8 +50,6 @@ struct NavigatorOptions {
   // picked on drive seeds 1-3 (inside 0.93 / 0.94 / 0.99), held out 4-6:
   // 0.92 / 0.87 / 0.90 (with 0.05: 0.93 / 0.99 / 0.98; ins_accuracy_test,
   // DISABLED_DriveConsiderSigmaSweep, DISABLED_DriveConsistencyBySeed...).
-  // It models the z row held at zero: with initial_accel_misalignment_sigma
-  // > 0 the states carry that error, so set this to 0 then (not both).
   double accel_misalignment_sigma = 0.03;   // deg
   bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
   double covariance_interval = 0.04;        // s between covariance propagations (and always before an update)
@@ -199,7 +179,7 @@ class Navigator {
   // `--out`): the same decision, without the solution's trigonometry.
   virtual bool solutionCertainlyFinite() const { return false; }
 
-  // The full error covariance (27 x 27, order of ins_state.h), for
+  // The full error covariance (25 x 25, order of ins_state.h), for
   // consistency checks.  Empty before the filter runs.  Its attitude block
   // is the filter's plus the accelerometer-misalignment consider term
   // (options accel_misalignment_sigma): what the attitude is uncertain by,

@@ -42,7 +42,7 @@ struct RtsSmootherOptions {
   // s: longest span between two stored epochs without a measurement.  The
   // correction is interpolated linearly inside a span; 0.2 s (the 5 Hz GNSS
   // interval) keeps that within millimetres in a 30 s outage.  One epoch
-  // keeps 3 27 x 27 matrices (17.5 kB).
+  // keeps 3 25 x 25 matrices (15 kB).
   double max_epoch_interval = 0.2;
 };
 
