@@ -29,7 +29,8 @@ file(GLOB VN_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vn/rep
 if(VN_REPORT_SOURCES)
   add_library(vn_report STATIC ${VN_REPORT_SOURCES})
   target_include_directories(vn_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vn_report PUBLIC vn_lcmtypes vn_lcm_log vn_nav PkgConfig::LCM)
+  # vn_estimator: the i2Nav .nav reader (--nav --truth).
+  target_link_libraries(vn_report PUBLIC vn_lcmtypes vn_lcm_log vn_nav vn_estimator PkgConfig::LCM)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vn-report/main.cc)
   add_executable(vn-report vn-report/main.cc)

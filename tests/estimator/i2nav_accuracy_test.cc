@@ -16,6 +16,7 @@
 #include <map>
 #include <numbers>
 
+#include "../ctl/run_program.h"
 #include "../driver/sim_process.h"
 #include "../support/estimator_inputs.h"
 #include "vn/nav/wgs84.h"
@@ -185,6 +186,23 @@ TEST(I2navExport, VnSimsExportRunsThroughTheOfflineMode) {
   // a few GNSS sigmas.
   EXPECT_LT(s.horizontal, 5.0) << "m";
   EXPECT_LT(s.heading, 2.0) << "deg";
+  // vn-report --nav --truth scores the same files (through its own ECEF
+  // difference, not this file's lat/lon radii): the same RMS.
+  const auto report = vn::ctl::testing::runProgram(
+      VN_BINARY_DIR "/tools/vn-report",
+      {"--nav", dir + "/out.nav", "--truth", dir + "/truth.nav", "--skip", "60"}, 60s);
+  ASSERT_EQ(report.exit, 0) << report.err;
+  const auto row = report.out.find("out.nav");
+  ASSERT_NE(row, std::string::npos) << report.out;
+  int samples = 0;
+  double horizontal = 0, horizontal_max = 0, vertical = 0;
+  ASSERT_EQ(std::sscanf(report.out.c_str() + row, "out.nav %d %lf %lf %lf", &samples, &horizontal, &horizontal_max,
+                        &vertical),
+            4)
+      << report.out;
+  EXPECT_EQ(static_cast<std::size_t>(samples), s.scored);
+  EXPECT_NEAR(horizontal, s.horizontal, 0.002 + 0.001 * s.horizontal) << report.out;
+  EXPECT_NEAR(vertical, s.vertical, 0.002 + 0.001 * s.vertical) << report.out;
   std::filesystem::remove_all(dir);
 }
 

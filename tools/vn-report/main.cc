@@ -17,6 +17,8 @@
 #include "vn/report/html_report.h"
 #include "vn/report/live_status.h"
 #include "vn/report/mag_check.h"
+#include "vn/report/nav_file_accuracy.h"
+#include "vn/estimator/i2nav_format.h"
 #include "vn/report/nav_error.h"
 
 namespace {
@@ -127,6 +129,28 @@ int runLive(const std::string& prefix, const std::string& url, double interval_s
   return 0;
 }
 
+// --nav RESULT --truth TRUTH: the accuracy table of two .nav files.
+int scoreNavFiles(const std::string& nav_path, const std::string& truth_path,
+                  const vn::report::NavFileScoreOptions& options) {
+  auto result = vn::estimator::readI2navNavFile(nav_path);
+  if (!result) {
+    std::fprintf(stderr, "vn-report: %s\n", result.message().c_str());
+    return 1;
+  }
+  auto truth = vn::estimator::readI2navNavFile(truth_path);
+  if (!truth) {
+    std::fprintf(stderr, "vn-report: %s\n", truth.message().c_str());
+    return 1;
+  }
+  auto row = vn::report::navFileAccuracy(std::filesystem::path(nav_path).filename().string(), *result, *truth, options);
+  if (!row) {
+    std::fprintf(stderr, "vn-report: %s against %s: %s\n", nav_path.c_str(), truth_path.c_str(), row.message().c_str());
+    return 1;
+  }
+  std::printf("%s", vn::report::formatAccuracyTable({*row}).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,11 +158,15 @@ int main(int argc, char** argv) {
       "vn-report: turns an LCM log (lcm-logger) of the stack into one HTML page with gnuplot plots -\n"
       "trajectory, attitude, velocity, errors against SIM_TRUTH with the 1-sigma the solutions claim, heave,\n"
       "driver health (VN200_STATUS), calibration results (CALIBRATION) - and prints the accuracy table (RMS\n"
-      "errors against SIM_TRUTH) and the driver's counters of the last VN200_STATUS on stdout.  With --live it prints a status line of the running stack instead.\n\n"
+      "errors against SIM_TRUTH) and the driver's counters of the last VN200_STATUS on stdout.  With --live it prints a status line of the running stack instead.\n"
+      "With --nav RESULT.nav --truth TRUTH.nav it prints the same accuracy table for i2Nav/KF-GINS .nav files\n"
+      "(vn-estimator --imu/--gnss, KF-GINS or any filter, against vn-sim --export-i2nav's truth.nav).\n\n"
       "Exit codes: 0 done; 1 bad flags, unreadable log or gnuplot failure; 2 cannot reach LCM (--live)."};
   std::string log_path, out_dir, prefix = "VN200", lcm_url, gnuplot = "gnuplot";
   bool live = false;
   double interval = 0.5, duration = 0;
+  std::string nav_path, nav_truth_path;
+  vn::report::NavFileScoreOptions nav_options;
   app.add_option("log", log_path, "LCM log file to report on")->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Folder for index.html and the plots (default: LOG's name + .report)");
   app.add_option("--gnuplot", gnuplot, "gnuplot program")->capture_default_str();
@@ -151,6 +179,15 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "--live: stop after this many seconds (0: until SIGINT/SIGTERM)")
       ->check(vn::cli::NonNegative())
       ->capture_default_str();
+  auto* nav_flag = app.add_option("--nav", nav_path, "An i2Nav .nav result to score against --truth")
+                       ->check(CLI::ExistingFile);
+  app.add_option("--truth", nav_truth_path, "--nav: the true .nav (vn-sim --export-i2nav writes truth.nav)")
+      ->check(CLI::ExistingFile)
+      ->needs(nav_flag);
+  nav_flag->needs("--truth");
+  app.add_option("--skip", nav_options.skip_s, "--nav: seconds after the truth's start left out (alignment)")
+      ->check(vn::cli::NonNegative())
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -160,6 +197,13 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  if (!nav_path.empty()) {
+    if (live || !log_path.empty()) {
+      std::fprintf(stderr, "vn-report: give one of LOG.lcm, --live or --nav RESULT.nav --truth TRUTH.nav\n");
+      return 1;
+    }
+    return scoreNavFiles(nav_path, nav_truth_path, nav_options);
+  }
   if (live) {
     if (!log_path.empty()) {
       std::fprintf(stderr, "vn-report: give either LOG.lcm or --live, not both\n");
