@@ -153,15 +153,32 @@ Eigen::Matrix<double, N, N> doubling(const Eigen::Matrix<double, N, N>& phi, con
   //   A' = A W^-1 A,  G' = G + A W^-1 G A^T,  H' = H + A^T H W^-1 A,
   // W = I + G H; H converges quadratically to X (2^k steps of the
   // recursion after k doublings, so ~20 even for slow closed-loop modes).
+  // The products are lazy (coefficient-based) and W^-1 [A G] is one solve,
+  // its triangular halves by substitution on rows: at 8 and 13 states
+  // Eigen's general product and triangular solve (packing, blocking) cost
+  // several times the arithmetic (callgrind: most of a solve).
   M a = phi.transpose(), g = h * h.transpose() / r, x = q;
+  using Pair = Eigen::Matrix<double, N, 2 * N, Eigen::RowMajor>;
   for (int it = 0; it < 64; ++it) {
-    const Eigen::PartialPivLU<M> w(M::Identity() + g * x);
-    const M wa = w.solve(a), wg = w.solve(g);
-    M next = x + a.transpose() * x * wa;
+    const Eigen::PartialPivLU<M> w(M::Identity() + g.lazyProduct(x));
+    const M& lu = w.matrixLU();
+    Pair solved;
+    solved << a, g;
+    solved = w.permutationP() * solved;
+    for (int i = 1; i < N; ++i)
+      for (int k = 0; k < i; ++k) solved.row(i) -= lu(i, k) * solved.row(k);
+    for (int i = N - 1; i >= 0; --i) {
+      for (int k = i + 1; k < N; ++k) solved.row(i) -= lu(i, k) * solved.row(k);
+      solved.row(i) /= lu(i, i);
+    }
+    const M wa = solved.template leftCols<N>(), wg = solved.template rightCols<N>();
+    const M xwa = x.lazyProduct(wa);
+    M next = x + a.transpose().lazyProduct(xwa);
     next = 0.5 * (next + next.transpose()).eval();
-    g = g + a * wg * a.transpose();
+    const M wgat = wg.lazyProduct(a.transpose());
+    g = g + a.lazyProduct(wgat);
     g = 0.5 * (g + g.transpose()).eval();
-    a = (a * wa).eval();
+    a = a.lazyProduct(wa).eval();
     const double change = (next - x).cwiseAbs().maxCoeff();
     x = next;
     if (change <= 1e-14 * x.cwiseAbs().maxCoeff()) break;
@@ -334,22 +351,36 @@ void WaveKalman::update(double dt, double y) {
     // One section: the time-varying filter on the first section, the bias
     // and the clone (see solveGain), its covariance built from the last
     // posterior's: c = out1 x there.
+    // Phi is the section's block and 1 for the bias (qd_ likewise), and
+    // z' = w0 x_(zeros + 1) is one state: the products are taken on those
+    // blocks and that column (the full 7 x 7 products were most of a
+    // time-varying step: a third of the filter's cost in a 60 s log).
     using SmallAug = Eigen::Matrix<double, kSmall + 1, kSmall + 1>;
-    const Small phi = phi_.topLeftCorner<kSmall, kSmall>();
-    const Eigen::Matrix<double, kSmall, 1> o1 = out_.block<1, kSmall>(1, 0).transpose();
-    const Eigen::Matrix<double, kSmall, 1> po1 = p_ * o1;
+    using SectionVector = Eigen::Matrix<double, kSection, 1>;
+    const Wave phi = phi_.topLeftCorner<kSection, kSection>();
+    const int rate = zeros_ + 1;  // the state z' is w0 times
+    const double w0 = out_(1, rate);
+    const Eigen::Matrix<double, kSmall, 1> po1 = p_.col(rate) * w0;
     SmallAug pa;
-    pa.topLeftCorner<kSmall, kSmall>() = phi * p_ * phi.transpose() + qd_.topLeftCorner<kSmall, kSmall>();
-    pa.block<kSmall, 1>(0, kSmall) = phi * po1;
+    // Phi P Phi^T on its upper triangle (it is symmetric), mirrored.
+    const Wave phi_p = phi.lazyProduct(p_.topLeftCorner<kSection, kSection>());
+    for (int j = 0; j < kSection; ++j)
+      for (int i = 0; i <= j; ++i) pa(i, j) = pa(j, i) = phi_p.row(i).dot(phi.row(j)) + qd_(i, j);
+    const SectionVector bias_column = phi * p_.block<kSection, 1>(0, kBias);
+    pa.block<kSection, 1>(0, kBias) = bias_column;
+    pa.block<1, kSection>(kBias, 0) = bias_column.transpose();
+    pa(kBias, kBias) = p_(kBias, kBias) + qd_(kBias, kBias);
+    pa.block<kSection, 1>(0, kSmall) = phi * po1.head<kSection>();
+    pa(kBias, kSmall) = po1(kBias);
     pa.block<1, kSmall>(kSmall, 0) = pa.block<kSmall, 1>(0, kSmall).transpose();
-    pa(kSmall, kSmall) = o1.dot(po1);
-    x_.head<kSmall>() = phi * x_.head<kSmall>();
-    Eigen::Matrix<double, kSmall + 1, 1> h;
-    h.head<kSmall>() = o1 / dt;
-    h(kBias) = 1.0;
-    h(kSmall) = -1.0 / dt;
-    const Eigen::Matrix<double, kSmall + 1, 1> ph = pa * h;
-    const Eigen::Matrix<double, kSmall + 1, 1> k = ph / (h.dot(ph) + r_);
+    pa(kSmall, kSmall) = w0 * po1(rate);
+    x_.head<kSection>() = phi * x_.head<kSection>();
+    // h = (o1 / dt, 1, -1 / dt): three non-zero entries.
+    const double inv_dt = 1.0 / dt;
+    const Eigen::Matrix<double, kSmall + 1, 1> ph =
+        pa.col(rate) * (w0 * inv_dt) + pa.col(kBias) - pa.col(kSmall) * inv_dt;
+    const double hph = ph(rate) * (w0 * inv_dt) + ph(kBias) - ph(kSmall) * inv_dt;
+    const Eigen::Matrix<double, kSmall + 1, 1> k = ph / (hph + r_);
     x_.head<kSmall>() += k.head<kSmall>() * (y - ((heaveRate() - clone_) / dt + x_(kBias)));
     p_ = (pa - k * ph.transpose()).topLeftCorner<kSmall, kSmall>();
     // Pair by pair: p_ = 0.5 (p_ + p_^T) would read elements it has already
