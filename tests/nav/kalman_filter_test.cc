@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "vn/nav/ins_error_model.h"
 #include "vn/nav/kalman_filter.h"
 
 namespace vn::nav {
@@ -52,6 +53,88 @@ TEST(KalmanFilter, JosephUpdateMatchesTheStandardFormAndStaysSymmetricPositiveDe
     ASSERT_EQ((P - P.transpose()).norm(), 0.0) << "after update " << k;
     Eigen::SelfAdjointEigenSolver<Filter::Matrix> es(P);
     ASSERT_GT(es.eigenvalues().minCoeff(), 0.0) << "after update " << k;
+  }
+}
+
+// The navigator's filter: 25 states, a random covariance and real error
+// dynamics (errorDynamics, discretizeBlocks).
+using NavFilter = KalmanFilter<ekf::kStates>;
+
+NavFilter::Matrix randomNavCovariance(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  NavFilter::Matrix A;
+  for (int i = 0; i < ekf::kStates; ++i)
+    for (int j = 0; j < ekf::kStates; ++j) A(i, j) = n(rng) * std::pow(10.0, (i % 5) - 3);
+  return A * A.transpose() + NavFilter::Matrix::Identity() * 1e-6;
+}
+
+ErrorMatrix realErrorDynamics() {
+  const Eigen::Matrix3d C = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  return errorDynamics(0.6, 320.0, Eigen::Vector3d(14.0, -9.0, 0.4), C, Eigen::Vector3d(1.2, -0.8, -9.9), 9.80,
+                       Eigen::Vector3d(0.3, -0.1, 0.5));
+}
+
+// The navigator's structured covariance step (the 10 leading rows of Phi,
+// Qd's 16 x 16 noisy block) equals the dense Phi P Phi^T + Qd.
+TEST(KalmanFilter, StructuredPredictionEqualsTheDenseOne) {
+  std::mt19937_64 rng(5);
+  ErrorVector qc = ErrorVector::Zero();
+  qc.head<kNoisyStates>().setConstant(1e-4);
+  const ErrorMatrix F = realErrorDynamics();
+  DynamicRows Phi_rows;
+  NoiseBlock Qd_block;
+  discretizeBlocks(F, qc, 0.04, Phi_rows, Qd_block);
+  ErrorMatrix Phi = ErrorMatrix::Identity();
+  Phi.topRows<ekf::kDynamic>() = Phi_rows;
+  ErrorMatrix Qd = ErrorMatrix::Zero();
+  Qd.topLeftCorner<kNoisyStates, kNoisyStates>() = Qd_block;
+  constexpr int kA = ekf::kDynamic + 1;
+  for (int trial = 0; trial < 50; ++trial) {
+    NavFilter dense, structured;
+    dense.covariance() = structured.covariance() = randomNavCovariance(rng);
+    dense.predict(Phi, Qd);
+    structured.predictConstantTail<kA>(Phi.topLeftCorner<kA, kA>().eval(),
+                                       Phi.topRightCorner<kA, ekf::kStates - kA>().eval(), Qd_block);
+    const double scale = dense.covariance().cwiseAbs().maxCoeff();
+    EXPECT_LE((structured.covariance() - dense.covariance()).cwiseAbs().maxCoeff(), 1e-12 * scale) << trial;
+    EXPECT_EQ((structured.covariance() - structured.covariance().transpose()).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+// The expanded Joseph update equals the Joseph form evaluated as written,
+// (I - K H) P (I - K H)^T + K R K^T, with a GNSS-like H (position and
+// attitude columns) and a dense random one.
+TEST(KalmanFilter, ExpandedJosephUpdateEqualsTheJosephFormAsWritten) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    NavFilter kf;
+    kf.covariance() = randomNavCovariance(rng);
+    const NavFilter::Matrix P0 = kf.covariance();
+    Eigen::Matrix<double, 3, ekf::kStates> H = Eigen::Matrix<double, 3, ekf::kStates>::Zero();
+    if (trial % 2 == 0) {
+      H.block<3, 3>(0, ekf::kPos).setIdentity();
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) H(i, ekf::kAtt + j) = 0.5 * n(rng);
+    } else {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < ekf::kStates; ++j) H(i, j) = n(rng);
+    }
+    const Eigen::Vector3d dz(n(rng), n(rng), n(rng));
+    const Eigen::Matrix3d R = Eigen::Vector3d(0.3, 0.4, 0.9).asDiagonal();
+    NavFilter::Vector dx;
+    ASSERT_TRUE(kf.update(H, dz, R, dx));
+    const Eigen::Matrix3d S = H * P0 * H.transpose() + R;
+    const Eigen::Matrix<double, ekf::kStates, 3> K = P0 * H.transpose() * S.inverse();
+    const NavFilter::Matrix IKH = NavFilter::Matrix::Identity() - K * H;
+    const NavFilter::Matrix joseph = IKH * P0 * IKH.transpose() + K * R * K.transpose();
+    const NavFilter::Matrix sym = 0.5 * (joseph + joseph.transpose());
+    const double scale = P0.cwiseAbs().maxCoeff();
+    EXPECT_LE((kf.covariance() - sym).cwiseAbs().maxCoeff(), 1e-12 * scale) << trial;
+    EXPECT_LE((dx - K * dz).cwiseAbs().maxCoeff(), 1e-12 * (K * dz).cwiseAbs().maxCoeff()) << trial;
   }
 }
 

@@ -103,4 +103,31 @@ void discretize(const ErrorMatrix& F, const ErrorVector& qc, double T, ErrorMatr
   Qd.diagonal() += qc * T;
 }
 
+void discretizeBlocks(const ErrorMatrix& F, const ErrorVector& qc, double T, DynamicRows& Phi, NoiseBlock& Qd) {
+  using namespace ekf;
+  const DynamicRows FT = F.topRows<kDynamic>() * T;
+  const Eigen::Matrix<double, kDynamic, kDynamic> half_dd = 0.5 * FT.leftCols<kDynamic>();
+  Phi = FT;
+  // (F T)^2 / 2 by the column blocks of F T: the gyro-bias and gyro-scale
+  // columns are non-zero in the attitude rows only, the accelerometer-bias
+  // columns in the velocity rows only, the baro-bias column nowhere (its
+  // block stays F T's, zero).  The products skip exact zeros only.
+  Phi.leftCols<kDynamic>().noalias() += half_dd.lazyProduct(FT.leftCols<kDynamic>());
+  Phi.middleCols<3>(kGyroBias).noalias() +=
+      half_dd.middleCols<3>(kAtt).lazyProduct(FT.block<3, 3>(kAtt, kGyroBias));
+  Phi.middleCols<3>(kAccelBias).noalias() +=
+      half_dd.middleCols<3>(kVel).lazyProduct(FT.block<3, 3>(kVel, kAccelBias));
+  Phi.middleCols<kStates - kGyroScale>(kGyroScale).noalias() +=
+      half_dd.middleCols<3>(kAtt).lazyProduct(FT.block<3, kStates - kGyroScale>(kAtt, kGyroScale));
+  Phi.leftCols<kDynamic>().diagonal().array() += 1.0;
+  // Qd's block as in discretize (the same operations on the same numbers).
+  const Eigen::Matrix<double, kDynamic, kNoisyStates> FQ =
+      F.topLeftCorner<kDynamic, kNoisyStates>() * qc.head<kNoisyStates>().asDiagonal();
+  Qd.setZero();
+  Qd.topRows<kDynamic>() = FQ;
+  Qd.leftCols<kDynamic>() += FQ.transpose();
+  Qd *= 0.5 * T * T;
+  Qd.diagonal() += qc.head<kNoisyStates>() * T;
+}
+
 }  // namespace vn::nav

@@ -35,4 +35,22 @@ ErrorVector processNoiseDiagonal(const ProcessNoise& noise);
 // ekf::kDynamic on must be zero, as errorDynamics makes them.
 void discretize(const ErrorMatrix& F, const ErrorVector& qc_diagonal, double T, ErrorMatrix& Phi, ErrorMatrix& Qd);
 
+// The states with process noise come first: the gyro scale/misalignment
+// after the barometer bias are constants (zero in processNoiseDiagonal).
+inline constexpr int kNoisyStates = ekf::kBaroBias + 1;
+using DynamicRows = Eigen::Matrix<double, ekf::kDynamic, ekf::kStates>;
+using NoiseBlock = Eigen::Matrix<double, kNoisyStates, kNoisyStates>;
+
+// The same as discretize, only the parts that are not known: Phi's first
+// ekf::kDynamic rows (the rest are identity rows) and Qd's top-left
+// kNoisyStates block (the rest is zero), for the covariance step at every
+// 0.04 s.  F must have errorDynamics' zero pattern (the position rows see
+// position and velocity; the velocity rows no gyro bias, baro bias or gyro
+// scale; the attitude rows no accelerometer or baro bias; the rows from
+// ekf::kDynamic on zero) and qc_diagonal must be zero from kNoisyStates on:
+// (F T)^2 is then formed block by block, 9 x 9 x 16 products instead of
+// 9 x 9 x 25.
+void discretizeBlocks(const ErrorMatrix& F, const ErrorVector& qc_diagonal, double T, DynamicRows& Phi_rows,
+                      NoiseBlock& Qd_block);
+
 }  // namespace vn::nav

@@ -31,9 +31,13 @@ class KalmanFilter {
   // The same when the last N - A states are constants (their rows of Phi are
   // the identity, e.g. scale factors): Phi = [Phi_aa Phi_as; 0 I].  Skips the
   // products with the identity block, about half of the work.
-  template <int A>
+  //
+  // Q may be given as its top-left QS x QS block when the rest is zero (the
+  // constants have no process noise): only that block is added.
+  template <int A, int QS>
   void predictConstantTail(const Eigen::Matrix<double, A, A>& Phi_aa, const Eigen::Matrix<double, A, N - A>& Phi_as,
-                           const Matrix& Q) {
+                           const Eigen::Matrix<double, QS, QS>& Q) {
+    static_assert(QS <= N, "Q's block must fit in P");
     constexpr int B = N - A;
     // Rows of the new upper blocks: [Phi_aa Phi_as] P.  Coefficient-wise
     // (lazy) products: at these sizes Eigen's blocked GEMM spends more on
@@ -50,7 +54,7 @@ class KalmanFilter {
     P_.template topLeftCorner<A, A>() = new_aa;
     P_.template topRightCorner<A, B>() = Ms;
     P_.template bottomLeftCorner<B, A>() = Ms.transpose();
-    P_ += Q;
+    P_.template topLeftCorner<QS, QS>() += Q;
     condition();
   }
 
@@ -60,7 +64,11 @@ class KalmanFilter {
   template <int M>
   double mahalanobis2(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
                       const Eigen::Matrix<double, M, M>& R) const {
-    const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + R;
+    // Coefficient-wise products, as in update(): with N = 25 the plain
+    // product would go through the blocked GEMM and its packing.
+    const Eigen::Matrix<double, N, M> PHt = P_.lazyProduct(H.transpose());
+    Eigen::Matrix<double, M, M> S = R;
+    S.noalias() += H.lazyProduct(PHt);
     const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
     if (llt.info() != Eigen::Success) return -1.0;
     return dz.dot(llt.solve(dz));
@@ -73,24 +81,28 @@ class KalmanFilter {
   template <int M>
   bool update(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
               const Eigen::Matrix<double, M, M>& R, Vector& dx) {
-    const Eigen::Matrix<double, N, M> PHt = P_ * H.transpose();
-    const Eigen::Matrix<double, M, M> S = H * PHt + R;
+    const Eigen::Matrix<double, N, M> PHt = P_.lazyProduct(H.transpose());
+    Eigen::Matrix<double, M, M> S = R;
+    S.noalias() += H.lazyProduct(PHt);
     const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
     if (llt.info() != Eigen::Success) return false;
     const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
-    dx.noalias() = K * dz;
-    // The Joseph form (I - K H) P (I - K H)^T + K R K^T with its products
-    // taken through the M columns of K and H^T instead of as N x N x N:
-    // A = (I - K H) P = P - K (P H^T)^T (P is symmetric), then
-    // A (I - K H)^T = A - (A H^T) K^T.  Same algebra (valid for any K), a
-    // tenth of the work for N = 25, M <= 3.
-    tmp_ = P_;
-    tmp_.noalias() -= K.lazyProduct(PHt.transpose());
-    const Eigen::Matrix<double, N, M> AHt = tmp_.lazyProduct(H.transpose());
-    P_ = tmp_;
-    P_.noalias() -= AHt.lazyProduct(K.transpose());
-    const Eigen::Matrix<double, N, M> KR = K.lazyProduct(R);
-    P_.noalias() += KR.lazyProduct(K.transpose());
+    dx.noalias() = K.lazyProduct(dz);
+    // The Joseph form (I - K H) P (I - K H)^T + K R K^T, expanded (P is
+    // symmetric, S = H P H^T + R):
+    //   P - K (P H^T)^T - (P H^T) K^T + K S K^T = P + K W - (P H^T) K^T,
+    //   W = S K^T - (P H^T)^T.
+    // The same algebra for any K (not the short form P - K H P, which holds
+    // only for the optimal gain), in one N x 2M x N product [K, P H^T] *
+    // [W; -K^T] instead of three N x M x N ones and two copies of P.
+    Eigen::Matrix<double, N, 2 * M> L;
+    L.template leftCols<M>() = K;
+    L.template rightCols<M>() = PHt;
+    Eigen::Matrix<double, 2 * M, N> Rt;
+    Rt.template topRows<M>().noalias() = S.lazyProduct(K.transpose());
+    Rt.template topRows<M>() -= PHt.transpose();
+    Rt.template bottomRows<M>() = -K.transpose();
+    P_.noalias() += L.lazyProduct(Rt);
     condition();
     return true;
   }
@@ -126,7 +138,7 @@ class KalmanFilter {
 
  private:
   Matrix P_ = Matrix::Identity();
-  Matrix tmp_;
+  Matrix tmp_;  // predict()'s Phi P
   Vector floor_ = Vector::Constant(0.0);
   Vector ceiling_ = Vector::Constant(1e300);
 };

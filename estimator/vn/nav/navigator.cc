@@ -700,16 +700,28 @@ class InsNavigator final : public Navigator {
     const Eigen::Vector3d w_b = acc_w_ / acc_T_;
     gravity_ = gravityNed(x_.latitude, x_.height);
     const ErrorMatrix F = errorDynamics(x_.latitude, x_.height, x_.v_n, C, f_n, gravity_.norm(), w_b);
-    ErrorMatrix Phi, Qd;
-    discretize(F, qc_, acc_T_, Phi, Qd);
+    DynamicRows Phi_d;
+    NoiseBlock Qd;
+    discretizeBlocks(F, qc_, acc_T_, Phi_d, Qd);
     // The states after the attitude are random walks and constants: their
     // rows of Phi are the identity.  The block taken as "dynamic" is one row
     // wider than ekf::kDynamic (the first gyro-bias row, an identity row:
     // the same result): 10 rows fill SSE2's two-double packets, 9 leave a
     // scalar row in every product.
     constexpr int kA = ekf::kDynamic + 1;
-    kf_.predictConstantTail<kA>(Phi.topLeftCorner<kA, kA>(), Phi.topRightCorner<kA, ekf::kStates - kA>(), Qd);
-    if (observer_ != nullptr) observer_->onPredict(x_.time, Phi, kf_.covariance());
+    constexpr int kB = ekf::kStates - kA;
+    Eigen::Matrix<double, kA, kA> Phi_aa;
+    Phi_aa.topRows<ekf::kDynamic>() = Phi_d.leftCols<kA>();
+    Phi_aa.row(ekf::kDynamic) = Eigen::Matrix<double, 1, kA>::Unit(ekf::kDynamic);
+    Eigen::Matrix<double, kA, kB> Phi_as;
+    Phi_as.topRows<ekf::kDynamic>() = Phi_d.rightCols<kB>();
+    Phi_as.row(ekf::kDynamic).setZero();
+    kf_.predictConstantTail<kA>(Phi_aa, Phi_as, Qd);
+    if (observer_ != nullptr) {
+      ErrorMatrix Phi = ErrorMatrix::Identity();
+      Phi.topRows<ekf::kDynamic>() = Phi_d;
+      observer_->onPredict(x_.time, Phi, kf_.covariance());
+    }
     resetAccumulators();
   }
 
