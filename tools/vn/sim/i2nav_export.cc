@@ -4,12 +4,11 @@
 #include <numbers>
 #include <sstream>
 
-#include <Eigen/Geometry>
-
 #include "vn/nav/rotations.h"
 #include "vn/protocol/file_replacement.h"
 #include "vn/sim/device_time.h"
 #include "vn/sim/gnss_sample.h"
+#include "vn/sim/increment_accumulator.h"
 #include "vn/sim/physics.h"
 
 namespace vn::sim {
@@ -49,30 +48,23 @@ nav::Result<I2navExport> exportI2nav(const SimConfig& config, const std::string&
   auto sim = PhysicsSimulation::create(config, data_dir);
   if (!sim) return sim.status();
   I2navExport out;
-  Eigen::Quaterniond q_acc = Eigen::Quaterniond::Identity();  // body at the interval's start -> now
-  Eigen::Vector3d dv_acc = Eigen::Vector3d::Zero();
-  double dt_acc = 0.0;
-  int count = 0;
+  IncrementAccumulator increments;  // the device's own combination of 800 Hz steps
   while (!sim->done()) {
     const PhysicsSample& s = sim->step();
     if (s.gnss && s.gnss->fix != GnssFixType::kNoFix && s.gnss->fix != GnssFixType::kTimeOnly)
       out.gnss.push_back(gnssSampleFromFix(*s.gnss, std::nullopt, options.tow_at_start));
     if (s.imu.dt <= 0.0) continue;  // the t = 0 sample has no increment
-    dv_acc += q_acc * s.imu.delta_v;
-    q_acc = (q_acc * nav::quaternionFromRotationVector(s.imu.delta_theta)).normalized();
-    dt_acc += s.imu.dt;
-    if (++count < options.imu_divisor) continue;
+    increments.add(s.imu.delta_theta, s.imu.delta_v, s.imu.dt);
+    if (increments.count() < options.imu_divisor) continue;
+    const ImuIncrement total = increments.total();
+    increments.reset();
     nav::ImuSample imu;
     imu.time = options.tow_at_start + s.truth.truth.time;
-    imu.dt = dt_acc;
-    imu.delta_theta = nav::rotationVectorFromQuaternion(q_acc);
-    imu.delta_v = dv_acc;
+    imu.dt = total.dt;
+    imu.delta_theta = total.delta_theta;
+    imu.delta_v = total.delta_v;
     out.imu.push_back(imu);
     out.truth.push_back(truthRecord(s.truth.truth, options.gps_week, imu.time));
-    q_acc = Eigen::Quaterniond::Identity();
-    dv_acc.setZero();
-    dt_acc = 0.0;
-    count = 0;
   }
   return out;
 }

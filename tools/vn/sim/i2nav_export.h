@@ -35,9 +35,8 @@ struct I2navExport {
 void scenarioGpsStart(const SimConfig& config, int& gps_week, double& tow_at_start);
 
 // Runs `config` to its end.  Consecutive 800 Hz increments are combined
-// exactly: the attitude changes compose as quaternions, and each velocity
-// increment is rotated into the body frame at the start of the combined
-// interval.  Errors: the simulation could not be made, or a bad divisor.
+// exactly, by the IncrementAccumulator the simulated device uses for its own
+// delta theta / velocity outputs.  Errors: the simulation could not be made, or a bad divisor.
 nav::Result<I2navExport> exportI2nav(const SimConfig& config, const std::string& data_dir,
                                      const I2navExportOptions& options);
 
