@@ -51,6 +51,7 @@ TEST(NavFileAccuracy, KnownOffsetsGiveTheirRms) {
   EXPECT_NEAR(a->horizontal_rms_m, 1.0, 1e-3);
   EXPECT_NEAR(a->vertical_rms_m, 0.5, 1e-3);
   EXPECT_NEAR(a->velocity_rms_mps, 0.1, 1e-9);
+  EXPECT_NEAR(a->horizontal_velocity_rms_mps, 0.1, 1e-9);  // the offset is east
   EXPECT_NEAR(a->yaw_rms_deg, 0.2, 1e-6);
   EXPECT_NEAR(a->pitch_rms_deg, 0.05, 1e-6);
   EXPECT_NEAR(a->roll_rms_deg, 0.0, 1e-6);

@@ -122,7 +122,9 @@ TEST(Accuracy, RmsOverTrackingSolutionsOnly) {
     errors[i].pos_ned_m[0] = 3.0;
     errors[i].pos_ned_m[1] = (i % 2) ? 4.0 : -4.0;
     errors[i].pos_ned_m[2] = (i < 2) ? 1.0 : -3.0;
-    errors[i].vel_ned_mps[2] = 0.5;
+    errors[i].vel_ned_mps[0] = 0.3;
+    errors[i].vel_ned_mps[1] = (i % 2) ? 0.4 : -0.4;
+    errors[i].vel_ned_mps[2] = 1.2;
     errors[i].ypr_deg[0] = (i % 2) ? 2.0 : -2.0;
     errors[i].att_angle_deg = 2.0 + i;
     errors[i].has_sigma = true;
@@ -138,13 +140,16 @@ TEST(Accuracy, RmsOverTrackingSolutionsOnly) {
   EXPECT_NEAR(a.horizontal_rms_m, 5.0, 1e-12);
   EXPECT_NEAR(a.horizontal_max_m, 5.0, 1e-12);
   EXPECT_NEAR(a.vertical_rms_m, std::sqrt((1.0 + 1.0 + 9.0 + 9.0) / 4.0), 1e-12);
-  EXPECT_NEAR(a.velocity_rms_mps, 0.5, 1e-12);
+  EXPECT_NEAR(a.velocity_rms_mps, 1.3, 1e-12);             // 0.3, 0.4, 1.2: 1.3 m/s in 3-D
+  EXPECT_NEAR(a.horizontal_velocity_rms_mps, 0.5, 1e-12);  // north/east only
   EXPECT_NEAR(a.yaw_rms_deg, 2.0, 1e-12);
   EXPECT_NEAR(a.attitude_max_deg, 5.0, 1e-12);
   // Per sample: north 3.0 in, east 4.0 out, down 1.0 in or -3.0 in: 8 of 12 within 3.3.
   EXPECT_NEAR(a.position_within_3sigma, 8.0 / 12.0, 1e-12);
   const std::string table = formatAccuracyTable({a});
   EXPECT_NE(table.find("horiz RMS"), std::string::npos) << table;
+  EXPECT_NE(table.find("hvel RMS"), std::string::npos) << table;
+  EXPECT_NE(table.find("1.300     0.500"), std::string::npos) << "3-D then horizontal velocity: " << table;
   EXPECT_NE(table.find("5.000"), std::string::npos) << table;
 }
 
