@@ -23,7 +23,11 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-void onSignal(int) { g_stop = true; }
+std::atomic<int> g_signal{0};
+void onSignal(int signal) {
+  g_signal = signal;
+  g_stop = true;
+}
 
 std::int64_t nowMicros() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -113,7 +117,9 @@ int main(int argc, char** argv) {
   app.add_option("--export-i2nav", export_folder,
                  "No device: run the scenario as fast as possible and write FOLDER/imu.txt (increments), "
                  "FOLDER/gnss.pos (positions only) and FOLDER/truth.nav (the true state) in the i2Nav/KF-GINS "
-                 "text formats, for vn-estimator --imu/--gnss or another filter; then exit")
+                 "text formats, for vn-estimator --imu/--gnss or another filter; then exit.  Written as they are "
+                 "simulated, each as FILE.partial, all three renamed at the end: a failure or Ctrl-C leaves the "
+                 "folder as it was")
       ->check(CLI::ExistingDirectory);
   app.add_option("--export-rate", export_rate, "--export-i2nav: IMU records per second, 800 / N (800, 400, 200, ...)")
       ->capture_default_str()
@@ -160,18 +166,22 @@ int main(int argc, char** argv) {
     vn::sim::I2navExportOptions export_options;
     export_options.imu_divisor = 800 / export_rate;
     vn::sim::scenarioGpsStart(*config, export_options.gps_week, export_options.tow_at_start);
-    auto data = vn::sim::exportI2nav(*config, options.data_dir, export_options);
-    if (!data) {
-      spdlog::error("{}", data.message());
-      return 1;
-    }
-    if (auto written = vn::sim::writeI2navExport(*data, export_folder); !written) {
-      spdlog::error("--export-i2nav {}: {}", export_folder, written.message());
+    // Ctrl-C ends the export through the library, whose writer then removes
+    // its three partial files; the exit status stays "killed by the signal".
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    auto counts = vn::sim::exportI2navFiles(*config, options.data_dir, export_options, export_folder, &g_stop);
+    if (!counts) {
+      spdlog::error("--export-i2nav {}: {}", export_folder, counts.message());
+      if (const int signal = g_signal.load(); signal != 0) {
+        std::signal(signal, SIG_DFL);
+        std::raise(signal);
+      }
       return 1;
     }
     spdlog::info("vn-sim: {} scenario, {:.0f} s: {} IMU records at {} Hz, {} GNSS positions, {} truth records in {}",
-                 config->scenario, config->scenario_options.duration, data->imu.size(), export_rate, data->gnss.size(),
-                 data->truth.size(), export_folder);
+                 config->scenario, config->scenario_options.duration, counts->imu, export_rate, counts->gnss,
+                 counts->truth, export_folder);
     return 0;
   }
   if (seed >= 0) options.corrupt_seed = static_cast<std::uint64_t>(seed) + 1;
