@@ -210,6 +210,10 @@ int run(const ImuArgs& a) {
     std::fprintf(stderr, "vn-calib imu: --out: %s\n", bad.c_str());
     return kExitInput;
   }
+  if (auto replaceable = vn::calib::replaceableCalibrationFile(a.out); !replaceable) {  // never overwritten
+    std::fprintf(stderr, "vn-calib imu: --out: %s\n", replaceable.message().c_str());
+    return kExitInput;
+  }
   vn::calib::Vector3Series accel, gyro;
   if (Status s = readInput(a, accel, gyro); !s) {
     std::fprintf(stderr, "vn-calib imu: %s\n", s.message().c_str());
@@ -241,17 +245,13 @@ int run(const ImuArgs& a) {
   printResult("accelerometer", c->accel.result, "m/s^2", 1.0);
   printResult("gyro", c->gyro.result, "deg", kDeg);
 
-  vn::calib::CalibrationFile file;
-  if (std::filesystem::exists(a.out)) {
-    // Keep what another solve (mag) wrote in the same file; never overwrite a file we cannot read.
-    auto existing = vn::calib::readCalibrationFile(a.out);
-    if (!existing) {
-      std::fprintf(stderr, "vn-calib imu: %s exists but is not a calibration file (%s); choose another --out\n",
-                   a.out.c_str(), existing.message().c_str());
-      return kExitInput;
-    }
-    file = *existing;
+  // Keep what another solve (mag) wrote in the same file, read again now.
+  auto existing = vn::calib::replaceableCalibrationFile(a.out);
+  if (!existing) {
+    std::fprintf(stderr, "vn-calib imu: --out: %s\n", existing.message().c_str());
+    return kExitInput;
   }
+  vn::calib::CalibrationFile file = std::move(*existing);
   // UncompAccel/UncompGyro carry register 26 but not 25/84: the fits are
   // relative to register 26 only (register_value.h).
   if (a.recorded_with_factory) {

@@ -9,7 +9,6 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -172,6 +171,12 @@ int runMag(const MagArgs& a) {
     spdlog::error("--out: {}", bad);
     return kExitInput;
   }
+  // A file that is not a calibration (a user's config given as --out by
+  // mistake) is refused now, not replaced after the recording.
+  if (auto replaceable = replaceableCalibrationFile(a.out); !replaceable) {
+    spdlog::error("--out: {}", replaceable.message());
+    return kExitInput;
+  }
   MagCalibrationOptions co;
   co.reference_norm = *F;
   co.min_samples = a.min_samples;
@@ -317,13 +322,14 @@ int runMag(const MagArgs& a) {
     lcm->publish(calibration_channel, &msg);
   }
 
-  CalibrationFile file;
-  // Keep accel/gyro results already in the file.
-  if (auto existing = readCalibrationFile(a.out)) {
-    file = *existing;
-  } else if (std::ifstream(a.out).good()) {
-    spdlog::warn("{} exists but is not a calibration file ({}); it is replaced", a.out, existing.message());
+  // Keep accel/gyro results already in the file; read again now, as another
+  // solve may have written it during the recording.
+  auto existing = replaceableCalibrationFile(a.out);
+  if (!existing) {
+    spdlog::error("--out: {}; the result above is not written", existing.message());
+    return kExitInput;
   }
+  CalibrationFile file = std::move(*existing);
   file.mag = cal->result;
   if (Status s = writeCalibrationFile(a.out, file); !s.ok()) {
     spdlog::error("{}", s.message());
@@ -366,7 +372,8 @@ void addMagCommand(CLI::App& app, int& exit_code) {
       "Magnetometer hard/soft-iron calibration, X = C (M - B) of register 23, with |X| = the local field.\n"
       "Input is the uncompensated magnetometer (UncompMag: includes register 23 as it was while recording;\n"
       "registers 23 and 26 are read at the start of --live and stored as recorded_with; --apply composes with them).  Prints the solution, publishes\n"
-      "it on CALIBRATION and writes --out (key `mag`; other keys in an existing file are kept).\n"
+      "it on CALIBRATION and writes --out (key `mag`; other keys in an existing file are kept).  An --out that\n"
+      "exists and is not a calibration file is refused (exit 2) before anything is recorded or read.\n"
       "Exit codes: 0 accept (and applied); 1 bad flags; 2 input/LCM/result file; 3 verdict not accept;\n"
       "4 --apply failed.");
   auto* source = mag->add_option_group("source", "Where the samples come from (exactly one)");
@@ -381,7 +388,9 @@ void addMagCommand(CLI::App& app, int& exit_code) {
   mag->add_option("--lon", args->lon, "Longitude for WMM2025 [deg]")->check(CLI::Range(-180.0, 180.0));
   mag->add_option("--alt", args->alt, "Height above the WGS-84 ellipsoid for WMM2025 [m]")->capture_default_str();
   mag->add_option("--date", args->date, "Date for WMM2025: YYYY-MM-DD or a decimal year (default: today, UTC)");
-  mag->add_option("--out", args->out, "Result YAML to write (calibration_result.h format)")->required();
+  mag->add_option("--out", args->out,
+                  "Result YAML to write (calibration_result.h format): a new file or a calibration file, replaced "
+                  "atomically; any other existing file is refused")->required();
   mag->add_option("--plots", args->plots, "Folder for the gnuplot script, data and mag_calibration.png");
   auto* apply = mag->add_flag("--apply", args->apply,
                               "Write register 23 through vn-driver's register service (vn-driver --allow-writes), "

@@ -198,6 +198,71 @@ TEST(VnCalibCli, AnOutThatCannotBeWrittenIsRefusedBeforeRecording) {
   std::filesystem::remove_all(dir);
 }
 
+// An existing --out that is not a calibration file (here a driver config given
+// by mistake) was replaced after the solve with only a warning: the user's file
+// was lost.  Now refused at once (exit 2), before a --live recording, naming
+// the file and what it holds; an empty file or a previous calibration file
+// is still replaced, keeping that file's other results.
+TEST(VnCalibCli, AnOutThatIsNotACalibrationFileIsRefusedAndKept) {
+  using vn::ctl::testing::runProgram;
+  using vn::ctl::testing::slurp;
+  const std::string dir = vn::driver::testing::uniquePath("cli_notcal");
+  std::filesystem::create_directories(dir);
+  const std::string config = dir + "/driver.yaml";
+  const std::string text = "port: /dev/ttyUSB0\nbaud: 921600\n";
+  std::ofstream(config) << text;
+  const std::string lcm = vn::driver::testing::uniqueLcm(89);
+  const auto start = std::chrono::steady_clock::now();
+  auto r = runProgram(kCalib, {"mag", "--live", "--duration", "60", "--field-strength", "0.47", "--lcm-url", lcm,
+                               "--out", config},
+                      90s);
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 20s) << "it recorded first";
+  EXPECT_NE(r.err.find("--out: " + config + " exists but is not a calibration file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unknown top-level key 'port'"), std::string::npos) << "what it holds: " << r.err;
+  EXPECT_NE(r.err.find("give another --out, or move " + config + " away"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("recording"), std::string::npos) << "nothing recorded: " << r.err;
+  EXPECT_EQ(slurp(config), text);
+
+  // Text input (solved at once): refused the same way, the file untouched, no partial file beside it.
+  const std::string input = writeInput("cli_notcal", false);
+  r = runProgram(kCalib, {"mag", "--input", input, "--field-strength", "0.47", "--lcm-url", lcm, "--out", config});
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_EQ(slurp(config), text);
+  const std::string not_yaml = dir + "/notes.txt";
+  std::ofstream(not_yaml) << "{ unbalanced\n";
+  r = runProgram(kCalib, {"mag", "--input", input, "--field-strength", "0.47", "--lcm-url", lcm, "--out", not_yaml});
+  EXPECT_EQ(r.exit, 2) << r.err;
+  EXPECT_NE(r.err.find("not valid YAML"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(not_yaml), "{ unbalanced\n");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator{}), 2)
+      << "nothing else written in " << dir;
+
+  // An empty file is replaced; so is a previous calibration file, its accel result kept.
+  const std::string empty = dir + "/empty.yaml";
+  std::ofstream{empty};
+  r = runProgram(kCalib, {"mag", "--input", input, "--field-strength", "0.47", "--lcm-url", lcm, "--out", empty});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  auto written = readCalibrationFile(empty);
+  ASSERT_TRUE(written.ok()) << written.message();
+  EXPECT_TRUE(written->mag.has_value());
+  CalibrationFile previous;
+  previous.accel = CompensationResult{};
+  previous.accel->kind = SensorKind::kAccel;
+  previous.accel->reference_norm = 9.80665;
+  const std::string cal = dir + "/cal.yaml";
+  ASSERT_TRUE(writeCalibrationFile(cal, previous).ok());
+  r = runProgram(kCalib, {"mag", "--input", input, "--field-strength", "0.47", "--lcm-url", lcm, "--out", cal});
+  EXPECT_EQ(r.exit, 0) << r.err;
+  auto replaced = readCalibrationFile(cal);
+  ASSERT_TRUE(replaced.ok()) << replaced.message();
+  EXPECT_TRUE(replaced->mag.has_value());
+  ASSERT_TRUE(replaced->accel.has_value()) << "the accel result of the previous file is kept";
+  EXPECT_EQ(replaced->accel->reference_norm, 9.80665);
+  std::filesystem::remove(input);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(VnCalibCli, UnreadableInputExitsTwo) {
   const std::string bad = vn::driver::testing::uniquePath("cli_bad") + ".txt";
   std::ofstream(bad) << "0 1 2\n";

@@ -1,5 +1,6 @@
 #include "vn/calib/calibration_result.h"
 
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -265,6 +266,16 @@ Result<CalibrationFile> readCalibrationFile(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return parseCalibrationYaml(ss.str(), path);
+}
+
+Result<CalibrationFile> replaceableCalibrationFile(const std::string& path) {
+  struct stat st {};
+  // Missing, or written in place (a device, a FIFO): nothing there to lose.
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return CalibrationFile{};
+  auto existing = readCalibrationFile(path);
+  if (existing) return existing;
+  return Status::Error(path + " exists but is not a calibration file (" + existing.message() +
+                       "); it is left as it is: give another --out, or move " + path + " away to replace it");
 }
 
 }  // namespace vn::calib

@@ -85,6 +85,15 @@ struct CalibrationFile {
 Status writeCalibrationFile(const std::string& path, const CalibrationFile& file);
 // Errors name the file, the key and what was expected (e.g. "C must be 3 rows of 3 numbers").
 Result<CalibrationFile> readCalibrationFile(const std::string& path);
+// What a result about to be written to `path` may replace: nothing (no file,
+// an empty file, or not a regular file such as /dev/null: an empty
+// CalibrationFile), or a calibration file (its results, to keep beside the
+// new one).  Any other file - a user's unrelated config, a calibration file
+// that no longer parses - is an error that names the file, says what it
+// holds and how to proceed: a result must not destroy it.  The vn-calib
+// commands ask before recording or reading anything, and again just before
+// writing (the file may have changed meanwhile).
+Result<CalibrationFile> replaceableCalibrationFile(const std::string& path);
 Result<CalibrationFile> parseCalibrationYaml(const std::string& text, const std::string& origin = "<text>");
 
 }  // namespace vn::calib
