@@ -440,6 +440,79 @@ TEST(VnReportProgram, ShowsTheDriversNotPublishedCounters) {
   }
 }
 
+std::string slurp(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// Folders in `dir` whose name starts with `prefix` (a report's partial folders).
+int entriesStartingWith(const fs::path& dir, const std::string& prefix) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename().string().rfind(prefix, 0) == 0;
+  return n;
+}
+
+// gnuplot failing half way (one PNG drawn, then an error) left a half-filled
+// --out folder, over a previous report a mix of both.  Now the report is whole
+// or not at all: nothing at --out (or the previous report as it was), no
+// partial folder, and gnuplot's messages kept beside it at OUT.gnuplot.log.
+TEST(VnReportProgram, AFailingGnuplotLeavesNoHalfReportAndKeepsThePreviousOne) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vn_report_whole";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  writeSyntheticLog((dir / "drive.lcm").string());
+  const fs::path fake = dir / "failing-gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\n: > trajectory.png\necho 'line 3: unknown terminal pngcairo' >&2\nexit 1\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  const fs::path rep = dir / "rep";
+  const std::string report = "'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" + rep.string() + "'";
+  const std::string log = rep.string() + ".gnuplot.log";
+
+  int status = -1;
+  std::string out = run(report + " --gnuplot '" + fake.string() + "'", &status);
+  EXPECT_EQ(status, 1) << out;
+  EXPECT_FALSE(fs::exists(rep)) << "a half report was left";
+  EXPECT_EQ(entriesStartingWith(dir, "rep.partial"), 0) << "the partial folder was left";
+  EXPECT_NE(out.find("failed with exit status 1"), std::string::npos) << out;
+  EXPECT_NE(out.find("its messages are in " + log), std::string::npos) << out;
+  EXPECT_NE(out.find("no report folder " + rep.string() + " was written"), std::string::npos) << out;
+  EXPECT_NE(slurp(log).find("unknown terminal pngcairo"), std::string::npos) << slurp(log);
+
+  // A whole report, then the same failure over it: the previous one stays as it was.
+  out = run(report, &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_FALSE(fs::exists(log)) << "the log of the earlier failure would mislead";
+  const std::string page = slurp(rep / "index.html"), png = slurp(rep / "trajectory.png");
+  ASSERT_GT(png.size(), 8u);
+  out = run(report + " --gnuplot '" + fake.string() + "'", &status);
+  EXPECT_EQ(status, 1) << out;
+  EXPECT_NE(out.find("the previous report in " + rep.string() + " is kept as it was"), std::string::npos) << out;
+  EXPECT_EQ(slurp(rep / "index.html"), page);
+  EXPECT_EQ(slurp(rep / "trajectory.png"), png) << "the failed run's empty PNG got in";
+  EXPECT_EQ(entriesStartingWith(dir, "rep.partial"), 0);
+  EXPECT_TRUE(fs::exists(log));
+
+  // A new report replaces the previous one whole: a file only the old one had is gone.
+  std::ofstream(rep / "stale.png") << "old";
+  out = run(report, &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_FALSE(fs::exists(rep / "stale.png"));
+  EXPECT_TRUE(fs::exists(rep / "index.html"));
+  EXPECT_EQ(entriesStartingWith(dir, "rep.partial"), 0);
+
+  // A folder that is not a report (a user's own) is never replaced, nor written into.
+  const fs::path mine = dir / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "mine\n";
+  out = run("'" + kReport + "' '" + (dir / "drive.lcm").string() + "' --out '" + mine.string() + "'", &status);
+  EXPECT_EQ(status, 1) << out;
+  EXPECT_NE(out.find(mine.string() + " is not a vn-report folder: it holds notes.txt"), std::string::npos) << out;
+  EXPECT_NE(out.find("give another --out"), std::string::npos) << out;
+  EXPECT_EQ(slurp(mine / "notes.txt"), "mine\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(mine), fs::directory_iterator{}), 1);
+  EXPECT_EQ(entriesStartingWith(dir, "mine.partial"), 0);
+}
+
 TEST(VnReportProgram, BadInputExitsOneWithOneLine) {
   int status = -1;
   std::string out = run("'" + kReport + "' /nonexistent.lcm", &status);

@@ -160,15 +160,21 @@ int main(int argc, char** argv) {
       "driver health (VN200_STATUS), calibration results (CALIBRATION) - and prints the accuracy table (RMS\n"
       "errors against SIM_TRUTH) and the driver's counters of the last VN200_STATUS on stdout.  With --live it prints a status line of the running stack instead.\n"
       "With --nav RESULT.nav --truth TRUTH.nav it prints the same accuracy table for i2Nav/KF-GINS .nav files\n"
-      "(vn-estimator --imu/--gnss, KF-GINS or any filter, against vn-sim --export-i2nav's truth.nav).\n\n"
-      "Exit codes: 0 done; 1 bad flags, unreadable log or gnuplot failure; 2 cannot reach LCM (--live)."};
+      "(vn-estimator --imu/--gnss, KF-GINS or any filter, against vn-sim --export-i2nav's truth.nav).\n"
+      "The report folder is whole or not at all: built beside --out and renamed onto it when gnuplot has drawn\n"
+      "every plot; when gnuplot fails, --out is left as it was (a previous report kept) and gnuplot's messages\n"
+      "are in OUT.gnuplot.log.\n\n"
+      "Exit codes: 0 done; 1 bad flags, unreadable log, an --out that is not a report folder, or gnuplot\n"
+      "failure; 2 cannot reach LCM (--live)."};
   std::string log_path, out_dir, prefix = "VN200", lcm_url, gnuplot = "gnuplot";
   bool live = false;
   double interval = 0.5, duration = 0;
   std::string nav_path, nav_truth_path;
   vn::report::NavFileScoreOptions nav_options;
   app.add_option("log", log_path, "LCM log file to report on")->check(CLI::ExistingFile);
-  app.add_option("--out", out_dir, "Folder for index.html and the plots (default: LOG's name + .report)");
+  app.add_option("--out", out_dir,
+                 "Folder for index.html and the plots (default: LOG's name + .report): new, empty or a previous "
+                 "report (replaced whole); any other existing folder is refused");
   app.add_option("--gnuplot", gnuplot, "gnuplot program")->capture_default_str();
   app.add_flag("--live", live, "Print a live status line from the bus instead of reading a log");
   app.add_option("--prefix", prefix, "--live: the driver's channel prefix (<prefix>_INS)")->capture_default_str();

@@ -3,8 +3,10 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -12,6 +14,7 @@
 #include "vn/nav/wgs84.h"
 #include "vn/report/driver_counters.h"
 #include "vn/report/mag_check.h"
+#include "vn/report/report_folder.h"
 
 namespace vn::report {
 namespace fs = std::filesystem;
@@ -139,12 +142,11 @@ std::vector<Accuracy> accuracyRows(const LogData& data) {
   return rows;
 }
 
-Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& options) {
-  const fs::path dir(options.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return Status::Error("cannot create the report folder " + dir.string() + ": " + ec.message());
+namespace {
 
+// Everything of the report but the PNGs into `dir`: the CSVs, report.gp (the
+// PNGs it draws listed in ReportFiles::plots, as names in `dir`) and the page.
+Result<ReportFiles> writeFiles(const LogData& data, const ReportOptions& options, const fs::path& dir) {
   TimeBase tb;
   LocalFrame lf;
   for (const auto& s : data.truth) tb.see(s.time_startup_ns);
@@ -229,7 +231,7 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
       "set terminal pngcairo size 1000,700 noenhanced\n"
       "set grid\nset key outside right top\n";
   auto plot = [&](const std::string& png) {
-    files.plots.push_back((dir / png).string());
+    files.plots.push_back(png);
     gp += "set output '" + png + "'\n";
   };
   const char* axes[3] = {"north", "east", "down"};
@@ -312,15 +314,6 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     if (!out) return Status::Error("cannot write " + (dir / "report.gp").string());
     out << gp;
   }
-  if (!files.plots.empty()) {
-    const std::string cmd = "cd " + shellQuote(dir.string()) + " && " + shellQuote(options.gnuplot) +
-                            " report.gp >gnuplot.log 2>&1";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0 || !WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
-      return Status::Error("gnuplot failed on " + (dir / "report.gp").string() + " (see " +
-                           (dir / "gnuplot.log").string() + "); install gnuplot (apt-get install gnuplot-nox)");
-  }
-
   // The page.
   std::ofstream html(files.html);
   if (!html) return Status::Error("cannot write " + files.html);
@@ -371,6 +364,48 @@ Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& option
     html << "<p>Driver's last error: <code>" << htmlEscape(data.status.back().last_error) << "</code></p>\n";
   html << "</body></html>\n";
   if (!html) return Status::Error("cannot write " + files.html);
+  return files;
+}
+
+// How a std::system() of gnuplot ended, when not with exit status 0.
+std::string gnuplotFailure(int rc) {
+  if (rc == -1) return "could not be started (" + std::string(std::strerror(errno)) + ")";
+  if (WIFSIGNALED(rc)) return "was killed by signal " + std::to_string(WTERMSIG(rc));
+  if (WIFEXITED(rc) && WEXITSTATUS(rc) == 127) return "was not found (the shell's exit status 127)";
+  return "failed with exit status " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : rc);
+}
+
+}  // namespace
+
+Result<ReportFiles> writeReport(const LogData& data, const ReportOptions& options) {
+  auto folder = ReportFolder::create(options.out_dir);
+  if (!folder) return folder.status();
+  const fs::path dir(folder->partialPath());
+  std::error_code ec;
+  const bool replacing = fs::exists(folder->path(), ec);
+  auto files = writeFiles(data, options, dir);
+  if (!files) return files.status();  // the partial folder goes with `folder`
+  // gnuplot's messages when it fails: beside the report folder, as the
+  // partial folder they were written in is removed.
+  const std::string failed_log = folder->path() + ".gnuplot.log";
+  if (!files->plots.empty()) {
+    const std::string cmd = "cd " + shellQuote(dir.string()) + " && " + shellQuote(options.gnuplot) +
+                            " report.gp >gnuplot.log 2>&1";
+    const int rc = std::system(cmd.c_str());
+    if (rc != 0) {
+      fs::rename(dir / "gnuplot.log", failed_log, ec);
+      return Status::Error("gnuplot (" + options.gnuplot + ") " + gnuplotFailure(rc) + " drawing the plots" +
+                           (ec ? std::string() : "; its messages are in " + failed_log) + "; " +
+                           (replacing ? "the previous report in " + folder->path() + " is kept as it was"
+                                      : "no report folder " + folder->path() + " was written") +
+                           ": install gnuplot (apt-get install gnuplot-nox) or give --gnuplot PROGRAM");
+    }
+  }
+  if (Status committed = folder->commit(); !committed) return committed;
+  fs::remove(failed_log, ec);  // an earlier failure's log would now mislead
+  const fs::path out(folder->path());
+  files->html = (out / "index.html").string();
+  for (std::string& png : files->plots) png = (out / png).string();
   return files;
 }
 
