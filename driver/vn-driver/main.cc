@@ -108,7 +108,10 @@ int main(int argc, char** argv) {
       "what it sends on <prefix>_IMU, _GNSS, _GNSS_SATINFO, _GNSS_RAW, _INS and _TIME (packets with only\n"
       "time fields; every packet with --time-every-packet), its health on\n"
       "<prefix>_STATUS (1 Hz) and serves <prefix>_REG_REQ -> <prefix>_REG_REPLY.  Reconnects with back-off\n"
-      "when the port vanishes and reconfigures after a device reset.\n"
+      "(250 ms doubling to max_backoff_ms, 5 s) when the port vanishes and reconfigures after a device reset.\n"
+      "A port that is missing or cannot be opened, or a device that does not start, is logged at warning level\n"
+      "with the reason at the first failure, then only when the reason changes or once every 60 s while it\n"
+      "lasts (VN200_STATUS's last_error has every one); getting the device back is logged once.\n"
       "With --decode it reads a --raw-log capture instead: text lines (--text, the default) or an LCM log\n"
       "(--out), and --stats counts messages, CRC/checksum failures and discarded bytes.\n\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM (or decode done); 1 bad flags (also a --config or --decode\n"
@@ -181,7 +184,10 @@ int main(int argc, char** argv) {
   }
   options.allow_writes = allow_writes;
   options.time_for_every_packet = time_every_packet;
-  options.on_event = [](const std::string& event) { spdlog::info("{}", event); };
+  options.on_event = [](vn::driver::EventLevel level, const std::string& event) {
+    if (level == vn::driver::EventLevel::kWarn) spdlog::warn("{}", event);
+    else spdlog::info("{}", event);
+  };
 
   // UDP sockets inherited from a parent are its own: the filter below must not touch them.
   const auto udp_port = vn::driver::lcmUdpPort(lcm_url);

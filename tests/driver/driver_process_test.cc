@@ -10,6 +10,8 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
+#include <thread>
 
 #include "../ctl/run_program.h"
 #include "sim_process.h"
@@ -301,6 +303,39 @@ TEST(DriverProcess, APortThatCannotBeASerialPortExits3AndABadLcmUrlSaysWhatOneIs
   r = runProgram(kDriver, {"--port", dir + "/ttyUSB9", "--lcm-url", lcm}, 1500ms);
   EXPECT_EQ(r.exit, -1) << r.err;
   std::filesystem::remove_all(dir);
+}
+
+// An unplugged device's port was logged at info on every try (one line per
+// back-off, 720 an hour at the longest).  Now the first failure is a warning
+// with the reason, the same failure is not repeated (within the 60 s of
+// --help), and getting the device back is one info line.
+TEST(DriverProcess, AMissingPortIsOneWarningAndItsRecoveryOneLine) {
+  using vn::ctl::testing::runProgram;
+  const std::string port = testing::uniquePath("quietport");
+  std::thread later([&] {
+    std::this_thread::sleep_for(3s);  // tries at 0, 0.25, 0.75, 1.75 s fail; 3.75 s (or 7.75 s) finds the pty
+    Process sim(kSim, testing::simArgs(port, 16));
+    std::this_thread::sleep_for(9s);
+  });
+  const auto r = runProgram(kDriver, {"--port", port, "--lcm-url", testing::uniqueLcm(16)}, 11s);
+  later.join();
+  int failure_lines = 0, recovery_lines = 0;
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("cannot open " + port) != std::string::npos && line.find("connected after") == std::string::npos) {
+      ++failure_lines;
+      EXPECT_NE(line.find("[warning] cannot open " + port + ": No such file or directory; retrying"), std::string::npos)
+          << line;
+    }
+    if (line.find("connected after ") != std::string::npos) {
+      ++recovery_lines;
+      EXPECT_NE(line.find("[info] connected after "), std::string::npos) << line;
+      EXPECT_NE(line.find(" attempts that failed over "), std::string::npos) << "4 or 5 of them: " << line;
+    }
+  }
+  EXPECT_EQ(failure_lines, 1) << r.err;
+  EXPECT_EQ(recovery_lines, 1) << r.err;
+  EXPECT_NE(r.err.find("configured "), std::string::npos) << "it streamed after all: " << r.err;
 }
 
 TEST(DriverProcess, HelpDocumentsExitCodesAndBadConfigExits3) {

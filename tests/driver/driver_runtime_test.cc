@@ -543,6 +543,68 @@ TEST(DriverRuntime, PortThatAppearsLateIsFound) {
   EXPECT_EQ(rec.lastStatus().reconnects, 0) << "the first connection is not a reconnect";
 }
 
+// A missing port was logged at info on every try (one line per back-off,
+// for as long as the device is unplugged).  Now: the first failure at
+// warning level with its reason, then once per retry_log_interval (here 1 s,
+// against tries every 100 ms or less), and the recovery once.
+TEST(DriverRuntime, AMissingPortIsLoggedOnceThenOncePerIntervalAndItsRecoveryOnce) {
+  const std::string port = testing::uniquePath("rt_quiet");
+  struct Event {
+    EventLevel level;
+    std::string text;
+  };
+  std::mutex mutex;
+  std::vector<Event> events;
+  auto o = optionsFor(port);
+  o.initial_backoff = 25ms;
+  o.config.max_backoff_ms = 100;
+  o.retry_log_interval = 1000ms;
+  o.on_event = [&](EventLevel level, const std::string& text) {
+    std::lock_guard lock(mutex);
+    events.push_back({level, text});
+  };
+  auto copy = [&] {
+    std::lock_guard lock(mutex);
+    return events;
+  };
+  Recorder rec;
+  RuntimeThread rt(std::move(o), rec);
+  ASSERT_TRUE(rt.ok()) << rt.error();
+  const auto start = Clock::now();
+  std::this_thread::sleep_for(2500ms);  // about 25 tries
+  const auto failing = copy();
+  const double waited = std::chrono::duration<double>(Clock::now() - start).count();
+  ASSERT_FALSE(failing.empty());
+  EXPECT_EQ(failing.front().level, EventLevel::kWarn);
+  EXPECT_EQ(failing.front().text.rfind("cannot open " + port + ": No such file or directory; retrying", 0), 0u)
+      << failing.front().text;
+  for (const auto& e : failing) EXPECT_EQ(e.level, EventLevel::kWarn) << e.text;
+  // The first line and one per full second waited.
+  EXPECT_GE(failing.size(), 2u) << "no line after the interval";
+  EXPECT_LE(failing.size(), 1u + static_cast<std::size_t>(waited)) << failing.back().text;
+  for (std::size_t i = 1; i < failing.size(); ++i)
+    EXPECT_EQ(failing[i].text.rfind("still failing after ", 0), 0u) << failing[i].text;
+  EXPECT_NE(rec.lastStatus().last_error.find(port), std::string::npos) << "STATUS still has every failure";
+
+  Process sim(kSim, simArgs(port, 25));
+  ASSERT_TRUE(testing::waitForPath(port, 10s));
+  ASSERT_TRUE(rec.awaitLink(status_t::LINK_STREAMING, 0, 15s));
+  const auto all = copy();
+  int recovered = 0;
+  std::size_t configured = all.size();
+  for (std::size_t i = failing.size(); i < all.size(); ++i) {
+    if (all[i].text.rfind("connected after ", 0) == 0) {
+      ++recovered;
+      EXPECT_EQ(all[i].level, EventLevel::kInfo) << all[i].text;
+      EXPECT_NE(all[i].text.find("(the last: cannot open " + port), std::string::npos) << all[i].text;
+    }
+    if (all[i].text.rfind("configured ", 0) == 0 && configured == all.size()) configured = i;
+  }
+  EXPECT_EQ(recovered, 1);
+  ASSERT_LT(configured, all.size()) << "no 'configured' event";
+  EXPECT_EQ(all[configured - 1].text.rfind("connected after ", 0), 0u) << "the recovery comes just before it";
+}
+
 TEST(DriverRuntime, UnpluggedCableReconnectsReconfiguresAndStreamsAgain) {
   // The cable is out from 4 s to 6 s of simulated (= real) time.
   StreamingRig rig("rt_unplug", 23, {"--unplug", "4:2"});

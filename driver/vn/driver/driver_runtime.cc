@@ -17,6 +17,7 @@
 #include "vn/driver/message_builder.h"
 #include "vn/driver/rate_meter.h"
 #include "vn/driver/register_service.h"
+#include "vn/driver/retry_log.h"
 #include "vn/driver/serial_port.h"
 #include "vn/driver/startup.h"
 #include "vn/driver/stream_health.h"
@@ -68,6 +69,7 @@ struct DriverRuntime::State {
   // A tool turned ASCII output on (register 6): its lines no longer mean a reset.
   bool ascii_output_expected = false;
   const std::atomic<bool>* stop = nullptr;
+  RetryLog retry_log{std::chrono::seconds(60)};  // create() sets options.retry_log_interval
   // While streaming: the session's mutex, held by the reader thread while it
   // parses and publishes one read.  The main thread takes it for everything
   // the reader also touches (status, outputs, the gate, publishing), so the
@@ -103,9 +105,20 @@ struct DriverRuntime::State {
     publishStatus();
   }
   void error(std::string message) {
-    if (options.on_event) options.on_event(message);
+    if (options.on_event) options.on_event(EventLevel::kWarn, message);
     status.last_error = std::move(message);
     status.last_error_utime = hostMicros();
+  }
+  // A port that cannot be opened or a device that does not start: in
+  // last_error every time, in the log as RetryLog decides.
+  void connectionFailed(std::string message) {
+    if (std::string line = retry_log.failed(message, Clock::now()); !line.empty() && options.on_event)
+      options.on_event(EventLevel::kWarn, line);
+    status.last_error = std::move(message);
+    status.last_error_utime = hostMicros();
+  }
+  void event(const std::string& message) {
+    if (options.on_event) options.on_event(EventLevel::kInfo, message);
   }
   void publishStatus() {
     status.utime = hostMicros();
@@ -286,7 +299,7 @@ struct DriverRuntime::State {
       setLink(vn::status_t::LINK_DISCONNECTED);
       auto opened = SerialPort::open(options.config.port, options.config.baud);
       if (!opened) {
-        error(opened.message());
+        connectionFailed(opened.message());
         idle(backoff.next());
         continue;
       }
@@ -310,7 +323,7 @@ struct DriverRuntime::State {
         });
         status.baud = static_cast<std::int32_t>(session.port().baud());
         if (!identity) {
-          error("start-up failed: " + identity.message());
+          connectionFailed("start-up failed: " + identity.message());
           lost = session.port().lost();
           fillCounters(session);
           if (!lost) {
@@ -326,9 +339,9 @@ struct DriverRuntime::State {
         status.hardware_revision = identity->hardware_revision;
         status.serial_number = identity->serial_number;
         status.firmware = identity->firmware;
-        if (options.on_event)
-          options.on_event("configured " + identity->model + " (serial " + identity->serial_number + ", firmware " +
-                           identity->firmware + ") at " + std::to_string(session.port().baud()) + " baud");
+        if (std::string back = retry_log.succeeded(Clock::now()); !back.empty()) event(back);
+        event("configured " + identity->model + " (serial " + identity->serial_number + ", firmware " +
+              identity->firmware + ") at " + std::to_string(session.port().baud()) + " baud");
         lost = stream(session);
         fillCounters(session);
       }
@@ -362,6 +375,7 @@ Result<DriverRuntime> DriverRuntime::create(DriverRuntimeOptions options, Transp
   s->transport = &transport;
   s->outputs = std::move(*outputs);
   s->clock = ClockOffset(s->options.clock);
+  s->retry_log = RetryLog(s->options.retry_log_interval);
   const DriverConfig& config = s->options.config;
   const std::string p = config.prefix.empty() ? "" : config.prefix + "_";
   s->status_channel = p + "STATUS";

@@ -8,7 +8,9 @@
 // - A port that cannot be opened, or a start-up that fails, waits a back-off
 //   (250 ms doubling up to DriverConfig::max_backoff_ms) before the next try;
 //   a start-up that keeps failing at the longest back-off gives the port back,
-//   so a replaced device is found afresh.  Success resets the back-off.
+//   so a replaced device is found afresh.  Success resets the back-off.  The
+//   log sees the first failure, a changed reason, one line per
+//   retry_log_interval and the recovery, not every try (retry_log.h).
 // - While streaming: every binary packet is decoded and published (one
 //   message per channel, docs/channels.md) with time.host_time_us mapped
 //   through the filtered clock offset (clock_offset.h); register requests are
@@ -76,6 +78,8 @@ class Backoff {
   std::chrono::milliseconds initial_, max_, current_;
 };
 
+enum class EventLevel { kInfo, kWarn };
+
 struct DriverRuntimeOptions {
   // Port, baud, prefix, outputs and timeouts (driver_config.h).
   DriverConfig config;
@@ -99,9 +103,14 @@ struct DriverRuntimeOptions {
   // with nothing (the tty's VTIME, 0.1 s steps): how soon it sees a stop or
   // reconfiguration on a silent line.  Default 100 ms.
   std::chrono::milliseconds reader_wake{100};
-  // What happened (errors, reconfigurations), for the caller's log; the
-  // last error is also in status().last_error.  Empty: nothing.
-  std::function<void(const std::string&)> on_event;
+  // What happened, for the caller's log: kWarn for errors (a lost link, a
+  // stall, a reset seen; connection failures as RetryLog lets through:
+  // retry_log.h), kInfo for the rest (configured, connected again).  The
+  // last error is also in status().last_error, every time.  Empty: nothing.
+  std::function<void(EventLevel, const std::string&)> on_event;
+  // A connection failure that lasts is logged again once per this interval
+  // (and whenever its reason changes).  Default 60 s.
+  std::chrono::milliseconds retry_log_interval{60'000};
 };
 
 class DriverRuntime {
