@@ -3,7 +3,9 @@
 // the code under test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -406,7 +408,8 @@ TEST(HeaveConversion, DelayedHeaveCarriesItsOwnStamps) {
 // code under test): random bytes after imu_t's hash (every bit pattern of
 // every field, NaN payloads among them) give the same result and the same
 // message, compared as lcm-gen re-encodes it (byte for byte, so NaN compares).
-std::vector<std::uint8_t> lcmEncoded(const vn::imu_t& m) {
+template <typename Msg>
+std::vector<std::uint8_t> lcmEncoded(const Msg& m) {
   std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
   EXPECT_EQ(m.encode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size()));
   return b;
@@ -445,6 +448,78 @@ TEST(MessageDecoding, ImuShortBufferAndOtherHashAreErrorsAsForLcmGen) {
   bytes[3] ^= 0x10;  // another hash
   EXPECT_EQ(decodeImu(bytes.data(), size, out), -1);
   EXPECT_EQ(out.decode(bytes.data(), 0, size), -1);
+}
+
+// Random bytes after the hash, decoded by lcm-gen: every field an arbitrary
+// bit pattern (NaNs, infinities, subnormals, any boolean byte).
+template <typename Msg>
+Msg lcmDecodedRandom(std::mt19937_64& rng) {
+  const std::vector<std::uint8_t> hash = lcmEncoded(Msg{});
+  std::vector<std::uint8_t> bytes(hash.size());
+  for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());
+  std::copy(hash.begin(), hash.begin() + 8, bytes.begin());
+  Msg m{};
+  EXPECT_EQ(m.decode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  return m;
+}
+
+template <typename Msg>
+void expectLcmGensBytes(int (*encode)(const Msg&, std::uint8_t*), std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Msg m = lcmDecodedRandom<Msg>(rng);
+    const std::vector<std::uint8_t> expected = lcmEncoded(m);
+    // Guard bytes after the message: nothing is written past its size.
+    std::vector<std::uint8_t> ours(expected.size() + 8, 0xA5);
+    ASSERT_EQ(encode(m, ours.data()), static_cast<int>(expected.size())) << "trial " << trial;
+    ASSERT_TRUE(std::equal(expected.begin(), expected.end(), ours.begin())) << "trial " << trial;
+    for (std::size_t i = expected.size(); i < ours.size(); ++i) ASSERT_EQ(ours[i], 0xA5) << "trial " << trial;
+  }
+}
+
+TEST(MessageEncoding, InsStateIsLcmGensEncodeOnRandomFields) {
+  expectLcmGensBytes<vn::ins_state_t>(&encodeInsState, 7);
+}
+
+TEST(MessageEncoding, HeaveIsLcmGensEncodeOnRandomFields) { expectLcmGensBytes<vn::heave_t>(&encodeHeave, 8); }
+
+// The contiguous span is every double of the message: a value planted in each
+// field through its name is found at its place in the span.
+TEST(MessageEncoding, InsStateDoubleSpanIsEveryDoubleFieldInOrder) {
+  vn::ins_state_t m{};
+  std::vector<double*> fields;
+  auto add = [&](auto& a) {
+    for (auto& v : a) fields.push_back(&v);
+  };
+  add(m.quat_xyzw);
+  add(m.ypr_deg);
+  for (auto& row : m.dcm_ned_to_body) add(row);
+  fields.push_back(&m.lat_deg);
+  fields.push_back(&m.lon_deg);
+  fields.push_back(&m.alt_m);
+  add(m.pos_ecef_m);
+  add(m.vel_ned_mps);
+  add(m.vel_body_mps);
+  add(m.vel_ecef_mps);
+  add(m.accel_body_mps2);
+  add(m.accel_ned_mps2);
+  add(m.linear_accel_body_mps2);
+  add(m.linear_accel_ned_mps2);
+  add(m.angular_rate_radps);
+  add(m.gyro_bias_radps);
+  add(m.accel_bias_mps2);
+  fields.push_back(&m.baro_bias_m);
+  add(m.att_sigma_deg);
+  add(m.pos_sigma_ned_m);
+  add(m.vel_sigma_ned_mps);
+  ASSERT_EQ(fields.size(), static_cast<std::size_t>(kInsStateDoubles));
+  for (std::size_t i = 0; i < fields.size(); ++i) *fields[i] = 1000.0 + static_cast<double>(i);
+  const unsigned char* span = insStateDoubleBytes(m);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    double v;
+    std::memcpy(&v, span + 8 * i, sizeof v);
+    EXPECT_EQ(v, 1000.0 + static_cast<double>(i)) << "double " << i;
+  }
 }
 
 }  // namespace

@@ -10,24 +10,13 @@ namespace {
 
 // x - x is +0 for a finite x and NaN for an infinite or NaN one, so a sum of
 // such differences is finite exactly when every value is: one test per
-// message instead of a branch per value (about 70 per INS_STATE at 800 Hz).
-template <std::size_t N>
-double spread(const double (&v)[N]) {
-  double sum = 0.0;
-  for (double x : v) sum += x - x;
-  return sum;
-}
-
+// message instead of a branch per value.  The sum is +0 or NaN in any order
+// of addition, so the 62 contiguous doubles go through it as one vectorised
+// array (a loop per field cost 460 instructions per INS_STATE at 800 Hz).
 bool allFinite(const vn::ins_state_t& m) {
-  double sum = 0.0;
-  for (const auto& row : m.dcm_ned_to_body) sum += spread(row);
-  sum += spread(m.quat_xyzw) + spread(m.ypr_deg) + (m.lat_deg - m.lat_deg) + (m.lon_deg - m.lon_deg) +
-         (m.alt_m - m.alt_m) + spread(m.pos_ecef_m) + spread(m.vel_ned_mps) + spread(m.vel_body_mps) +
-         spread(m.vel_ecef_mps) + spread(m.accel_body_mps2) + spread(m.accel_ned_mps2) +
-         spread(m.linear_accel_body_mps2) + spread(m.linear_accel_ned_mps2) + spread(m.angular_rate_radps) +
-         spread(m.gyro_bias_radps) + spread(m.accel_bias_mps2) + (m.baro_bias_m - m.baro_bias_m) +
-         spread(m.att_sigma_deg) + spread(m.pos_sigma_ned_m) + spread(m.vel_sigma_ned_mps);
-  return sum == 0.0;
+  const Eigen::Map<const Eigen::Array<double, kInsStateDoubles, 1>> v(
+      reinterpret_cast<const double*>(insStateDoubleBytes(m)));
+  return (v - v).sum() == 0.0;
 }
 
 bool allFinite(const vn::heave_t& m) {

@@ -24,13 +24,14 @@ template <typename Msg>
   return msg.decode(event.data, 0, event.datalen);
 }
 
-// Encodes `msg` straight into the writer's buffer as one event.
+// Encodes `msg` straight into the writer's buffer as one event, with the
+// byte swap per field of encodeInsState / encodeHeave (lcm-gen's bytes).
 template <typename Msg>
-[[gnu::flatten]] bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp,
-                                   const Msg& msg) {
+bool writeMessage(LcmLogWriter& log, const std::string& channel, std::int64_t timestamp, const Msg& msg,
+                  int (*encode)(const Msg&, std::uint8_t*)) {
   const int size = msg.getEncodedSize();
   std::uint8_t* data = log.reserve(channel, timestamp, size);
-  if (data == nullptr || msg.encode(data, 0, size) != size) return false;
+  if (data == nullptr || encode(msg, data) != size) return false;
   log.commit();
   return true;
 }
@@ -133,12 +134,12 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
       const auto result = pipeline.addImu(imu, event->timestamp);
       if (out && result.ins_state) {
         if (!writeMessage(*out, channels.ins_state, event->timestamp,
-                          outputState(pipeline, smoother, smoothed, smoothing)))
+                          outputState(pipeline, smoother, smoothed, smoothing), &encodeInsState))
           return write_failed();
         ++stats.ins_state_written;
       }
       if (out && result.heave) {
-        if (!writeMessage(*out, channels.heave, event->timestamp, pipeline.heave())) return write_failed();
+        if (!writeMessage(*out, channels.heave, event->timestamp, pipeline.heave(), &encodeHeave)) return write_failed();
         ++stats.heave_written;
       }
     } else if (ch == channels.gnss) {

@@ -2,8 +2,10 @@
 
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <numbers>
+#include <type_traits>
 
 #include "vn/nav/rotations.h"
 
@@ -21,8 +23,17 @@ template <typename T>
 Eigen::Vector3d vec3(const T (&v)[3]) {
   return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
 }
-void put3(const Eigen::Vector3d& v, double (&out)[3], double scale = 1.0) {
-  for (int i = 0; i < 3; ++i) out[i] = v[i] * scale;
+// Written out: GCC kept a loop of 3 with a multiplication by 1.0 (INS_STATE at
+// 800 Hz has 17 of these).
+void put3(const Eigen::Vector3d& v, double (&out)[3]) {
+  out[0] = v[0];
+  out[1] = v[1];
+  out[2] = v[2];
+}
+void put3(const Eigen::Vector3d& v, double (&out)[3], double scale) {
+  out[0] = v[0] * scale;
+  out[1] = v[1] * scale;
+  out[2] = v[2] * scale;
 }
 Status nonFinite(const char* field) {
   return Status::Error(std::string(field) + " is not finite (NaN or infinity); expected a finite number");
@@ -225,6 +236,7 @@ class BigEndianFields {
   void get(float& v) { v = std::bit_cast<float>(load<std::uint32_t>()); }
   template <typename T, std::size_t N>
   void get(T (&a)[N]) {
+#pragma GCC unroll 4
     for (T& v : a) get(v);
   }
 
@@ -243,6 +255,61 @@ class BigEndianFields {
   }
   const std::uint8_t* p_;
 };
+
+// Big-endian fields written in order into a buffer known to hold them all.
+class BigEndianOut {
+ public:
+  explicit BigEndianOut(std::uint8_t* p) : p_(p) {}
+  std::uint8_t* position() const { return p_; }
+  void put(std::int8_t v) { *p_++ = static_cast<std::uint8_t>(v); }
+  void put(std::int32_t v) { store(static_cast<std::uint32_t>(v)); }
+  void put(std::int64_t v) { store(static_cast<std::uint64_t>(v)); }
+  void put(double v) { store(std::bit_cast<std::uint64_t>(v)); }
+  // `n` doubles from their bytes in memory (native order).
+  void putDoubles(const unsigned char* bytes, int n) {
+#pragma GCC unroll 8
+    for (int i = 0; i < n; ++i) {
+      std::uint64_t v;
+      std::memcpy(&v, bytes + 8 * i, sizeof v);
+      store(v);
+    }
+  }
+
+ private:
+  template <typename U>
+  void store(U v) {
+    if constexpr (std::endian::native == std::endian::little) {
+      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
+      if constexpr (sizeof(U) == 8) v = __builtin_bswap64(v);
+    }
+    std::memcpy(p_, &v, sizeof v);
+    p_ += sizeof v;
+  }
+  std::uint8_t* p_;
+};
+
+// The doubles of ins_state_t.lcm from quat_xyzw on: all of them, declared in
+// this order (each at the end of the one before), so the span holds exactly
+// these, in their encoded order.
+using vn::ins_state_t;
+static_assert(std::is_standard_layout_v<ins_state_t>);
+#define VN_FOLLOWS(a, b) (offsetof(ins_state_t, a) + sizeof(ins_state_t::a) == offsetof(ins_state_t, b))
+static_assert(VN_FOLLOWS(quat_xyzw, ypr_deg) && VN_FOLLOWS(ypr_deg, dcm_ned_to_body) &&
+              VN_FOLLOWS(dcm_ned_to_body, lat_deg) && VN_FOLLOWS(lat_deg, lon_deg) && VN_FOLLOWS(lon_deg, alt_m) &&
+              VN_FOLLOWS(alt_m, pos_ecef_m) && VN_FOLLOWS(pos_ecef_m, vel_ned_mps) &&
+              VN_FOLLOWS(vel_ned_mps, vel_body_mps) && VN_FOLLOWS(vel_body_mps, vel_ecef_mps) &&
+              VN_FOLLOWS(vel_ecef_mps, accel_body_mps2) && VN_FOLLOWS(accel_body_mps2, accel_ned_mps2) &&
+              VN_FOLLOWS(accel_ned_mps2, linear_accel_body_mps2) &&
+              VN_FOLLOWS(linear_accel_body_mps2, linear_accel_ned_mps2) &&
+              VN_FOLLOWS(linear_accel_ned_mps2, angular_rate_radps) &&
+              VN_FOLLOWS(angular_rate_radps, gyro_bias_radps) && VN_FOLLOWS(gyro_bias_radps, accel_bias_mps2) &&
+              VN_FOLLOWS(accel_bias_mps2, baro_bias_m) && VN_FOLLOWS(baro_bias_m, att_sigma_deg) &&
+              VN_FOLLOWS(att_sigma_deg, pos_sigma_ned_m) && VN_FOLLOWS(pos_sigma_ned_m, vel_sigma_ned_mps));
+#undef VN_FOLLOWS
+static_assert(offsetof(ins_state_t, vel_sigma_ned_mps) + sizeof(ins_state_t::vel_sigma_ned_mps) -
+                      offsetof(ins_state_t, quat_xyzw) ==
+                  kInsStateDoubles * sizeof(double),
+              "ins_state_t.lcm's doubles changed: update kInsStateDoubles and the list above");
 
 // The encoded size of imu_t (fixed: no strings, no variable arrays).
 int imuEncodedSize() {
@@ -317,6 +384,40 @@ int decodeImu(const std::uint8_t* data, int size, vn::imu_t& msg) {
   f.get(msg.angular_rate_radps);
   // Reading past the fixed size would be a layout out of step with imu_t.lcm.
   return f.position() - data == total ? total : -1;
+}
+
+const unsigned char* insStateDoubleBytes(const vn::ins_state_t& msg) {
+  return reinterpret_cast<const unsigned char*>(&msg) + offsetof(vn::ins_state_t, quat_xyzw);
+}
+
+int encodeInsState(const vn::ins_state_t& msg, std::uint8_t* buf) {
+  BigEndianOut f(buf);
+  f.put(vn::ins_state_t::getHash());
+  f.put(msg.utime);
+  f.put(msg.time_startup_ns);
+  f.put(msg.has_time_gps);
+  f.put(msg.time_gps_ns);
+  f.put(msg.ins_status);
+  f.putDoubles(insStateDoubleBytes(msg), kInsStateDoubles);
+  return static_cast<int>(f.position() - buf);
+}
+
+int encodeHeave(const vn::heave_t& msg, std::uint8_t* buf) {
+  BigEndianOut f(buf);
+  f.put(vn::heave_t::getHash());
+  f.put(msg.utime);
+  f.put(msg.time_startup_ns);
+  f.put(msg.has_time_gps);
+  f.put(msg.time_gps_ns);
+  f.put(msg.valid);
+  f.put(msg.heave_m);
+  f.put(msg.heave_rate_mps);
+  f.put(msg.wave_period_s);
+  f.put(msg.has_delayed);
+  f.put(msg.delayed_heave_m);
+  f.put(msg.delayed_time_startup_ns);
+  f.put(msg.delayed_time_gps_ns);
+  return static_cast<int>(f.position() - buf);
 }
 
 }  // namespace vn::estimator

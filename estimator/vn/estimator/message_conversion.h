@@ -76,4 +76,19 @@ void toMessage(const nav::NavSolution& solution, std::int64_t utime, const Devic
 // shifted by the same TimeStartup -> GPS offset as `stamp`.
 void toMessage(const nav::HeaveOutput& heave, std::int64_t utime, const DeviceStamp& stamp, vn::heave_t& out);
 
+// INS_STATE's doubles, quat_xyzw to vel_sigma_ned_mps: they lie contiguous in
+// the message (checked at compile time), in the order they are encoded, so
+// the finite check and the encoding below run over them as one array.
+inline constexpr int kInsStateDoubles = 62;
+const unsigned char* insStateDoubleBytes(const vn::ins_state_t& msg);  // kInsStateDoubles * 8 bytes
+
+// msg.encode(buf, 0, msg.getEncodedSize()) with the same bytes and result
+// (MessageEncoding.*: lcm-gen's encode of random messages), from one byte
+// swap and store per field: lcm-gen's calls a helper per field with a loop
+// per element (an INS_STATE's encode cost 420 instructions at 800 Hz).  `buf`
+// holds getEncodedSize() bytes (the sizes are fixed: no strings or variable
+// arrays).
+int encodeInsState(const vn::ins_state_t& msg, std::uint8_t* buf);
+int encodeHeave(const vn::heave_t& msg, std::uint8_t* buf);
+
 }  // namespace vn::estimator
