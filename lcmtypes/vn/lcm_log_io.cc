@@ -10,9 +10,8 @@
 namespace vn::lcmlog {
 namespace {
 
-constexpr std::uint32_t kSync = 0xEDA1DA01u;
-constexpr std::size_t kHeaderBytes = 4 + 8 + 8 + 4 + 4;
-constexpr std::int32_t kMaxChannelLength = 999;  // LCM's reader refuses >= 1000
+constexpr std::uint32_t kSync = kEventSync;
+constexpr std::size_t kHeaderBytes = kEventHeaderBytes;
 
 // Big-endian fields as one load / store and a byte swap each (the header of
 // every event is written and read at 800 Hz three times over).
@@ -34,16 +33,6 @@ std::uint64_t readU64(const std::uint8_t* p) {
   std::memcpy(&v, p, sizeof v);
   return bigEndian(v);
 }
-std::uint8_t* putU32(std::uint8_t* p, std::uint32_t v) {
-  v = bigEndian(v);
-  std::memcpy(p, &v, sizeof v);
-  return p + sizeof v;
-}
-std::uint8_t* putU64(std::uint8_t* p, std::uint64_t v) {
-  v = bigEndian(v);
-  std::memcpy(p, &v, sizeof v);
-  return p + sizeof v;
-}
 
 }  // namespace
 
@@ -64,8 +53,7 @@ LcmLogReader::~LcmLogReader() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool LcmLogReader::fill(std::size_t n) {
-  if (end_ - begin_ >= n) return true;
+bool LcmLogReader::refill(std::size_t n) {
   if (begin_ > 0) {  // keep the unread tail at the front
     std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
     end_ -= begin_;
@@ -163,7 +151,7 @@ bool LcmLogWriter::flush() {
   return !failed_;
 }
 
-std::uint8_t* LcmLogWriter::reserve(std::string_view channel, std::int64_t timestamp, std::int32_t datalen) {
+std::uint8_t* LcmLogWriter::reserveSlow(std::string_view channel, std::int64_t timestamp, std::int32_t datalen) {
   reserved_ = 0;
   if (fd_ < 0 || failed_) return nullptr;
   if (channel.empty() || channel.size() > static_cast<std::size_t>(kMaxChannelLength) || datalen < 0) return nullptr;
@@ -172,22 +160,7 @@ std::uint8_t* LcmLogWriter::reserve(std::string_view channel, std::int64_t times
     if (!flush()) return nullptr;
     if (buffer_.size() < total) buffer_.resize(total);
   }
-  std::uint8_t* p = buffer_.data() + used_;
-  p = putU32(p, kSync);
-  p = putU64(p, static_cast<std::uint64_t>(count_));
-  p = putU64(p, static_cast<std::uint64_t>(timestamp));
-  p = putU32(p, static_cast<std::uint32_t>(channel.size()));
-  p = putU32(p, static_cast<std::uint32_t>(datalen));
-  std::memcpy(p, channel.data(), channel.size());
-  reserved_ = total;
-  return p + channel.size();
-}
-
-void LcmLogWriter::commit() {
-  if (reserved_ == 0) return;
-  used_ += reserved_;
-  reserved_ = 0;
-  ++count_;
+  return putHeader(channel, timestamp, datalen, total);
 }
 
 bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen) {

@@ -20,7 +20,9 @@
 // LCM's writer does, so both produce identical files.
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -34,6 +36,9 @@ using vn::protocol::Result;
 using vn::protocol::Status;
 
 inline constexpr std::size_t kDefaultBufferBytes = 128 * 1024;
+inline constexpr std::uint32_t kEventSync = 0xEDA1DA01u;
+inline constexpr std::size_t kEventHeaderBytes = 4 + 8 + 8 + 4 + 4;
+inline constexpr std::int32_t kMaxChannelLength = 999;  // LCM's reader refuses >= 1000
 // The writer reserves the file's blocks this far ahead (fallocate, size kept).
 inline constexpr std::int64_t kPreallocateBytes = 8 * 1024 * 1024;
 
@@ -61,8 +66,10 @@ class LcmLogReader {
 
  private:
   LcmLogReader(int fd, std::size_t buffer_bytes);
-  // Makes at least `n` bytes available from begin_; false at the end of the file.
-  bool fill(std::size_t n);
+  // Makes at least `n` bytes available from begin_; false at the end of the
+  // file.  Inline when they are there already (four calls per event).
+  bool fill(std::size_t n) { return end_ - begin_ >= n || refill(n); }
+  bool refill(std::size_t n);
 
   int fd_ = -1;
   std::vector<std::uint8_t> buffer_;
@@ -86,8 +93,24 @@ class LcmLogWriter {
   // event's header in the buffer (encode the message there), or nullptr when
   // write() would fail.  Nothing is written until commit(); another reserve()
   // or write() drops an uncommitted event.
-  std::uint8_t* reserve(std::string_view channel, std::int64_t timestamp, std::int32_t datalen);
-  void commit();
+  //
+  // The common case (room in the buffer) is inline: vn-estimator --log --out
+  // writes three events per IMU sample, and the call cost a third of it.
+  std::uint8_t* reserve(std::string_view channel, std::int64_t timestamp, std::int32_t datalen) {
+    reserved_ = 0;
+    const std::size_t total = kEventHeaderBytes + channel.size() + static_cast<std::size_t>(datalen);
+    if (fd_ < 0 || failed_ || channel.empty() || channel.size() > static_cast<std::size_t>(kMaxChannelLength) ||
+        datalen < 0 || buffer_.size() - used_ < total) {
+      return reserveSlow(channel, timestamp, datalen);
+    }
+    return putHeader(channel, timestamp, datalen, total);
+  }
+  void commit() {
+    if (reserved_ == 0) return;
+    used_ += reserved_;
+    reserved_ = 0;
+    ++count_;
+  }
   // Writes what is buffered now and keeps the file open, so a reader (or a
   // crash) sees every event committed so far; a live recorder calls it
   // periodically (vn-estimator --record: once a second).  Drops an
@@ -98,6 +121,29 @@ class LcmLogWriter {
 
  private:
   LcmLogWriter(int fd, std::size_t buffer_bytes);
+  // reserve() when it may fail or must flush first.
+  std::uint8_t* reserveSlow(std::string_view channel, std::int64_t timestamp, std::int32_t datalen);
+  // The event's header and channel at used_ (room for `total` bytes known).
+  std::uint8_t* putHeader(std::string_view channel, std::int64_t timestamp, std::int32_t datalen, std::size_t total) {
+    std::uint8_t* p = buffer_.data() + used_;
+    p = putBigEndian(p, kEventSync);
+    p = putBigEndian(p, static_cast<std::uint64_t>(count_));
+    p = putBigEndian(p, static_cast<std::uint64_t>(timestamp));
+    p = putBigEndian(p, static_cast<std::uint32_t>(channel.size()));
+    p = putBigEndian(p, static_cast<std::uint32_t>(datalen));
+    std::memcpy(p, channel.data(), channel.size());
+    reserved_ = total;
+    return p + channel.size();
+  }
+  template <typename U>
+  static std::uint8_t* putBigEndian(std::uint8_t* p, U v) {
+    if constexpr (std::endian::native == std::endian::little) {
+      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
+      if constexpr (sizeof(U) == 8) v = __builtin_bswap64(v);
+    }
+    std::memcpy(p, &v, sizeof v);
+    return p + sizeof v;
+  }
   bool flush();
   void preallocate(std::int64_t end);
 
