@@ -1,6 +1,8 @@
 #include "vn/nav/rotations.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -214,6 +216,106 @@ TEST(Rotations, YprFromDcmIsTheSinCosFormWithinRounding) {
   }
   for (int k = 0; k < 3; ++k) EXPECT_LE(worst[k], 4 * std::numeric_limits<double>::epsilon()) << k;
   std::printf("yprFromDcm vs the sin/cos form, %d attitudes: %d bit-identical; worst yaw %.3g, pitch %.3g, "
+              "roll %.3g rad\n",
+              n, identical, worst[0], worst[1], worst[2]);
+}
+
+// Distance in units in the last place between two finite doubles of the same
+// sign (zero counts as either).
+std::uint64_t ulpDistance(double a, double b) {
+  if (a == b) return 0;
+  if (std::signbit(a) != std::signbit(b)) return std::numeric_limits<std::uint64_t>::max();
+  std::int64_t ia, ib;
+  std::memcpy(&ia, &a, sizeof a);
+  std::memcpy(&ib, &b, sizeof b);
+  return static_cast<std::uint64_t>(ia > ib ? ia - ib : ib - ia);
+}
+
+// atan2Fast against glibc's atan2 (the reference): ratios over every octant,
+// magnitudes from 1e-300 to 1e300, the table's interval edges (t = (2k+1)/16)
+// and points (t = k/8), |y| = |x|, and the axes.  Designed to 2 ulp (one
+// rounding of the table value plus the series, the division, the fold about
+// pi/2 and pi); measured below.
+TEST(Rotations, Atan2FastIsLibmsWithin2Ulp) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), log_mag(-300.0, 300.0);
+  std::uint64_t worst = 0;
+  std::size_t n = 0, identical = 0;
+  auto check = [&](double y, double x) {
+    const double fast = atan2Fast(y, x), libm = std::atan2(y, x);
+    const std::uint64_t d = ulpDistance(fast, libm);
+    ++n;
+    identical += d == 0;
+    worst = std::max(worst, d);
+    EXPECT_LE(d, 2u) << "atan2(" << y << ", " << x << ") = " << libm << ", fast " << fast;
+  };
+  for (int i = 0; i < 400000; ++i) check(unit(rng), unit(rng));
+  for (int i = 0; i < 100000; ++i) {
+    const double scale = std::pow(10.0, log_mag(rng));
+    check(unit(rng) * scale, unit(rng) * std::pow(10.0, log_mag(rng)));
+    check(unit(rng) * scale, unit(rng) * scale);
+  }
+  for (int k = 0; k <= 16; ++k) {
+    const double t = k / 16.0;
+    for (double e : {-4e-16, -1e-16, 0.0, 1e-16, 4e-16}) {
+      for (double sy : {1.0, -1.0}) {
+        for (double sx : {1.0, -1.0}) {
+          check(sy * (t + e), sx * 1.0);
+          check(sy * 1.0, sx * (t + e));
+        }
+      }
+    }
+  }
+  for (double v : {1.0, 1e-310, 3.0, 1e300}) {
+    check(v, v), check(-v, v), check(v, -v), check(-v, -v);
+    check(0.0, v), check(-0.0, v), check(0.0, -v), check(-0.0, -v), check(v, 0.0), check(-v, -0.0);
+  }
+  std::printf("atan2Fast vs atan2, %zu arguments: %zu bit-identical, worst %llu ulp\n", n, identical,
+              static_cast<unsigned long long>(worst));
+}
+
+// Zeros, infinities and NaN are std::atan2's own results, bit for bit.
+TEST(Rotations, Atan2FastSpecialArgumentsAreLibms) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (double y : {0.0, -0.0, 1.0, -1.0, inf, -inf, nan}) {
+    for (double x : {0.0, -0.0, 1.0, -1.0, inf, -inf, nan}) {
+      const double fast = atan2Fast(y, x), libm = std::atan2(y, x);
+      if (std::isnan(libm)) {
+        EXPECT_TRUE(std::isnan(fast)) << y << ", " << x;
+      } else {
+        EXPECT_TRUE(sameBits(fast, libm)) << y << ", " << x << ": " << fast << " vs " << libm;
+      }
+    }
+  }
+}
+
+// The output solution's YPR (yprFromDcmFast) against yprFromDcm on the
+// attitudes of YprFromDcmIsTheSinCosFormWithinRounding: each angle a few ulp
+// of atan2 apart (2 ulp of pi is 4 eps), the same everywhere else.
+TEST(Rotations, YprFromDcmFastIsYprFromDcmWithinRounding) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  std::uniform_real_distribution<double> log_off(-9.7, -1.0), log_off_locked(-13.0, -10.3);
+  double worst[3] = {0, 0, 0};
+  int identical = 0, n = 0;
+  auto check = [&](const Eigen::Vector3d& e) {
+    const Eigen::Matrix3d C_bn = quaternionFromYpr(e).normalized().toRotationMatrix().transpose();
+    const Eigen::Vector3d fast = yprFromDcmFast(C_bn), libm = yprFromDcm(C_bn);
+    ++n;
+    identical += sameBits(fast.x(), libm.x()) && sameBits(fast.y(), libm.y()) && sameBits(fast.z(), libm.z());
+    for (int k = 0; k < 3; ++k) worst[k] = std::max(worst[k], std::abs(wrapPi(fast[k] - libm[k])));
+  };
+  for (int i = 0; i < 100000; ++i) check({u(rng), u(rng) / 2, u(rng)});
+  for (int i = 0; i < 100000; ++i) {
+    const double off = std::pow(10.0, log_off(rng));
+    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
+  }
+  for (int i = 0; i < 10000; ++i) {
+    const double off = std::pow(10.0, log_off_locked(rng));
+    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_LE(worst[k], 4 * std::numeric_limits<double>::epsilon()) << k;
+  std::printf("yprFromDcmFast vs yprFromDcm, %d attitudes: %d bit-identical; worst yaw %.3g, pitch %.3g, "
               "roll %.3g rad\n",
               n, identical, worst[0], worst[1], worst[2]);
 }

@@ -1017,7 +1017,7 @@ class InsNavigator final : public Navigator {
     s.valid = true;
     s.q_nb = (blend_q_ * x_.q_nb).normalized();
     s.C_bn = s.q_nb.toRotationMatrix().transpose();
-    s.ypr = yprFromDcm(s.C_bn);
+    s.ypr = yprFromDcmFast(s.C_bn);
     s.latitude = x_.latitude;
     s.longitude = x_.longitude;
     s.height = x_.height;

@@ -1,6 +1,8 @@
 #include "vn/nav/rotations.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -59,27 +61,89 @@ Eigen::Matrix3d dcmFromYpr(const Eigen::Vector3d& ypr) {
   return C_bn;
 }
 
-Eigen::Vector3d yprFromDcm(const Eigen::Matrix3d& C_bn) {
+namespace {
+
+// atan2Fast's body, inline into yprFromDcmFast.
+[[gnu::always_inline]] inline double atan2Inline(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  // One sum finds NaN, infinities and (0, 0): those (and a sum that
+  // overflows, still correct) go to libm.
+  const double sum = ax + ay;
+  if (!(sum <= std::numeric_limits<double>::max()) || sum == 0.0) return std::atan2(y, x);
+  const double num = std::min(ax, ay), den = std::max(ax, ay);
+  // atan(k / 8) as the double nearest plus the rest (mpmath, 50 digits).
+  static constexpr double kAtanHi[9] = {0.0,
+                                        0.12435499454676144,
+                                        0.24497866312686414,
+                                        0.35877067027057225,
+                                        0.4636476090008061,
+                                        0.5585993153435624,
+                                        0.6435011087932844,
+                                        0.7188299996216245,
+                                        0.7853981633974483};
+  static constexpr double kAtanLo[9] = {0.0,
+                                        -3.1253241424539383e-18,
+                                        1.0698755618734451e-17,
+                                        -2.4623815582638635e-17,
+                                        2.2698777452961687e-17,
+                                        -5.4556305485916264e-18,
+                                        1.5834785051444286e-17,
+                                        -2.1478388444456983e-17,
+                                        3.061616997868383e-17};
+  constexpr double kPiHi = 3.141592653589793, kPiLo = 1.2246467991473532e-16;
+  constexpr double kHalfPiHi = 1.5707963267948966, kHalfPiLo = 6.123233995736766e-17;
+  // t = tan of the angle folded into [0, pi/4]; atan(t) = atan(c) + atan(u)
+  // with c = k/8 the nearest eighth and u = (t - c) / (1 + t c), |u| <= 1/16:
+  // the series of atan(u) to u^13 leaves u^15/15, below 1e-18 relative.
+  const bool swap = ay > ax;
+  const double t = num / den;
+  const int k = static_cast<int>(t * 8.0 + 0.5);
+  const double c = static_cast<double>(k) * 0.125;
+  const double u = (t - c) / (1.0 + t * c);
+  const double z = u * u;
+  const double series =
+      z * (-1.0 / 3.0 + z * (1.0 / 5.0 + z * (-1.0 / 7.0 + z * (1.0 / 9.0 + z * (-1.0 / 11.0 + z * (1.0 / 13.0))))));
+  double r = kAtanHi[k] + (kAtanLo[k] + (u + u * series));
+  if (swap) r = (kHalfPiHi - r) + kHalfPiLo;
+  if (x < 0.0) r = (kPiHi - r) + kPiLo;
+  return std::signbit(y) ? -r : r;
+}
+
+
+// yprFromDcm's arithmetic with the atan2 given.
+template <double (*Atan2)(double, double)>
+Eigen::Vector3d yprFromDcmWith(const Eigen::Matrix3d& C_bn) {
   // Rows 2 and 3 of a rotation are unit vectors, so the square root cannot
   // overflow or underflow: hypot's scaling is not needed.
   const double cos_pitch = std::sqrt(C_bn(1, 2) * C_bn(1, 2) + C_bn(2, 2) * C_bn(2, 2));
-  const double pitch = std::atan2(-C_bn(0, 2), cos_pitch);
+  const double pitch = Atan2(-C_bn(0, 2), cos_pitch);
   // Yaw from rows 2 and 3 combined with the roll:
   //   sin(roll) C31 - cos(roll) C21 = sin(yaw),  cos(roll) C22 - sin(roll) C32 = cos(yaw)
   // for every pitch, so yaw stays consistent with roll even at gimbal lock
   // instead of being read from the vanishing first row.
   if (cos_pitch < kGimbalLockCosPitch) {
     // Roll 0: sin 0 = 0, cos 0 = 1.
-    return {wrapPi(std::atan2(-C_bn(1, 0), C_bn(1, 1))), pitch, 0.0};
+    return {wrapPi(Atan2(-C_bn(1, 0), C_bn(1, 1))), pitch, 0.0};
   }
   // Otherwise (sin(roll), cos(roll)) = (C23, C33) / cos_pitch; atan2 does not
   // see the common positive factor, so yaw needs neither the division nor a
   // sin/cos of the roll.
-  const double roll = std::atan2(C_bn(1, 2), C_bn(2, 2));
-  const double yaw = std::atan2(C_bn(1, 2) * C_bn(2, 0) - C_bn(2, 2) * C_bn(1, 0),
-                                C_bn(2, 2) * C_bn(1, 1) - C_bn(1, 2) * C_bn(2, 1));
+  const double roll = Atan2(C_bn(1, 2), C_bn(2, 2));
+  const double yaw = Atan2(C_bn(1, 2) * C_bn(2, 0) - C_bn(2, 2) * C_bn(1, 0),
+                           C_bn(2, 2) * C_bn(1, 1) - C_bn(1, 2) * C_bn(2, 1));
   return {wrapPi(yaw), pitch, wrapPi(roll)};
 }
+
+double libmAtan2(double y, double x) { return std::atan2(y, x); }
+[[gnu::always_inline]] inline double inlineAtan2(double y, double x) { return atan2Inline(y, x); }
+
+}  // namespace
+
+double atan2Fast(double y, double x) { return atan2Inline(y, x); }
+
+Eigen::Vector3d yprFromDcm(const Eigen::Matrix3d& C_bn) { return yprFromDcmWith<&libmAtan2>(C_bn); }
+
+Eigen::Vector3d yprFromDcmFast(const Eigen::Matrix3d& C_bn) { return yprFromDcmWith<&inlineAtan2>(C_bn); }
 
 Eigen::Quaterniond quaternionFromYpr(const Eigen::Vector3d& ypr) {
   const double cy = std::cos(ypr.x() / 2), sy = std::sin(ypr.x() / 2);

@@ -34,6 +34,15 @@ Eigen::Matrix3d dcmFromYpr(const Eigen::Vector3d& ypr);
 // down) is defined: roll is reported as 0 and yaw carries the whole rotation.
 // Away from lock every returned triple rebuilds C_bn to rounding.
 Eigen::Vector3d yprFromDcm(const Eigen::Matrix3d& C_bn);
+// yprFromDcm with atan2Fast for libm's atan2: within a few ulp of it
+// (Rotations.YprFromDcmFastIsYprFromDcmWithinRounding).  The navigator's
+// output solution takes it (three atan2 per sample at 800 Hz were a twentieth
+// of vn-estimator --log --out); the filter's own arithmetic keeps yprFromDcm.
+Eigen::Vector3d yprFromDcmFast(const Eigen::Matrix3d& C_bn);
+// atan2(y, x) within 2 ulp for finite arguments, not both zero (those, with
+// infinities and NaN, are std::atan2's): a table of atan(k/8) and a short
+// series, about a third of glibc's instructions (Rotations.Atan2Fast*).
+double atan2Fast(double y, double x);
 
 Eigen::Quaterniond quaternionFromYpr(const Eigen::Vector3d& ypr);
 Eigen::Vector3d yprFromQuaternion(const Eigen::Quaterniond& q_nb);
