@@ -163,14 +163,6 @@ std::uint8_t* LcmLogWriter::reserveSlow(std::string_view channel, std::int64_t t
   return putHeader(channel, timestamp, datalen, total);
 }
 
-bool LcmLogWriter::write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen) {
-  std::uint8_t* p = reserve(channel, timestamp, datalen);
-  if (p == nullptr) return false;
-  if (datalen > 0) std::memcpy(p, data, static_cast<std::size_t>(datalen));
-  commit();
-  return true;
-}
-
 bool LcmLogWriter::flushNow() {
   reserved_ = 0;
   if (fd_ < 0) return !failed_;

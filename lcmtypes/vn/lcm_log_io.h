@@ -88,7 +88,13 @@ class LcmLogWriter {
 
   // Appends one event (event number: the count written so far).  False when
   // the channel length is outside 1..999 or a write failed.
-  bool write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen);
+  bool write(std::string_view channel, std::int64_t timestamp, const void* data, std::int32_t datalen) {
+    std::uint8_t* p = reserve(channel, timestamp, datalen);
+    if (p == nullptr) return false;
+    if (datalen > 0) std::memcpy(p, data, static_cast<std::size_t>(datalen));
+    commit();
+    return true;
+  }
   // The same without a copy: room for `datalen` bytes of data right after the
   // event's header in the buffer (encode the message there), or nullptr when
   // write() would fail.  Nothing is written until commit(); another reserve()
