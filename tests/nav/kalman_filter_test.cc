@@ -3,6 +3,8 @@
 // Mahalanobis distance is the chi-square statistic.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -148,6 +150,92 @@ TEST(KalmanFilter, MahalanobisDistanceIsTheChiSquareStatistic) {
   R << 5.0;
   // S = 4 + 5 = 9, d2 = 9 / 9 = 1.
   EXPECT_NEAR(kf.mahalanobis2(H, dz, R), 1.0, 1e-12);
+}
+
+// The gated update (the navigator's one call per measurement) against the
+// gate and update() it replaces: a GNSS-like H (position and attitude
+// columns) or a dense random one, M = 3 and M = 1.
+template <int M>
+Eigen::Matrix<double, M, ekf::kStates> randomMeasurementMatrix(std::mt19937_64& rng, bool gnss_like) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Matrix<double, M, ekf::kStates> H = Eigen::Matrix<double, M, ekf::kStates>::Zero();
+  for (int i = 0; i < M; ++i) {
+    if (gnss_like) {
+      H(i, ekf::kPos + i) = 1.0;
+      for (int j = 0; j < 3; ++j) H(i, ekf::kAtt + j) = 0.5 * n(rng);
+    } else {
+      for (int j = 0; j < ekf::kStates; ++j) H(i, j) = n(rng);
+    }
+  }
+  return H;
+}
+
+bool sameBits(const NavFilter::Matrix& a, const NavFilter::Matrix& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+bool sameBits(const NavFilter::Vector& a, const NavFilter::Vector& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+template <int M>
+void expectAcceptedEqualsUpdate(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    NavFilter gated, plain;
+    gated.covariance() = plain.covariance() = randomNavCovariance(rng);
+    const auto H = randomMeasurementMatrix<M>(rng, trial % 2 == 0);
+    Eigen::Matrix<double, M, 1> dz;
+    for (int i = 0; i < M; ++i) dz(i) = n(rng);
+    const Eigen::Matrix<double, M, M> R = Eigen::Matrix<double, M, M>::Identity() * (0.1 + trial * 0.02);
+    const double d2 = plain.mahalanobis2(H, dz, R);
+    ASSERT_GE(d2, 0.0) << trial;
+    NavFilter::Vector dx_gated = NavFilter::Vector::Zero(), dx_plain = NavFilter::Vector::Zero();
+    // The gate just above the distance: accepted, with every bit of update().
+    ASSERT_TRUE(gated.gatedUpdate(H, dz, R, std::nextafter(d2, 1e300), dx_gated)) << trial;
+    ASSERT_TRUE(plain.update(H, dz, R, dx_plain)) << trial;
+    EXPECT_TRUE(sameBits(gated.covariance(), plain.covariance())) << "M " << M << " trial " << trial;
+    EXPECT_TRUE(sameBits(dx_gated, dx_plain)) << "M " << M << " trial " << trial;
+  }
+}
+
+TEST(KalmanFilter, AcceptedGatedUpdateEqualsUpdateToTheBit) {
+  expectAcceptedEqualsUpdate<3>(11);
+  expectAcceptedEqualsUpdate<1>(12);
+}
+
+template <int M>
+void expectRefusalLeavesTheFilterUntouched(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    NavFilter kf;
+    kf.covariance() = randomNavCovariance(rng);
+    const NavFilter::Matrix P0 = kf.covariance();
+    const auto H = randomMeasurementMatrix<M>(rng, trial % 2 == 0);
+    Eigen::Matrix<double, M, 1> dz;
+    for (int i = 0; i < M; ++i) dz(i) = n(rng);
+    const Eigen::Matrix<double, M, M> R = Eigen::Matrix<double, M, M>::Identity() * 0.3;
+    const NavFilter::Vector sentinel = NavFilter::Vector::Constant(-7.0);
+    NavFilter::Vector dx = sentinel;
+    // The gate at the distance itself: refused (the distance must be below it).
+    const double d2 = kf.mahalanobis2(H, dz, R);
+    ASSERT_GT(d2, 0.0) << trial;
+    EXPECT_FALSE(kf.gatedUpdate(H, dz, R, d2, dx)) << trial;
+    EXPECT_TRUE(sameBits(kf.covariance(), P0)) << "M " << M << " trial " << trial;
+    EXPECT_TRUE(sameBits(dx, sentinel)) << "M " << M << " trial " << trial;
+    // An innovation covariance that is not positive definite: refused whatever the gate.
+    const Eigen::Matrix<double, M, M> R_bad = -Eigen::Matrix<double, M, M>::Identity() * (1e3 * P0.cwiseAbs().maxCoeff() + 1.0);
+    ASSERT_LT(kf.mahalanobis2(H, dz, R_bad), 0.0) << trial;
+    EXPECT_FALSE(kf.gatedUpdate(H, dz, R_bad, 1e300, dx)) << trial;
+    EXPECT_TRUE(sameBits(kf.covariance(), P0)) << "M " << M << " trial " << trial;
+    EXPECT_TRUE(sameBits(dx, sentinel)) << "M " << M << " trial " << trial;
+  }
+}
+
+TEST(KalmanFilter, RefusedGatedUpdateLeavesPAndTheEstimateUntouched) {
+  expectRefusalLeavesTheFilterUntouched<3>(13);
+  expectRefusalLeavesTheFilterUntouched<1>(14);
 }
 
 TEST(KalmanFilter, ConditioningFloorsTheDiagonalAndRemovesNaN) {

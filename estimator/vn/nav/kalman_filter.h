@@ -64,14 +64,9 @@ class KalmanFilter {
   template <int M>
   double mahalanobis2(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
                       const Eigen::Matrix<double, M, M>& R) const {
-    // Coefficient-wise products, as in update(): with N = 25 the plain
-    // product would go through the blocked GEMM and its packing.
-    const Eigen::Matrix<double, N, M> PHt = P_.lazyProduct(H.transpose());
-    Eigen::Matrix<double, M, M> S = R;
-    S.noalias() += H.lazyProduct(PHt);
-    const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
-    if (llt.info() != Eigen::Success) return -1.0;
-    return dz.dot(llt.solve(dz));
+    const Innovation<M> in(P_, H, R);
+    if (!in.positiveDefinite()) return -1.0;
+    return in.distance2(dz);
   }
 
   // dz = h(x_hat) - z ~ H dx + v, v ~ N(0, R).  Writes the error estimate dx
@@ -81,29 +76,29 @@ class KalmanFilter {
   template <int M>
   bool update(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
               const Eigen::Matrix<double, M, M>& R, Vector& dx) {
-    const Eigen::Matrix<double, N, M> PHt = P_.lazyProduct(H.transpose());
-    Eigen::Matrix<double, M, M> S = R;
-    S.noalias() += H.lazyProduct(PHt);
-    const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
-    if (llt.info() != Eigen::Success) return false;
-    const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
-    dx.noalias() = K.lazyProduct(dz);
-    // The Joseph form (I - K H) P (I - K H)^T + K R K^T, expanded (P is
-    // symmetric, S = H P H^T + R):
-    //   P - K (P H^T)^T - (P H^T) K^T + K S K^T = P + K W - (P H^T) K^T,
-    //   W = S K^T - (P H^T)^T.
-    // The same algebra for any K (not the short form P - K H P, which holds
-    // only for the optimal gain), in one N x 2M x N product [K, P H^T] *
-    // [W; -K^T] instead of three N x M x N ones and two copies of P.
-    Eigen::Matrix<double, N, 2 * M> L;
-    L.template leftCols<M>() = K;
-    L.template rightCols<M>() = PHt;
-    Eigen::Matrix<double, 2 * M, N> Rt;
-    Rt.template topRows<M>().noalias() = S.lazyProduct(K.transpose());
-    Rt.template topRows<M>() -= PHt.transpose();
-    Rt.template bottomRows<M>() = -K.transpose();
-    P_.noalias() += L.lazyProduct(Rt);
-    condition();
+    const Innovation<M> in(P_, H, R);
+    if (!in.positiveDefinite()) return false;
+    apply(in, dz, dx);
+    return true;
+  }
+
+  // The chi-square gate and the update in one: P H^T, S and its Cholesky
+  // factor are formed once, for the distance and then for the gain (the gate
+  // followed by update() formed them twice; same arithmetic, same bits).
+  // False, with P and dx untouched, when S is not positive definite or the
+  // squared Mahalanobis distance is >= gate (or below zero).  A NaN distance (a non-finite
+  // dz) is not refused, as with mahalanobis2() then update(): P takes the
+  // update (the gain does not depend on dz) and dx is NaN, which the caller
+  // checks before feeding it back.
+  template <int M>
+  bool gatedUpdate(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
+                   const Eigen::Matrix<double, M, M>& R, double gate, Vector& dx) {
+    const Innovation<M> in(P_, H, R);
+    if (!in.positiveDefinite()) return false;
+    // A rounded distance below zero is refused, as the navigator's gate did.
+    const double d2 = in.distance2(dz);
+    if (d2 < 0.0 || d2 >= gate) return false;
+    apply(in, dz, dx);
     return true;
   }
 
@@ -137,6 +132,50 @@ class KalmanFilter {
   }
 
  private:
+  // What the gate and the update share: P H^T, S = H P H^T + R and S's
+  // Cholesky factor.
+  template <int M>
+  struct Innovation {
+    Innovation(const Matrix& P, const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, M>& R)
+        // Coefficient-wise products: with N = 25 the plain product would go
+        // through the blocked GEMM and its packing.
+        : PHt(P.lazyProduct(H.transpose())), S(R) {
+      S.noalias() += H.lazyProduct(PHt);
+      llt.compute(S);
+    }
+    bool positiveDefinite() const { return llt.info() == Eigen::Success; }
+    double distance2(const Eigen::Matrix<double, M, 1>& dz) const { return dz.dot(llt.solve(dz)); }
+
+    Eigen::Matrix<double, N, M> PHt;
+    Eigen::Matrix<double, M, M> S;
+    Eigen::LLT<Eigen::Matrix<double, M, M>> llt;
+  };
+
+  // The gain, the error estimate and the Joseph-form P of an innovation whose
+  // S is positive definite.
+  template <int M>
+  void apply(const Innovation<M>& in, const Eigen::Matrix<double, M, 1>& dz, Vector& dx) {
+    const Eigen::Matrix<double, N, M>& PHt = in.PHt;
+    const Eigen::Matrix<double, N, M> K = in.llt.solve(PHt.transpose()).transpose();
+    dx.noalias() = K.lazyProduct(dz);
+    // The Joseph form (I - K H) P (I - K H)^T + K R K^T, expanded (P is
+    // symmetric, S = H P H^T + R):
+    //   P - K (P H^T)^T - (P H^T) K^T + K S K^T = P + K W - (P H^T) K^T,
+    //   W = S K^T - (P H^T)^T.
+    // The same algebra for any K (not the short form P - K H P, which holds
+    // only for the optimal gain), in one N x 2M x N product [K, P H^T] *
+    // [W; -K^T] instead of three N x M x N ones and two copies of P.
+    Eigen::Matrix<double, N, 2 * M> L;
+    L.template leftCols<M>() = K;
+    L.template rightCols<M>() = PHt;
+    Eigen::Matrix<double, 2 * M, N> Rt;
+    Rt.template topRows<M>().noalias() = in.S.lazyProduct(K.transpose());
+    Rt.template topRows<M>() -= PHt.transpose();
+    Rt.template bottomRows<M>() = -K.transpose();
+    P_.noalias() += L.lazyProduct(Rt);
+    condition();
+  }
+
   Matrix P_ = Matrix::Identity();
   Matrix tmp_;  // predict()'s Phi P
   Vector floor_ = Vector::Constant(0.0);

@@ -726,27 +726,21 @@ class InsNavigator final : public Navigator {
   }
 
   // The chi-square gate every measurement passes before it is applied: its
-  // innovation's squared Mahalanobis distance must be below `gate` (a
-  // negative distance means the innovation covariance was not positive
-  // definite: refused too).  True when the update was applied.
+  // innovation's squared Mahalanobis distance must be below `gate` (an
+  // innovation covariance that is not positive definite is refused too).
+  // One call of the filter gates and updates (P H^T, S and its factor formed
+  // once).  True when the update was applied.
   template <int M>
   bool gatedUpdate(const Measurement<M>& m, double gate) {
-    const double d2 = kf_.mahalanobis2(m.H, m.dz, m.R);
-    if (d2 < 0.0 || d2 >= gate) return false;
-    applyUpdate(m);
-    return true;
-  }
-
-  template <int M>
-  void applyUpdate(const Measurement<M>& m) {
     ErrorVector dx;
-    if (!kf_.update(m.H, m.dz, m.R, dx)) return;
+    if (!kf_.gatedUpdate(m.H, m.dz, m.R, gate, dx)) return false;
     if (!dx.allFinite()) {
       if (observer_ != nullptr) observer_->onRestart();  // P changed without a correction
-      return;
+      return true;
     }
     feedback(dx);
     if (observer_ != nullptr) observer_->onUpdate(x_.time, dx, kf_.covariance());
+    return true;
   }
 
   // Closes the loop: the error estimate moves into the nominal state.
