@@ -204,8 +204,9 @@ void logFile(benchmark::State& state) { processLogRuns(state, inputs(), false); 
 BENCHMARK(logFile)->Unit(benchmark::kMillisecond);
 
 // `--log` and `--log --out` with the covariance propagated every 40 ms / 100 ms
-// (navigator.covariance_interval; the default is 40 ms): the accuracy cost
-// of the coarser step is in docs/estimator-speed.md (session 5).
+// (navigator.covariance_interval; the default was 40 ms, 200 ms since
+// session 10): the accuracy cost of the coarser step is in
+// docs/estimator-speed.md (session 5) and docs/ins-accuracy.md (session 10).
 void logFileCovarianceInterval(benchmark::State& state) {
   vn::estimator::EstimatorConfig config;
   config.navigator.covariance_interval = static_cast<double>(state.range(0)) * 1e-3;

@@ -75,7 +75,8 @@ Result<std::vector<I2navNavRecord>> runEstimator(const std::string& dir, const s
 // 0.110 m/s, roll 0.074, pitch 0.087, heading 0.34 deg RMS against
 // 0.35/0.35/0.04/0.02/0.02/0.15.  Run with --gtest_also_run_disabled_tests.
 // Re-measured in sessions 3 and 4 with the same figures (session 4: 0.524 m,
-// 0.328 m, 0.1095 m/s, 0.074 / 0.087 / 0.339 deg).  Why positions only fall
+// 0.328 m, 0.1095 m/s, 0.074 / 0.087 / 0.339 deg; session 10 with the 0.2 s
+// covariance step: heading 0.3388 instead of 0.3387 deg, the rest the same).  Why positions only fall
 // short: tests/nav/positions_only_bound_test.cc -- with 1.5 m fixes at 5 Hz a
 // forward filter on a VN-200-class gyro cannot do better than about 0.51 m /
 // 0.092 m/s horizontal (gravity turns the gyro drift into horizontal
@@ -109,7 +110,8 @@ TEST(I2navAccuracy, DISABLED_DriveFromIncrementsAndPositionsOnlyMeetsTheIssueTar
 // the forward-filter bound (tests/nav/positions_only_bound_test.cc) does not
 // limit.  Measured (session 4): horizontal 0.203 m, vertical 0.158 m,
 // horizontal velocity 0.0193 m/s, roll 0.052, pitch 0.0095, heading
-// 0.140 deg: every target but roll.  Roll is the accelerometer-misalignment
+// 0.140 deg: every target but roll (session 10, covariance step 0.2 s
+// instead of 0.04 s: velocity 0.0194 m/s, the rest unchanged).  Roll is the accelerometer-misalignment
 // offset of the drive (ins_accuracy_test.cc), which smoothing cannot remove.
 // The test below asserts the five met; this one all six (DISABLED until roll is met).
 struct SmoothedRun {

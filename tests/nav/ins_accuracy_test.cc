@@ -349,6 +349,10 @@ TEST(InsAccuracy, DISABLED_ErrorBudgetOutagesBySeedAndInRunBias) {
 // navigator option accel_misalignment_sigma 0.03 deg): NEES inside pos / vel
 // / att 0.96 / 0.96 / 0.93, 1.00 / 0.96 / 0.94, 0.95 / 0.98 / 0.99; without
 // it seed 1's attitude was inside 0.74 of the run (0.25 above), seed 3 0.95.
+// Session 10, covariance step 0.2 s (was 0.04 s): seed 1 0.963 / 0.954 /
+// 0.931 (was 0.956 velocity, 0.929 attitude), seed 2 0.996 / 0.959 / 0.939
+// (unchanged), seed 3 0.952 / 0.982 / 0.991 (was 0.953 / 0.981); without
+// the consider term seed 1's attitude 0.733 (was 0.736).
 TEST(InsAccuracy, DriveFilterIsConsistent) {
   for (std::uint64_t seed : {1, 2, 3}) {
     const auto c = config(driveYaml(240.0, seed));
@@ -431,7 +435,8 @@ TEST(InsAccuracy, DISABLED_DriveConsiderSigmaSweep) {
 // off), which 0.3 m/s could not see -- vn-sim's body vertical velocity is
 // 0.01 m/s RMS at steady speed and speed x 0.3 deg x forward acceleration
 // (up to 0.35 m/s) in squat and dive, so a tight sigma needs that term.
-// Without the constraint: 8.84, 2.84, 5.64, 3.67, 3.34, 7.27 m, not met: the
+// Without the constraint: 8.85 (8.84 with the 0.04 s covariance step), 2.84,
+// 5.64, 3.67, 3.34, 7.27 m, not met: the
 // error budget (DISABLED_ErrorBudgetOutagesBySource) puts it on the
 // simulated in-run biases (seed 3 with them zero: the second outage 2.70 m,
 // the first 4.27 instead of 2.54), which no forward filter predicts over 30 s.
@@ -490,7 +495,8 @@ TEST(InsAccuracy, DISABLED_ThirtySecondOutagesWithTheZeroVelocityUpdate) {
 // and the navigator, which must also learn heading and the constants, is at
 // 1.20 x / 1.25 x that.  Checked, not the cause: Q (the sim's densities and
 // bias drive, scaled by the elapsed time; covariance_interval 5 ms: no
-// change), R (the 1.5/3 m vn-sim draws, white), the gate (x60: no change),
+// change, nor 0.2 s, the default since session 10: heading 0.42397 ->
+// 0.42401 deg, the rest within 0.01 %), R (the 1.5/3 m vn-sim draws, white), the gate (x60: no change),
 // the lever arm (0 here), adaptive R (none for GNSS), the fix timing (a fitted
 // time offset of 2.8 ms explains 1.6 % of the squared error), and no single
 // simulated IMU error (each set to zero: 0.54-0.63 m; the gyro in-run bias,

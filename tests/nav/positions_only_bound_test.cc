@@ -90,7 +90,7 @@ ChainBound chainSteadyState(const ChainNoise& n, double sigma_r, double interval
 // Checked and not the cause: the filter's Q is the sim's (same densities, the
 // bias drive 2 sigma^2/T of its Gauss-Markov, Qd = Qc T over the elapsed time
 // of the 200 Hz increments; covariance_interval 0.005 instead of 0.02 s: no
-// change); R is the receiver's 1.5/1.5/3 m, what vn-sim draws (white:
+// change, nor 0.2 s, the default since session 10); R is the receiver's 1.5/1.5/3 m, what vn-sim draws (white:
 // correlation time 1 ms); the gate (x60) changes nothing; the lever arm is 0
 // in this drive; there is no adaptive GNSS R; a time offset explains 1.6 % of
 // the squared error (regression of the error on the true velocity: 2.8 ms).

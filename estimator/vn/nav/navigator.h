@@ -48,11 +48,19 @@ struct NavigatorOptions {
   // part of it (drive seed 1's roll offset is 0.56 x -S_a(2,1)), and with
   // 0.05 seed 2's attitude NEES is below its 95 % interval 13 % of the run;
   // picked on drive seeds 1-3 (inside 0.93 / 0.94 / 0.99), held out 4-6:
-  // 0.92 / 0.87 / 0.90 (with 0.05: 0.93 / 0.99 / 0.98; ins_accuracy_test,
+  // 0.92 / 0.87 / 0.89 (0.90 with the 0.04 s covariance step; with 0.05:
+  // 0.93 / 0.99 / 0.98, 0.04 s step; ins_accuracy_test,
   // DISABLED_DriveConsiderSigmaSweep, DISABLED_DriveConsistencyBySeed...).
   double accel_misalignment_sigma = 0.03;   // deg
   bool increments_coning_corrected = true;  // false: form the two-sample coning/sculling corrections
-  double covariance_interval = 0.04;        // s between covariance propagations (and always before an update)
+  // s: the longest covariance propagation step.  P is always propagated
+  // before an update (GNSS, baro, mag, land-vehicle, zero velocity), so with
+  // the baro at 10 Hz and GNSS at 5 Hz this only bounds the step where no
+  // aiding comes.  0.2 s (was 0.04 s): 1942 -> 903 steps on the offline
+  // bench's drive (65 s log), 370.1 -> 327.8 M instructions under callgrind;
+  // every issue-5 accuracy figure within 0.03 %, NEES fractions within
+  // 0.004 (docs/ins-accuracy.md, "The covariance step's rate").
+  double covariance_interval = 0.2;
 
   // GNSS.
   double gnss_position_sigma_floor = 0.1;   // m: the receiver's claimed sigma is never taken below this
