@@ -388,11 +388,12 @@ TEST(VnReportProgram, WritesPageAndPrintsAccuracy) {
   int status = -1;
   const std::string out = reportOnSyntheticLog(dir, &status);
   ASSERT_EQ(status, 0) << out;
-  // 1 m north, nothing else: horizontal RMS and max 1 m, yaw 0.5 deg, all within 3 sigma = 6 m.
+  // 1 m north, nothing else: horizontal RMS and max 1 m, no velocity error (3-D and horizontal),
+  // yaw 0.5 deg, all within 3 sigma = 6 m.
   EXPECT_NE(out.find("vn-estimator (INS_STATE)"), std::string::npos) << out;
   const auto row = out.substr(out.find("vn-estimator (INS_STATE)"));
   EXPECT_NE(row.find(" 501 "), std::string::npos) << row;
-  EXPECT_NE(row.find("    1.000     1.000     0.000     0.000    0.500"), std::string::npos) << row;
+  EXPECT_NE(row.find("    1.000     1.000     0.000     0.000     0.000    0.500"), std::string::npos) << row;
   EXPECT_NE(row.find("100.0"), std::string::npos) << row;
   EXPECT_NE(out.find("report: " + (dir / "rep" / "index.html").string()), std::string::npos) << out;
 
