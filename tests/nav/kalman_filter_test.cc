@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -228,6 +229,13 @@ void expectRefusalLeavesTheFilterUntouched(std::uint64_t seed) {
     const Eigen::Matrix<double, M, M> R_bad = -Eigen::Matrix<double, M, M>::Identity() * (1e3 * P0.cwiseAbs().maxCoeff() + 1.0);
     ASSERT_LT(kf.mahalanobis2(H, dz, R_bad), 0.0) << trial;
     EXPECT_FALSE(kf.gatedUpdate(H, dz, R_bad, 1e300, dx)) << trial;
+    EXPECT_TRUE(sameBits(kf.covariance(), P0)) << "M " << M << " trial " << trial;
+    EXPECT_TRUE(sameBits(dx, sentinel)) << "M " << M << " trial " << trial;
+    // A non-finite innovation (its distance NaN): refused whatever the gate,
+    // P not reduced for a correction that could not be applied.
+    Eigen::Matrix<double, M, 1> dz_nan = dz;
+    dz_nan(trial % M) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(kf.gatedUpdate(H, dz_nan, R, 1e300, dx)) << trial;
     EXPECT_TRUE(sameBits(kf.covariance(), P0)) << "M " << M << " trial " << trial;
     EXPECT_TRUE(sameBits(dx, sentinel)) << "M " << M << " trial " << trial;
   }

@@ -86,18 +86,17 @@ class KalmanFilter {
   // factor are formed once, for the distance and then for the gain (the gate
   // followed by update() formed them twice; same arithmetic, same bits).
   // False, with P and dx untouched, when S is not positive definite or the
-  // squared Mahalanobis distance is >= gate (or below zero).  A NaN distance (a non-finite
-  // dz) is not refused, as with mahalanobis2() then update(): P takes the
-  // update (the gain does not depend on dz) and dx is NaN, which the caller
-  // checks before feeding it back.
+  // squared Mahalanobis distance is not in [0, gate): a rounded distance
+  // below zero, or a NaN one (a non-finite dz), is refused too.  (The gate
+  // followed by update() let a NaN distance through: P took an update whose
+  // correction was then thrown away.)
   template <int M>
   bool gatedUpdate(const Eigen::Matrix<double, M, N>& H, const Eigen::Matrix<double, M, 1>& dz,
                    const Eigen::Matrix<double, M, M>& R, double gate, Vector& dx) {
     const Innovation<M> in(P_, H, R);
     if (!in.positiveDefinite()) return false;
-    // A rounded distance below zero is refused, as the navigator's gate did.
     const double d2 = in.distance2(dz);
-    if (d2 < 0.0 || d2 >= gate) return false;
+    if (!(d2 >= 0.0 && d2 < gate)) return false;
     apply(in, dz, dx);
     return true;
   }
