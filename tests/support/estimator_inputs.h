@@ -57,6 +57,7 @@ inline vn::sim::SimConfig issueConfig(const std::string& scenario, double durati
 // TimeStatus, uncompensated and "compensated" (here equal: no user
 // compensation) accel / gyro, mag, pressure, delta theta / velocity in body.
 inline void toImuMessage(const vn::sim::PhysicsSample& s, vn::imu_t& m) {
+  m = vn::imu_t{};  // lcm-gen's types have no initialisers: a field not set below is 0, not garbage
   const double t = s.truth.truth.time;
   m.utime = 1'700'000'000'000'000 + std::llround(t * 1e6);
   m.time.has_time_startup = 1;
@@ -84,9 +85,9 @@ inline void toImuMessage(const vn::sim::PhysicsSample& s, vn::imu_t& m) {
 // gnss_t for the fix delivered at this sample: the packet carries
 // TimeStartup only (as the default GNSS output), the fix its own Tow/Week.
 inline void toGnssMessage(const vn::sim::PhysicsSample& s, const vn::sim::GnssFix& fix, vn::gnss_t& m) {
+  m = vn::gnss_t{};  // every field not set below is 0 (has_* off), not what the caller's stack held
   const double t = s.truth.truth.time;
   m.utime = 1'700'000'000'000'000 + std::llround(t * 1e6);
-  m.time = vn::device_time_t{};
   m.time.has_time_startup = 1;
   m.time.time_startup_ns = startupNs(t);
   m.has_tow = m.has_week = 1;
