@@ -43,7 +43,8 @@ double systemSeconds() {
 }  // (seconds, path), removed at exit
 
 // VN_OFFLINE_BENCH_KEEP=DIR keeps the input logs (DIR/drive60.lcm, ...) and
-// logFileWithOutput's output (DIR/drive60.out.lcm), to compare the output of
+// logFileWithOutput's output (DIR/drive60.out.lcm) and logFileWithOutputDivisor8's
+// (DIR/drive60.div8.out.lcm), to compare the output of
 // two builds event by event.
 const char* keepDir() { return std::getenv("VN_OFFLINE_BENCH_KEEP"); }
 std::string keptPath(double seconds, const char* suffix) {
@@ -178,7 +179,8 @@ BENCHMARK(navigatorOnly)->Unit(benchmark::kMillisecond);
 // max_ins_state INS_STATE is an error too).
 void processLogRuns(benchmark::State& state, const Inputs& in, bool with_output,
                     const vn::estimator::EstimatorConfig& config = {},
-                    std::size_t max_ins_state = std::numeric_limits<std::size_t>::max(), bool keep_output = false) {
+                    std::size_t max_ins_state = std::numeric_limits<std::size_t>::max(),
+                    const char* keep_suffix = nullptr) {
   auto wmm = vn::nav::MagneticModel::load(VN_DATA_DIR "/wmm/WMM2025.COF");
   const auto channels = vn::estimator::channelNames("VN200", "");
   const std::string out = with_output ? in.log_path + ".out" : std::string();
@@ -191,8 +193,8 @@ void processLogRuns(benchmark::State& state, const Inputs& in, bool with_output,
   }
   state.counters["sys_ms"] = benchmark::Counter(1e3 * (systemSeconds() - sys_before) /
                                                 std::max<double>(1.0, static_cast<double>(state.iterations())));
-  if (with_output && keep_output && keepDir() != nullptr) {
-    std::rename(out.c_str(), keptPath(in.seconds, ".out.lcm").c_str());
+  if (with_output && keep_suffix != nullptr && keepDir() != nullptr) {
+    std::rename(out.c_str(), keptPath(in.seconds, keep_suffix).c_str());
   } else if (with_output) {
     std::remove(out.c_str());
   }
@@ -257,7 +259,7 @@ BENCHMARK(readDecodeBuffered)->Unit(benchmark::kMillisecond);
 // `vn-estimator --log IN --out OUT` as a whole: reading, decoding, the
 // pipeline, encoding and writing every input event and every INS_STATE/HEAVE.
 void logFileWithOutput(benchmark::State& state) {
-  processLogRuns(state, inputs(), true, {}, std::numeric_limits<std::size_t>::max(), true);
+  processLogRuns(state, inputs(), true, {}, std::numeric_limits<std::size_t>::max(), ".out.lcm");
 }
 BENCHMARK(logFileWithOutput)->Unit(benchmark::kMillisecond);
 
@@ -316,7 +318,7 @@ BENCHMARK(writeOutputBytesOnly)->Arg(128)->Arg(16)->Arg(1024)->Arg(8192)->Unit(b
 void logFileWithOutputDivisor8(benchmark::State& state) {
   vn::estimator::EstimatorConfig config;
   config.output_divisor = 8;
-  processLogRuns(state, inputs(), true, config, inputs().imu.size() / 8 + 1);
+  processLogRuns(state, inputs(), true, config, inputs().imu.size() / 8 + 1, ".div8.out.lcm");
 }
 BENCHMARK(logFileWithOutputDivisor8)->Unit(benchmark::kMillisecond);
 
