@@ -70,12 +70,12 @@ Inputs makeInputs(double seconds) {
   while (!sim->done()) {
     const auto& s = sim->step();
     if (s.gnss) {
-      vn::gnss_t g;
+      vn::gnss_t g{};  // value-initialised: toGnssMessage leaves fields unset (bytes differed run to run)
       vn::estimator::testing::toGnssMessage(s, *s.gnss, g);
       r.gnss.emplace_back(r.imu.size(), g);
     }
     if (s.imu.dt <= 0.0) continue;
-    vn::imu_t m;
+    vn::imu_t m{};
     vn::estimator::testing::toImuMessage(s, m);
     r.imu.push_back(m);
   }
