@@ -175,6 +175,25 @@ TEST(Rotations, WrapPiIsTheFmodFormToTheBit) {
   }
 }
 
+// The attitudes the YPR tests sweep (YPR in rad, always the same 210 000):
+// 100 000 anywhere, 100 000 near gimbal lock (pitch = +-(90 deg - 10^-1 ..
+// 2e-10 rad)) and 10 000 inside the lock band (cos(pitch) < 1e-10, roll 0).
+template <typename Check>
+void forEachTestAttitude(Check&& check) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  std::uniform_real_distribution<double> log_off(-9.7, -1.0), log_off_locked(-13.0, -10.3);
+  for (int i = 0; i < 100000; ++i) check({u(rng), u(rng) / 2, u(rng)});
+  for (int i = 0; i < 100000; ++i) {
+    const double off = std::pow(10.0, log_off(rng));
+    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
+  }
+  for (int i = 0; i < 10000; ++i) {
+    const double off = std::pow(10.0, log_off_locked(rng));
+    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
+  }
+}
+
 // The yaw from (C23 C31 - C33 C21, C33 C22 - C23 C32) is the old yaw with
 // (sin, cos) of the roll replaced by (C23, C33) / cos(pitch): the same angle,
 // different rounding.  Both read the same rounded inputs, so they differ by a
@@ -184,9 +203,6 @@ TEST(Rotations, WrapPiIsTheFmodFormToTheBit) {
 // Measured (session 8): 176 320 of 210 000 attitudes bit-identical, the yaw
 // of the rest within 4 eps (8.9e-16 rad); pitch and roll identical.
 TEST(Rotations, YprFromDcmIsTheSinCosFormWithinRounding) {
-  std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-kPi, kPi);
-  std::uniform_real_distribution<double> log_off(-9.7, -1.0), log_off_locked(-13.0, -10.3);
   double worst[3] = {0, 0, 0};
   int identical = 0, n = 0;
   auto check = [&](const Eigen::Vector3d& e) {
@@ -203,17 +219,7 @@ TEST(Rotations, YprFromDcmIsTheSinCosFormWithinRounding) {
       EXPECT_LT((dcmFromYpr(now) - C_bn).norm(), 1e-12) << e.transpose();
     }
   };
-  for (int i = 0; i < 100000; ++i) check({u(rng), u(rng) / 2, u(rng)});
-  // Near gimbal lock, pitch = +-(90 deg - 10^-1 .. 2e-10 rad), and inside the
-  // lock band (cos(pitch) < 1e-10, roll 0).
-  for (int i = 0; i < 100000; ++i) {
-    const double off = std::pow(10.0, log_off(rng));
-    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
-  }
-  for (int i = 0; i < 10000; ++i) {
-    const double off = std::pow(10.0, log_off_locked(rng));
-    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
-  }
+  forEachTestAttitude(check);
   for (int k = 0; k < 3; ++k) EXPECT_LE(worst[k], 4 * std::numeric_limits<double>::epsilon()) << k;
   std::printf("yprFromDcm vs the sin/cos form, %d attitudes: %d bit-identical; worst yaw %.3g, pitch %.3g, "
               "roll %.3g rad\n",
@@ -293,9 +299,6 @@ TEST(Rotations, Atan2FastSpecialArgumentsAreLibms) {
 // attitudes of YprFromDcmIsTheSinCosFormWithinRounding: each angle a few ulp
 // of atan2 apart (2 ulp of pi is 4 eps), the same everywhere else.
 TEST(Rotations, YprFromDcmFastIsYprFromDcmWithinRounding) {
-  std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-kPi, kPi);
-  std::uniform_real_distribution<double> log_off(-9.7, -1.0), log_off_locked(-13.0, -10.3);
   double worst[3] = {0, 0, 0};
   int identical = 0, n = 0;
   auto check = [&](const Eigen::Vector3d& e) {
@@ -305,15 +308,7 @@ TEST(Rotations, YprFromDcmFastIsYprFromDcmWithinRounding) {
     identical += sameBits(fast.x(), libm.x()) && sameBits(fast.y(), libm.y()) && sameBits(fast.z(), libm.z());
     for (int k = 0; k < 3; ++k) worst[k] = std::max(worst[k], std::abs(wrapPi(fast[k] - libm[k])));
   };
-  for (int i = 0; i < 100000; ++i) check({u(rng), u(rng) / 2, u(rng)});
-  for (int i = 0; i < 100000; ++i) {
-    const double off = std::pow(10.0, log_off(rng));
-    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
-  }
-  for (int i = 0; i < 10000; ++i) {
-    const double off = std::pow(10.0, log_off_locked(rng));
-    check({u(rng), (i % 2 ? 1 : -1) * (kPi / 2 - off), u(rng)});
-  }
+  forEachTestAttitude(check);
   for (int k = 0; k < 3; ++k) EXPECT_LE(worst[k], 4 * std::numeric_limits<double>::epsilon()) << k;
   std::printf("yprFromDcmFast vs yprFromDcm, %d attitudes: %d bit-identical; worst yaw %.3g, pitch %.3g, "
               "roll %.3g rad\n",
