@@ -23,7 +23,13 @@ template <typename T>
 Eigen::Vector3d vec3(const T (&v)[3]) {
   return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
 }
-// Written out: GCC kept a loop of 3.
+// Written out: GCC kept a loop of 3 with a multiplication by 1.0 (INS_STATE at
+// 800 Hz has 17 of these).
+void put3(const Eigen::Vector3d& v, double (&out)[3]) {
+  out[0] = v[0];
+  out[1] = v[1];
+  out[2] = v[2];
+}
 void put3(const Eigen::Vector3d& v, double (&out)[3], double scale) {
   out[0] = v[0] * scale;
   out[1] = v[1] * scale;
@@ -157,37 +163,6 @@ Result<nav::GnssSample> gnssSampleFromMessage(const vn::gnss_t& msg,
   return g;
 }
 
-// The runs of NavSolution that INS_STATE carries unconverted, in the same
-// order: each field ends where the next begins and has its message field's
-// size, on both sides.
-using nav::NavSolution;
-static_assert(std::is_standard_layout_v<NavSolution> && std::is_standard_layout_v<vn::ins_state_t>);
-#define VN_SAME(a, b, c, d)                                                                         \
-  (offsetof(NavSolution, a) + sizeof(NavSolution::a) == offsetof(NavSolution, c) &&                 \
-   offsetof(vn::ins_state_t, b) + sizeof(vn::ins_state_t::b) == offsetof(vn::ins_state_t, d) &&     \
-   sizeof(NavSolution::a) == sizeof(vn::ins_state_t::b) && sizeof(NavSolution::c) == sizeof(vn::ins_state_t::d))
-static_assert(VN_SAME(height, alt_m, position_ecef, pos_ecef_m) &&
-                  VN_SAME(position_ecef, pos_ecef_m, velocity_ned, vel_ned_mps) &&
-                  VN_SAME(velocity_ned, vel_ned_mps, velocity_body, vel_body_mps) &&
-                  VN_SAME(velocity_body, vel_body_mps, velocity_ecef, vel_ecef_mps) &&
-                  VN_SAME(velocity_ecef, vel_ecef_mps, accel_body, accel_body_mps2) &&
-                  VN_SAME(accel_body, accel_body_mps2, accel_ned, accel_ned_mps2) &&
-                  VN_SAME(accel_ned, accel_ned_mps2, linear_accel_body, linear_accel_body_mps2) &&
-                  VN_SAME(linear_accel_body, linear_accel_body_mps2, linear_accel_ned, linear_accel_ned_mps2) &&
-                  VN_SAME(linear_accel_ned, linear_accel_ned_mps2, angular_rate, angular_rate_radps) &&
-                  VN_SAME(angular_rate, angular_rate_radps, gyro_bias, gyro_bias_radps) &&
-                  VN_SAME(gyro_bias, gyro_bias_radps, accel_bias, accel_bias_mps2) &&
-                  VN_SAME(accel_bias, accel_bias_mps2, baro_bias, baro_bias_m) &&
-                  VN_SAME(position_sigma, pos_sigma_ned_m, velocity_sigma, vel_sigma_ned_mps),
-              "NavSolution or ins_state_t.lcm changed: update toMessage's block copies");
-#undef VN_SAME
-static_assert(std::is_same_v<Eigen::Vector3d::Scalar, double> && sizeof(Eigen::Vector3d) == 3 * sizeof(double));
-constexpr std::size_t kSameRun1Bytes =
-    offsetof(NavSolution, baro_bias) + sizeof(NavSolution::baro_bias) - offsetof(NavSolution, height);
-constexpr std::size_t kSameRun2Bytes =
-    offsetof(NavSolution, velocity_sigma) + sizeof(NavSolution::velocity_sigma) - offsetof(NavSolution, position_sigma);
-static_assert(kSameRun1Bytes == 35 * sizeof(double) && kSameRun2Bytes == 6 * sizeof(double));
-
 void toMessage(const nav::NavSolution& s, std::int64_t utime, const DeviceStamp& stamp, vn::ins_state_t& out) {
   out.utime = utime;
   out.time_startup_ns = stamp.time_startup_ns;
@@ -203,13 +178,26 @@ void toMessage(const nav::NavSolution& s, std::int64_t utime, const DeviceStamp&
 
   out.lat_deg = s.latitude * kRadToDeg;
   out.lon_deg = s.longitude * kRadToDeg;
-  // height .. baro_bias and position_sigma .. velocity_sigma, in SI units on
-  // both sides, lie in the same order in both (kSameRuns below): copied as
-  // two blocks.  Field by field, GCC loaded and stored one double at a time
-  // (the message might overlap the solution): 70 instructions per INS_STATE.
-  std::memcpy(&out.alt_m, &s.height, kSameRun1Bytes);
+  out.alt_m = s.height;
+  put3(s.position_ecef, out.pos_ecef_m);
+
+  put3(s.velocity_ned, out.vel_ned_mps);
+  put3(s.velocity_body, out.vel_body_mps);
+  put3(s.velocity_ecef, out.vel_ecef_mps);
+
+  put3(s.accel_body, out.accel_body_mps2);
+  put3(s.accel_ned, out.accel_ned_mps2);
+  put3(s.linear_accel_body, out.linear_accel_body_mps2);
+  put3(s.linear_accel_ned, out.linear_accel_ned_mps2);
+  put3(s.angular_rate, out.angular_rate_radps);
+
+  put3(s.gyro_bias, out.gyro_bias_radps);
+  put3(s.accel_bias, out.accel_bias_mps2);
+  out.baro_bias_m = s.baro_bias;
+
   put3(s.attitude_sigma, out.att_sigma_deg, kRadToDeg);
-  std::memcpy(&out.pos_sigma_ned_m, s.position_sigma.data(), kSameRun2Bytes);
+  put3(s.position_sigma, out.pos_sigma_ned_m);
+  put3(s.velocity_sigma, out.vel_sigma_ned_mps);
 }
 
 void toMessage(const nav::HeaveOutput& h, std::int64_t utime, const DeviceStamp& stamp, vn::heave_t& out) {
