@@ -120,18 +120,12 @@ Result<LogProcessingStats> processLogImpl(const std::string& in_path, const std:
   vn::ins_state_t smoothed{};
   auto write_failed = [&] { return Status::Error(out_path + ": writing the output log failed (disk full?)"); };
 
-  // An IMU event's channel is compared once (the output names are as long as
-  // VN200_IMU: a memcmp each) unless it is also an output channel's name.
-  const bool imu_is_output = channels.imu == channels.ins_state || channels.imu == channels.heave;
   while (const LcmLogEvent* event = (*in)->next()) {
     ++stats.events;
     const std::string_view ch = event->channel;
-    const bool is_imu = ch == channels.imu;
-    if ((!is_imu || imu_is_output) && (ch == channels.ins_state || ch == channels.heave)) {
-      continue;  // replaced by this run's outputs
-    }
+    if (ch == channels.ins_state || ch == channels.heave) continue;  // replaced by this run's outputs
     if (out && !out->write(ch, event->timestamp, event->data, event->datalen)) return write_failed();
-    if (is_imu) {
+    if (ch == channels.imu) {
       if (decodeImu(event->data, event->datalen, imu) < 0) {
         ++stats.decode_errors;
         continue;
