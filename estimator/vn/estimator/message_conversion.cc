@@ -224,6 +224,18 @@ void toMessage(const nav::HeaveOutput& h, std::int64_t utime, const DeviceStamp&
 
 namespace {
 
+// An unsigned integer between host and big-endian (LCM's wire) order: the
+// same swap both ways.
+template <typename U>
+U swapBigEndian(U v) {
+  if constexpr (std::endian::native == std::endian::little) {
+    if constexpr (sizeof(U) == 2) return __builtin_bswap16(v);
+    if constexpr (sizeof(U) == 4) return __builtin_bswap32(v);
+    if constexpr (sizeof(U) == 8) return __builtin_bswap64(v);
+  }
+  return v;
+}
+
 // Big-endian fields read in order from a buffer known to hold them all.
 class BigEndianFields {
  public:
@@ -246,11 +258,7 @@ class BigEndianFields {
     U v;
     std::memcpy(&v, p_, sizeof v);
     p_ += sizeof v;
-    if constexpr (std::endian::native == std::endian::little) {
-      if constexpr (sizeof(U) == 2) v = __builtin_bswap16(v);
-      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
-      if constexpr (sizeof(U) == 8) v = __builtin_bswap64(v);
-    }
+    v = swapBigEndian(v);
     return v;
   }
   const std::uint8_t* p_;
@@ -278,10 +286,7 @@ class BigEndianOut {
  private:
   template <typename U>
   void store(U v) {
-    if constexpr (std::endian::native == std::endian::little) {
-      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
-      if constexpr (sizeof(U) == 8) v = __builtin_bswap64(v);
-    }
+    v = swapBigEndian(v);
     std::memcpy(p_, &v, sizeof v);
     p_ += sizeof v;
   }
