@@ -15,23 +15,15 @@ constexpr std::size_t kHeaderBytes = kEventHeaderBytes;
 
 // Big-endian fields as one load / store and a byte swap each (the header of
 // every event is written and read at 800 Hz three times over).
-std::uint32_t bigEndian(std::uint32_t v) {
-  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap32(v);
-  return v;
-}
-std::uint64_t bigEndian(std::uint64_t v) {
-  if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap64(v);
-  return v;
-}
 std::uint32_t readU32(const std::uint8_t* p) {
   std::uint32_t v;
   std::memcpy(&v, p, sizeof v);
-  return bigEndian(v);
+  return swapBigEndian(v);
 }
 std::uint64_t readU64(const std::uint8_t* p) {
   std::uint64_t v;
   std::memcpy(&v, p, sizeof v);
-  return bigEndian(v);
+  return swapBigEndian(v);
 }
 
 }  // namespace

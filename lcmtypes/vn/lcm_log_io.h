@@ -20,7 +20,6 @@
 // LCM's writer does, so both produce identical files.
 #pragma once
 
-#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -28,6 +27,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vn/big_endian.h"
 #include "vn/protocol/status.h"
 
 namespace vn::lcmlog {
@@ -143,10 +143,7 @@ class LcmLogWriter {
   }
   template <typename U>
   static std::uint8_t* putBigEndian(std::uint8_t* p, U v) {
-    if constexpr (std::endian::native == std::endian::little) {
-      if constexpr (sizeof(U) == 4) v = __builtin_bswap32(v);
-      if constexpr (sizeof(U) == 8) v = __builtin_bswap64(v);
-    }
+    v = swapBigEndian(v);
     std::memcpy(p, &v, sizeof v);
     return p + sizeof v;
   }

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <type_traits>
 
+#include "vn/big_endian.h"
 #include "vn/nav/rotations.h"
 
 namespace vn::estimator {
@@ -224,17 +225,7 @@ void toMessage(const nav::HeaveOutput& h, std::int64_t utime, const DeviceStamp&
 
 namespace {
 
-// An unsigned integer between host and big-endian (LCM's wire) order: the
-// same swap both ways.
-template <typename U>
-U swapBigEndian(U v) {
-  if constexpr (std::endian::native == std::endian::little) {
-    if constexpr (sizeof(U) == 2) return __builtin_bswap16(v);
-    if constexpr (sizeof(U) == 4) return __builtin_bswap32(v);
-    if constexpr (sizeof(U) == 8) return __builtin_bswap64(v);
-  }
-  return v;
-}
+using vn::lcmlog::swapBigEndian;
 
 // Big-endian fields read in order from a buffer known to hold them all.
 class BigEndianFields {
